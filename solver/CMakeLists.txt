@@ -1,0 +1,20 @@
+# Pure mathematics: no I/O, no JSON, no HTTP, no SQLite.
+add_library(handeye_solver
+  geometry.cc
+  dual_quaternion.cc
+  motions.cc
+  simulation.cc
+  motion_quaternions.cc
+  park_martin.cc
+  chebyshev_lp.cc
+  idq.cc
+  cdq.cc
+  tsai_lenz.cc
+  residuals.cc
+  degeneracy.cc
+  hand_eye.cc
+  calibrate.cc
+  pose_forms.cc
+)
+target_include_directories(handeye_solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(handeye_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP handeye_warnings)

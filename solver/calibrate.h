@@ -1,0 +1,52 @@
+// The whole calibration of one data set: motions, usability filter, diagnostics, the chosen method,
+// Y and residuals. This is what `handeye solve` and the daemon call.
+#pragma once
+
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "solver/degeneracy.h"
+#include "solver/hand_eye.h"
+#include "solver/motions.h"
+#include "solver/residuals.h"
+#include "solver/status.h"
+
+namespace handeye {
+
+struct CalibrationOptions {
+  Configuration configuration = Configuration::kEyeInHand;
+  Pairing pairing = Pairing::kAll;
+  Method method = Method::kIdq;
+  TranslationNorm translation_norm = TranslationNorm::kLinf;
+  UsabilityThresholds thresholds;
+};
+
+// One method's X with the summary of its residuals (the "estimates" of the calibration document).
+struct StageEstimate {
+  Pose X = Pose::Identity();
+  ResidualSummary residuals;
+};
+
+struct Calibration {
+  CalibrationOptions options;
+  int pose_count = 0;
+  int motion_count = 0;
+  int motions_used = 0;
+  HandEyeEstimate estimate;  // X (and τ for IDQ)
+  Pose Y = Pose::Identity();  // eye-in-hand T_base_target, eye-to-hand T_flange_target
+  Residuals residuals;
+  Diagnostics diagnostics;
+  std::map<std::string, StageEstimate> estimates;  // keyed by stage name, e.g. "idq"
+  double duration_ms = 0.0;
+};
+
+// Fails with kDegenerate (and the diagnostics' reason) when the usable motions cannot determine X.
+Result<Calibration> Calibrate(std::span<const PosePair> pairs, const CalibrationOptions& options);
+
+// Runs one method on already formed, already filtered motions.
+Result<HandEyeEstimate> SolveHandEye(std::span<const Motion> motions, Method method,
+                                     TranslationNorm translation_norm);
+
+}  // namespace handeye

@@ -1,0 +1,143 @@
+#include "solver/degeneracy.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "solver/geometry.h"
+#include "solver/motion_quaternions.h"
+
+namespace handeye {
+
+namespace {
+
+std::string Format(const char* format, double value) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+// Angle between two rotation axes taken as lines (sign-free), degrees in [0, 90].
+double AxisAngleDeg(const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+  return RadToDeg(std::acos(std::min(1.0, std::abs(u.dot(v)))));
+}
+
+// Widest angle between two axes: exact for up to 1000 motions; beyond, a two-sweep farthest-point
+// search (within a factor of two of the widest, O(n)), which is all a readiness check needs.
+double MaxAxisAngleDeg(const std::vector<Eigen::Vector3d>& axes) {
+  double widest = 0.0;
+  if (axes.size() <= 1000) {
+    for (std::size_t i = 0; i < axes.size(); ++i)
+      for (std::size_t j = i + 1; j < axes.size(); ++j)
+        widest = std::max(widest, AxisAngleDeg(axes[i], axes[j]));
+    return widest;
+  }
+  std::size_t from = 0;
+  for (int sweep = 0; sweep < 2; ++sweep) {
+    std::size_t farthest = from;
+    double best = -1.0;
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const double angle = AxisAngleDeg(axes[from], axes[k]);
+      if (angle > best) best = angle, farthest = k;
+    }
+    widest = std::max(widest, best);
+    from = farthest;
+  }
+  return widest;
+}
+
+double Conditioning(std::span<const Motion> usable) {
+  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+  for (const MotionDualQuats& m : NormalisedMotionDualQuats(usable)) {
+    const Eigen::Matrix4d K = KMatrix(m.a.real, m.b.real);
+    normal += K.transpose() * K;
+  }
+  const Eigen::Vector4d eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(
+      normal, Eigen::EigenvaluesOnly).eigenvalues();  // increasing
+  const double sigma1 = std::sqrt(std::max(0.0, eigenvalues(3)));
+  const double sigma3 = std::sqrt(std::max(0.0, eigenvalues(1)));
+  return sigma1 > 0.0 ? sigma3 / sigma1 : 0.0;
+}
+
+double TranslationRankSingularValue(std::span<const Motion> usable) {
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  for (const Motion& m : usable) {
+    const Eigen::Matrix3d C = m.A.linear() - Eigen::Matrix3d::Identity();
+    normal += C.transpose() * C;
+  }
+  const Eigen::Vector3d eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(normal, Eigen::EigenvaluesOnly).eigenvalues();
+  return std::sqrt(std::max(0.0, eigenvalues(0)));
+}
+
+// Motions whose robot and camera rotation angles disagree by more than this are inconsistent
+// (a rotation angle is invariant under conjugation by X).
+constexpr double kAngleMismatchWarnDeg = 2.0;
+
+}  // namespace
+
+std::vector<Motion> UsableMotions(std::span<const Motion> motions,
+                                  const UsabilityThresholds& thresholds) {
+  std::vector<Motion> usable;
+  const double min_angle = DegToRad(thresholds.min_rotation_deg);
+  for (const Motion& m : motions) {
+    if (RotationAngle(m.A.linear()) >= min_angle && RotationAngle(m.B.linear()) >= min_angle) {
+      usable.push_back(m);
+    }
+  }
+  return usable;
+}
+
+Diagnostics Diagnose(std::span<const Motion> usable, int motion_count, int pose_count,
+                     const UsabilityThresholds& thresholds) {
+  Diagnostics d;
+  d.motion_count = motion_count;
+  d.usable_motion_count = static_cast<int>(usable.size());
+
+  std::vector<Eigen::Vector3d> axes;
+  int mismatched = 0;
+  for (const Motion& m : usable) {
+    axes.push_back(RotationVectorFromRotation(m.A.linear()).normalized());
+    const double mismatch = RadToDeg(std::abs(RotationAngle(m.A.linear()) -
+                                              RotationAngle(m.B.linear())));
+    if (mismatch > kAngleMismatchWarnDeg) ++mismatched;
+  }
+  d.max_axis_angle_deg = MaxAxisAngleDeg(axes);
+  if (!usable.empty()) {
+    d.conditioning = Conditioning(usable);
+    d.translation_rank_sv = TranslationRankSingularValue(usable);
+  }
+
+  if (pose_count < 3) {
+    d.reason = "need at least 3 stops to form two motions (have " + std::to_string(pose_count) +
+               "): add more robot stops";
+  } else if (usable.empty()) {
+    d.reason = Format("no motion rotates by %.3g° or more: the robot only translated or barely "
+                      "turned; rotate the tool between stops", thresholds.min_rotation_deg);
+  } else if (usable.size() < 2 || d.max_axis_angle_deg < thresholds.min_axis_angle_deg) {
+    d.reason = Format("all rotations are about one axis (axes within %.3g°): rotate the tool "
+                      "about a second axis", d.max_axis_angle_deg);
+  } else {
+    d.ready = true;
+  }
+
+  if (motion_count > d.usable_motion_count) {
+    d.warnings.push_back(std::to_string(motion_count - d.usable_motion_count) +
+                         " of " + std::to_string(motion_count) + " motions rotate less than " +
+                         Format("%.3g°", thresholds.min_rotation_deg) + " and were left out");
+  }
+  if (d.ready && d.conditioning < 0.05) {
+    d.warnings.push_back(Format("rotation axes are nearly parallel (conditioning %.3g): rotate "
+                                "about more different axes for a stable X", d.conditioning));
+  }
+  if (mismatched > 0) {
+    d.warnings.push_back(std::to_string(mismatched) + " motions rotate by a different angle on the " +
+                         "robot and camera sides (more than " +
+                         Format("%.3g°", kAngleMismatchWarnDeg) +
+                         "): check for bad stops or unsynchronised poses");
+  }
+  return d;
+}
+
+}  // namespace handeye

@@ -1,0 +1,35 @@
+// IDQ: the improved dual-quaternion method of the source paper (algorithms.md section 2).
+//
+//   1. Real part: q = the unit vector minimising |L q|, L = [K(a_i, b_i)] stacked (4n x 4, scalar
+//      parts included): the eigenvector of the smallest eigenvalue of Σ K_iᵀ K_i.
+//   2. Dual part: from K(a_i, b_i) q' = -K(a'_i, b'_i) q, i.e. L q' = c with c = -L' q, under
+//      q·q' = 0. L∞ (the paper's "Algorithm 1", solved exactly as one LP) or L2.
+//   3. t = 2 vec(q' ⊗ conj(q)), R = R(q).
+#pragma once
+
+#include <span>
+
+#include "solver/hand_eye.h"
+#include "solver/motion_quaternions.h"
+
+namespace handeye {
+
+// The real part q (w >= 0) and, for diagnostics, the eigenvalues of Σ K_iᵀ K_i in increasing order.
+struct IdqRotation {
+  QuatWxyz q;
+  Eigen::Vector4d eigenvalues;
+};
+IdqRotation IdqRealPart(std::span<const MotionDualQuats> motions);
+
+// The dual part q' for a given q, and its L∞ residual τ = max |L q' - c|.
+struct IdqDualPart {
+  QuatWxyz q_dual;
+  double tau = 0.0;
+};
+Result<IdqDualPart> IdqDualPartFor(std::span<const MotionDualQuats> motions, const QuatWxyz& q,
+                                   TranslationNorm norm);
+
+// The whole method. `estimate.tau` is the L∞ value of step 2 at the returned q'.
+Result<HandEyeEstimate> SolveIdq(std::span<const Motion> motions, TranslationNorm norm);
+
+}  // namespace handeye

@@ -1,0 +1,59 @@
+// Result values for fallible solver and parser calls: a value, or an Error that says what went wrong.
+#pragma once
+
+#include <cassert>
+#include <string>
+#include <utility>
+#include <variant>
+
+namespace handeye {
+
+enum class ErrorCode {
+  kInvalidInput,  // malformed or out-of-range input; `path` names the field (JSON path)
+  kDegenerate,    // the data cannot determine X; `message` says what motion is missing
+  kNumerical,     // a numerical step failed (e.g. the LP solver did not reach optimality)
+};
+
+struct Error {
+  ErrorCode code;
+  std::string message;
+  std::string path;  // JSON path of the offending field, e.g. "/pairs/3/robot/matrix/1/2"; may be empty
+
+  static Error InvalidInput(std::string path, std::string message) {
+    return {ErrorCode::kInvalidInput, std::move(message), std::move(path)};
+  }
+  static Error Degenerate(std::string message) {
+    return {ErrorCode::kDegenerate, std::move(message), {}};
+  }
+  static Error Numerical(std::string message) {
+    return {ErrorCode::kNumerical, std::move(message), {}};
+  }
+  // "path: message", or the message alone when there is no path.
+  std::string ToString() const { return path.empty() ? message : path + ": " + message; }
+};
+
+// Either a T or an Error. Accessing the wrong alternative is a bug and asserts.
+template <typename T>
+class Result {
+ public:
+  Result(T value) : state_(std::move(value)) {}          // NOLINT(google-explicit-constructor)
+  Result(Error error) : state_(std::move(error)) {}      // NOLINT(google-explicit-constructor)
+
+  bool ok() const { return std::holds_alternative<T>(state_); }
+  explicit operator bool() const { return ok(); }
+
+  const T& value() const& { assert(ok()); return std::get<T>(state_); }
+  T& value() & { assert(ok()); return std::get<T>(state_); }
+  T&& value() && { assert(ok()); return std::get<T>(std::move(state_)); }
+  const T& operator*() const& { return value(); }
+  T& operator*() & { return value(); }
+  const T* operator->() const { return &value(); }
+  T* operator->() { return &value(); }
+
+  const Error& error() const { assert(!ok()); return std::get<Error>(state_); }
+
+ private:
+  std::variant<T, Error> state_;
+};
+
+}  // namespace handeye

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# handeye_add_test(name source... [LIBS lib...]): one GoogleTest binary registered with CTest.
+function(handeye_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} handeye_test_support GTest::gtest_main
+                        handeye_warnings)
+  target_compile_definitions(${name} PRIVATE
+    HANDEYE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    HANDEYE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    HANDEYE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_library(handeye_test_support INTERFACE)
+target_include_directories(handeye_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handeye_test_support INTERFACE handeye_solver GTest::gtest)
+
+handeye_add_test(geometry_test geometry_test.cc)
+handeye_add_test(solver_accuracy_test solver_accuracy_test.cc)

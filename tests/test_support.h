@@ -1,0 +1,37 @@
+// Shared helpers for the tests: pose errors and invariant checks written once.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "solver/geometry.h"
+
+namespace handeye::testing {
+
+// Rotation error in rad between two poses' rotations.
+inline double RotationError(const Pose& estimate, const Pose& truth) {
+  return RotationDistance(estimate.linear(), truth.linear());
+}
+// Translation error in metres.
+inline double TranslationError(const Pose& estimate, const Pose& truth) {
+  return (estimate.translation() - truth.translation()).norm();
+}
+
+inline ::testing::AssertionResult PosesNear(const Pose& estimate, const Pose& truth,
+                                            double rotation_tol_rad, double translation_tol_m) {
+  const double dr = RotationError(estimate, truth), dt = TranslationError(estimate, truth);
+  if (dr <= rotation_tol_rad && dt <= translation_tol_m) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "rotation error " << dr << " rad (tolerance "
+                                       << rotation_tol_rad << "), translation error " << dt
+                                       << " m (tolerance " << translation_tol_m << ")";
+}
+
+// The shared real data sets (../shared/data), or "" when this checkout has none.
+inline std::string SharedDataFile(const std::string& relative) {
+  const std::filesystem::path path = std::filesystem::path(HANDEYE_SHARED_DATA_DIR) / relative;
+  return std::filesystem::exists(path) ? path.string() : std::string();
+}
+
+}  // namespace handeye::testing
