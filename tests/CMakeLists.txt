@@ -20,3 +20,8 @@ target_link_libraries(handeye_test_support INTERFACE handeye_solver GTest::gtest
 
 handeye_add_test(geometry_test geometry_test.cc)
 handeye_add_test(solver_accuracy_test solver_accuracy_test.cc)
+handeye_add_test(pose_forms_test pose_forms_test.cc LIBS handeye_api)
+handeye_add_test(idq_reference_test idq_reference_test.cc)
+handeye_add_test(pose_json_test pose_json_test.cc LIBS handeye_api)
+handeye_add_test(degeneracy_test degeneracy_test.cc)
+handeye_add_test(paper_experiments_test paper_experiments_test.cc LIBS handeye_paper_experiments)
