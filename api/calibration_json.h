@@ -1,0 +1,27 @@
+// The calibration document (api.md "Calibration document"): the output of `handeye solve` and the
+// body of GET .../calibration. Lengths in the caller's length unit, rotations in degrees.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "api/units.h"
+#include "solver/calibrate.h"
+
+namespace handeye {
+
+// "idq" | "cdq" | "tsai" | "park"; "linf" | "l2". Errors have an empty path (the caller knows it).
+Result<Method> ParseMethod(std::string_view name);
+Result<TranslationNorm> ParseTranslationNorm(std::string_view name);
+
+// `ids[k]` is the client id of the pair with arrival index k ("" or missing: none).
+nlohmann::json CalibrationToJson(const Calibration& calibration, LengthUnit unit,
+                                 const std::vector<std::string>& ids = {});
+
+// {"rotation_deg": {"rms","mean","max"}, "translation": {"rms","mean","max","unit"}, ...}: the
+// summary of one estimate's residuals (motion and pose figures).
+nlohmann::json ResidualSummaryToJson(const ResidualSummary& summary, LengthUnit unit);
+
+}  // namespace handeye

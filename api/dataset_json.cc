@@ -1,0 +1,194 @@
+#include "api/dataset_json.h"
+
+#include <cmath>
+#include <exception>
+#include <map>
+
+namespace handeye {
+namespace {
+
+using nlohmann::json;
+
+// Reads the string field `key` of object `j` through `parse`, re-homing the error at the field.
+template <typename T, typename Parse>
+Result<T> ParseStringField(const json& j, const std::string& path, const char* key,
+                           std::string_view expected, Parse parse) {
+  const std::string field = JsonPointerChild(path, key);
+  if (!j[key].is_string()) return TypeError(field, "string " + std::string(expected), j[key]);
+  Result<T> value = parse(j[key].get<std::string>());
+  if (!value) return Error::InvalidInput(field, value.error().message);
+  return value;
+}
+
+// nlohmann's what() starts with "[json.exception.parse_error.101] "; users need only the rest.
+std::string StripExceptionTag(const std::string& what) {
+  const std::size_t end = what.find("] ");
+  return what.rfind("[json.exception.", 0) == 0 && end != std::string::npos ? what.substr(end + 2)
+                                                                            : what;
+}
+
+Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& options) {
+  if (!doc.is_object()) return TypeError("", "dataset object", doc);
+  for (const auto& [key, value] : doc.items()) {
+    static const char* const kKnown[] = {"configuration", "units",       "pairing",    "pairs",
+                                         "name",          "description", "reference_X"};
+    bool known = false;
+    for (const char* name : kKnown) known = known || key == name;
+    if (!known) {
+      return Error::InvalidInput(JsonPointerChild("", key), "unknown field '" + key + "'");
+    }
+  }
+
+  Dataset dataset;
+  if (!doc.contains("configuration")) {
+    return Error::InvalidInput("/configuration",
+                               "is required (\"eye_in_hand\" or \"eye_to_hand\")");
+  }
+  auto configuration = ParseStringField<Configuration>(
+      doc, "", "configuration", "\"eye_in_hand\" or \"eye_to_hand\"", ParseConfiguration);
+  if (!configuration) return configuration.error();
+  dataset.configuration = *configuration;
+
+  if (doc.contains("units")) {
+    auto units = ParseUnits(doc["units"], "/units");
+    if (!units) return units.error();
+    dataset.units = *units;
+  }
+  if (doc.contains("pairing")) {
+    auto pairing =
+        ParseStringField<Pairing>(doc, "", "pairing", "\"all\" or \"consecutive\"", ParsePairing);
+    if (!pairing) return pairing.error();
+    dataset.pairing = *pairing;
+  }
+
+  if (!doc.contains("pairs")) return Error::InvalidInput("/pairs", "is required");
+  const json& pairs = doc["pairs"];
+  if (!pairs.is_array()) return TypeError("/pairs", "array of pose pairs", pairs);
+  std::map<std::string, std::size_t> first_with_id;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const std::string path = JsonPointerChild("/pairs", i);
+    std::string id;
+    auto pair = ParsePairJson(pairs[i], dataset.units, path, static_cast<int>(i), &id, options);
+    if (!pair) return pair.error();
+    if (!id.empty()) {
+      const auto [it, inserted] = first_with_id.emplace(id, i);
+      if (!inserted) {
+        return Error::InvalidInput(
+            JsonPointerChild(path, "id"),
+            "duplicate id '" + id + "' (also used by pair " + std::to_string(it->second) + ")");
+      }
+    }
+    dataset.pairs.push_back(*pair);
+    dataset.ids.push_back(id);
+  }
+  return dataset;
+}
+
+}  // namespace
+
+Result<Configuration> ParseConfiguration(std::string_view name) {
+  if (name == "eye_in_hand") return Configuration::kEyeInHand;
+  if (name == "eye_to_hand") return Configuration::kEyeToHand;
+  return Error::InvalidInput("", "unknown configuration '" + std::string(name) +
+                                     "': expected \"eye_in_hand\" or \"eye_to_hand\"");
+}
+
+std::string ConfigurationName(Configuration configuration) {
+  return configuration == Configuration::kEyeInHand ? "eye_in_hand" : "eye_to_hand";
+}
+
+Result<Pairing> ParsePairing(std::string_view name) {
+  if (name == "all") return Pairing::kAll;
+  if (name == "consecutive") return Pairing::kConsecutive;
+  return Error::InvalidInput(
+      "", "unknown pairing '" + std::string(name) + "': expected \"all\" or \"consecutive\"");
+}
+
+std::string PairingName(Pairing pairing) {
+  return pairing == Pairing::kAll ? "all" : "consecutive";
+}
+
+Result<Units> ParseUnits(const nlohmann::json& j, const std::string& path) {
+  if (!j.is_object()) return TypeError(path, "object {\"length\", \"angle\"}", j);
+  Units units;
+  for (const auto& [key, value] : j.items()) {
+    if (key == "length") {
+      auto unit =
+          ParseStringField<LengthUnit>(j, path, "length", "\"m\" or \"mm\"", ParseLengthUnit);
+      if (!unit) return unit.error();
+      units.length = *unit;
+    } else if (key == "angle") {
+      auto unit =
+          ParseStringField<AngleUnit>(j, path, "angle", "\"rad\" or \"deg\"", ParseAngleUnit);
+      if (!unit) return unit.error();
+      units.angle = *unit;
+    } else {
+      return Error::InvalidInput(JsonPointerChild(path, key), "unknown field '" + key + "'");
+    }
+  }
+  return units;
+}
+
+Result<PosePair> ParsePairJson(const nlohmann::json& pair, const Units& units,
+                               const std::string& path, int index, std::string* id_out,
+                               const PoseParseOptions& options) {
+  if (id_out) id_out->clear();
+  if (!pair.is_object()) return TypeError(path, "pair object {\"robot\", \"camera\"}", pair);
+  for (const auto& [key, value] : pair.items()) {
+    if (key != "robot" && key != "camera" && key != "id" && key != "timestamp") {
+      return Error::InvalidInput(JsonPointerChild(path, key), "unknown field '" + key + "'");
+    }
+  }
+  PosePair out;
+  out.index = index;
+  for (const char* side : {"robot", "camera"}) {
+    const std::string side_path = JsonPointerChild(path, side);
+    if (!pair.contains(side)) return Error::InvalidInput(side_path, "is required");
+    auto pose = ParsePose(pair[side], units, side_path, options);
+    if (!pose) return pose.error();
+    (std::string_view(side) == "robot" ? out.T_base_flange : out.T_cam_target) = *pose;
+  }
+  if (pair.contains("id")) {
+    const json& id = pair["id"];
+    const std::string id_path = JsonPointerChild(path, "id");
+    if (!id.is_string()) return TypeError(id_path, "string", id);
+    if (id.get<std::string>().empty()) return Error::InvalidInput(id_path, "must not be empty");
+    if (id_out) *id_out = id.get<std::string>();
+  }
+  if (pair.contains("timestamp")) {
+    const json& ts = pair["timestamp"];
+    const std::string ts_path = JsonPointerChild(path, "timestamp");
+    if (ts.is_number()) {
+      if (!std::isfinite(ts.get<double>())) {
+        return Error::InvalidInput(ts_path, "must be a string or a finite number");
+      }
+    } else if (!ts.is_string()) {
+      return TypeError(ts_path, "string or number", ts);
+    }
+  }
+  return out;
+}
+
+Result<Dataset> ParseDataset(const nlohmann::json& doc, const PoseParseOptions& options) {
+  try {
+    return ParseDatasetUnchecked(doc, options);
+  } catch (const std::exception& e) {  // should not happen: every access is type-checked
+    return Error::InvalidInput("", std::string("invalid dataset: ") + e.what());
+  }
+}
+
+Result<Dataset> ParseDatasetText(std::string_view text, const PoseParseOptions& options) {
+  json doc;
+  try {
+    doc = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    // e.what() already says "parse error at line L, column C: ..."; lead with the byte offset.
+    return Error::InvalidInput(
+        "", "invalid JSON at byte " + std::to_string(e.byte) + ": " + StripExceptionTag(e.what()));
+  } catch (const std::exception& e) {  // e.g. out_of_range 406: a number like 1e400 overflows
+    return Error::InvalidInput("", "invalid JSON: " + StripExceptionTag(e.what()));
+  }
+  return ParseDataset(doc, options);
+}
+
+}  // namespace handeye

@@ -1,0 +1,57 @@
+// The dataset document (api.md "Dataset document"), the input of `handeye solve`, and the pair
+// shape shared with the HTTP API:
+//
+//   {"configuration": "eye_in_hand"|"eye_to_hand",
+//    "units": {"length": "m"|"mm", "angle": "rad"|"deg"},     optional
+//    "pairing": "all"|"consecutive",                          optional, default "all"
+//    "pairs": [{"robot": POSE, "camera": POSE, "id"?: string, "timestamp"?: string|number}, ...],
+//    "name"?, "description"?, "reference_X"?                  metadata, accepted and ignored}
+//
+// Errors are InvalidInput with the JSON pointer of the offending field (see api/pose_json.h); a
+// missing required field is reported at the path it should have had, e.g. "/configuration".
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "api/pose_json.h"
+#include "api/units.h"
+#include "solver/motions.h"
+#include "solver/status.h"
+
+namespace handeye {
+
+struct Dataset {
+  Configuration configuration = Configuration::kEyeInHand;
+  Pairing pairing = Pairing::kAll;
+  Units units;
+  std::vector<PosePair> pairs;   // in document order; PosePair::index = position; metres
+  std::vector<std::string> ids;  // one per pair; "" when the pair has no "id"
+};
+
+// "eye_in_hand" / "eye_to_hand" and "all" / "consecutive". Errors have an empty path.
+Result<Configuration> ParseConfiguration(std::string_view name);
+std::string ConfigurationName(Configuration configuration);
+Result<Pairing> ParsePairing(std::string_view name);
+std::string PairingName(Pairing pairing);
+
+// {"length": "m"|"mm", "angle": "rad"|"deg"}, both optional (metres, radians).
+Result<Units> ParseUnits(const nlohmann::json& j, const std::string& path);
+
+// One pair object at `path`; `index` becomes PosePair::index. The "id" (a non-empty string) goes to
+// *id_out if given ("" when absent); "timestamp" (string or finite number) is validated and
+// dropped. Unknown fields are rejected.
+Result<PosePair> ParsePairJson(const nlohmann::json& pair, const Units& units,
+                               const std::string& path, int index, std::string* id_out,
+                               const PoseParseOptions& options = {});
+
+// The whole document. Ids must be unique within it.
+Result<Dataset> ParseDataset(const nlohmann::json& doc, const PoseParseOptions& options = {});
+
+// Parse JSON text, then the document. A syntax error is InvalidInput with path "" and a message
+// naming the byte position, e.g. "invalid JSON at byte 17: ...".
+Result<Dataset> ParseDatasetText(std::string_view text, const PoseParseOptions& options = {});
+
+}  // namespace handeye

@@ -1,0 +1,329 @@
+#include "api/pose_json.h"
+
+#include <array>
+#include <cmath>
+#include <exception>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "solver/pose_forms.h"
+
+namespace handeye {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::array<const char*, 6> kRotationFields = {
+    "matrix", "quaternion", "quaternion_wxyz", "quaternion_xyzw", "rotation_vector", "euler"};
+constexpr std::array<const char*, 11> kPoseFields = {
+    "matrix",      "quaternion", "quaternion_wxyz", "quaternion_xyzw", "rotation_vector", "euler",
+    "translation", "format",     "values",          "length_unit",     "angle_unit"};
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// The first key of `j` (an object) not in `allowed`, as an error at its own path.
+template <std::size_t N>
+std::optional<Error> CheckFields(const json& j, const std::string& path,
+                                 const std::array<const char*, N>& allowed) {
+  for (const auto& [key, value] : j.items()) {
+    bool known = false;
+    for (const char* name : allowed) known = known || key == name;
+    if (!known) {
+      return Error::InvalidInput(JsonPointerChild(path, key), "unknown field '" + key + "'");
+    }
+  }
+  return std::nullopt;
+}
+
+Result<double> ReadNumber(const json& j, const std::string& path) {
+  if (!j.is_number()) return TypeError(path, "finite number", j);
+  const double v = j.get<double>();
+  if (std::isnan(v)) return Error::InvalidInput(path, "must be a finite number, got NaN");
+  if (!std::isfinite(v)) return Error::InvalidInput(path, "must be a finite number, got infinity");
+  return v;
+}
+
+// An array of exactly `n` finite numbers.
+Result<std::vector<double>> ReadNumbers(const json& j, const std::string& path, std::size_t n) {
+  if (!j.is_array()) return TypeError(path, "array of " + std::to_string(n) + " numbers", j);
+  if (j.size() != n) {
+    return Error::InvalidInput(
+        path, "expected " + std::to_string(n) + " numbers, got " + std::to_string(j.size()));
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    auto v = ReadNumber(j[i], JsonPointerChild(path, i));
+    if (!v) return v.error();
+    out.push_back(*v);
+  }
+  return out;
+}
+
+Result<Eigen::Vector3d> ReadVector3(const json& j, const std::string& path) {
+  auto v = ReadNumbers(j, path, 3);
+  if (!v) return v.error();
+  return Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
+}
+
+// Unit quaternion (w, x, y, z) from raw components, or an error at `path` if it is not unit length
+// (or, with normalize_quaternion, zero).
+Result<QuatWxyz> UnitQuaternion(const QuatWxyz& q, const std::string& path,
+                                const PoseParseOptions& options) {
+  const double norm = q.norm();
+  if (options.normalize_quaternion) {
+    if (norm < 1e-12) return Error::InvalidInput(path, "quaternion has zero length");
+  } else if (std::abs(norm - 1.0) > options.tolerance) {
+    return Error::InvalidInput(path, "quaternion is not unit length: norm " + Num(norm) +
+                                         ", must be within " + Num(options.tolerance) + " of 1");
+  }
+  return QuatWxyz(q / norm);
+}
+
+Result<Eigen::Matrix3d> ParseQuaternionObject(const json& j, const std::string& path,
+                                              const PoseParseOptions& options) {
+  if (!j.is_object()) return TypeError(path, "object {\"w\", \"x\", \"y\", \"z\"}", j);
+  constexpr std::array<const char*, 4> kKeys = {"w", "x", "y", "z"};
+  if (auto e = CheckFields(j, path, kKeys)) return *e;
+  QuatWxyz q;
+  for (int i = 0; i < 4; ++i) {
+    const std::string child = JsonPointerChild(path, kKeys[i]);
+    if (!j.contains(kKeys[i])) return Error::InvalidInput(child, "is required");
+    auto v = ReadNumber(j[kKeys[i]], child);
+    if (!v) return v.error();
+    q(i) = *v;
+  }
+  auto unit = UnitQuaternion(q, path, options);
+  if (!unit) return unit.error();
+  return RotationFromQuat(*unit);
+}
+
+// quaternion_wxyz or quaternion_xyzw (scalar_first says which).
+Result<Eigen::Matrix3d> ParseQuaternionArray(const json& j, const std::string& path,
+                                             bool scalar_first, const PoseParseOptions& options) {
+  auto v = ReadNumbers(j, path, 4);
+  if (!v) return v.error();
+  const std::vector<double>& c = *v;
+  const QuatWxyz q =
+      scalar_first ? QuatWxyz(c[0], c[1], c[2], c[3]) : QuatWxyz(c[3], c[0], c[1], c[2]);
+  auto unit = UnitQuaternion(q, path, options);
+  if (!unit) return unit.error();
+  return RotationFromQuat(*unit);
+}
+
+Result<Eigen::Matrix3d> ParseEuler(const json& j, const std::string& path, AngleUnit angle_unit) {
+  if (!j.is_object()) return TypeError(path, "object {\"sequence\", \"angles\"}", j);
+  constexpr std::array<const char*, 2> kKeys = {"sequence", "angles"};
+  if (auto e = CheckFields(j, path, kKeys)) return *e;
+  const std::string sequence_path = JsonPointerChild(path, "sequence");
+  const std::string angles_path = JsonPointerChild(path, "angles");
+  if (!j.contains("sequence")) return Error::InvalidInput(sequence_path, "is required");
+  if (!j["sequence"].is_string()) {
+    return TypeError(sequence_path, "string such as \"ZYX\"", j["sequence"]);
+  }
+  auto sequence = ParseEulerSequence(j["sequence"].get<std::string>());
+  if (!sequence) return Error::InvalidInput(sequence_path, sequence.error().message);
+  if (!j.contains("angles")) return Error::InvalidInput(angles_path, "is required");
+  auto angles = ReadVector3(j["angles"], angles_path);
+  if (!angles) return angles.error();
+  return RotationFromEuler(*sequence, *angles * RadiansPer(angle_unit));
+}
+
+// {"matrix": 4x4}: translation in `length_unit`. Checked, never re-orthonormalised.
+Result<Pose> ParseMatrix(const json& j, const std::string& path, LengthUnit length_unit,
+                         const PoseParseOptions& options) {
+  if (!j.is_array()) return TypeError(path, "array of 4 rows", j);
+  if (j.size() != 4) {
+    return Error::InvalidInput(path, "expected 4 rows, got " + std::to_string(j.size()));
+  }
+  Eigen::Matrix4d M;
+  for (std::size_t r = 0; r < 4; ++r) {
+    auto row = ReadNumbers(j[r], JsonPointerChild(path, r), 4);
+    if (!row) return row.error();
+    for (std::size_t c = 0; c < 4; ++c) M(r, c) = (*row)[c];
+  }
+  for (int c = 0; c < 4; ++c) {
+    const double expected = c == 3 ? 1.0 : 0.0;
+    if (std::abs(M(3, c) - expected) > options.tolerance) {
+      return Error::InvalidInput(JsonPointerChild(JsonPointerChild(path, 3), c),
+                                 "last row must be [0, 0, 0, 1], got " + Num(M(3, c)) + " here");
+    }
+  }
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  std::string why;
+  if (!IsRotationMatrix(R, options.tolerance, &why)) {
+    return Error::InvalidInput(path, "matrix is not a rigid transform: " + why +
+                                         " (matrices are checked, never re-orthonormalised)");
+  }
+  return MakePose(R, M.topRightCorner<3, 1>() * MetresPer(length_unit));
+}
+
+// {"format", "values"}: the vendor fixes the units, so nothing else may be given.
+Result<Pose> ParseVendorPose(const json& j, const std::string& path,
+                             const PoseParseOptions& options) {
+  for (const auto& [key, value] : j.items()) {
+    if (key == "format" || key == "values") continue;
+    return Error::InvalidInput(JsonPointerChild(path, key),
+                               "'" + key +
+                                   "' cannot be combined with 'format': a vendor pose "
+                                   "holds its own translation, rotation and units");
+  }
+  const std::string format_path = JsonPointerChild(path, "format");
+  const std::string values_path = JsonPointerChild(path, "values");
+  if (!j.contains("format")) return Error::InvalidInput(format_path, "is required with 'values'");
+  if (!j.contains("values")) return Error::InvalidInput(values_path, "is required with 'format'");
+  if (!j["format"].is_string()) return TypeError(format_path, "string", j["format"]);
+  auto format = ParseVendorFormat(j["format"].get<std::string>());
+  if (!format) return Error::InvalidInput(format_path, format.error().message);
+  auto values = ReadNumbers(j["values"], values_path, VendorValueCount(*format));
+  if (!values) return values.error();
+  if (*format == VendorFormat::kAbb) {
+    const std::vector<double>& v = *values;
+    auto q = UnitQuaternion(QuatWxyz(v[3], v[4], v[5], v[6]), values_path, options);
+    if (!q) return q.error();
+    return MakePose(RotationFromQuat(*q), Eigen::Vector3d(v[0], v[1], v[2]) * 1e-3);
+  }
+  return PoseFromVendorValues(*format, *values);
+}
+
+Result<Pose> ParsePoseUnchecked(const json& j, const Units& defaults, const std::string& path,
+                                const PoseParseOptions& options) {
+  if (!j.is_object()) return TypeError(path, "pose object", j);
+  if (auto e = CheckFields(j, path, kPoseFields)) return *e;
+  if (j.contains("format") || j.contains("values")) return ParseVendorPose(j, path, options);
+
+  Units units = defaults;
+  if (j.contains("length_unit")) {
+    const std::string p = JsonPointerChild(path, "length_unit");
+    if (!j["length_unit"].is_string()) {
+      return TypeError(p, "string \"m\" or \"mm\"", j["length_unit"]);
+    }
+    auto unit = ParseLengthUnit(j["length_unit"].get<std::string>());
+    if (!unit) return Error::InvalidInput(p, unit.error().message);
+    units.length = *unit;
+  }
+  if (j.contains("angle_unit")) {
+    const std::string p = JsonPointerChild(path, "angle_unit");
+    if (!j["angle_unit"].is_string()) {
+      return TypeError(p, "string \"rad\" or \"deg\"", j["angle_unit"]);
+    }
+    auto unit = ParseAngleUnit(j["angle_unit"].get<std::string>());
+    if (!unit) return Error::InvalidInput(p, unit.error().message);
+    units.angle = *unit;
+  }
+
+  std::string rotation;
+  for (const char* name : kRotationFields) {
+    if (!j.contains(name)) continue;
+    if (!rotation.empty()) {
+      return Error::InvalidInput(
+          JsonPointerChild(path, name),
+          "more than one rotation field ('" + rotation + "' and '" + name + "'): give exactly one");
+    }
+    rotation = name;
+  }
+  if (rotation.empty()) {
+    return Error::InvalidInput(path,
+                               "missing rotation: give exactly one of matrix, quaternion, "
+                               "quaternion_wxyz, quaternion_xyzw, rotation_vector, euler "
+                               "(or format + values)");
+  }
+  const std::string rotation_path = JsonPointerChild(path, rotation);
+  const std::string translation_path = JsonPointerChild(path, "translation");
+  if (rotation == "matrix") {
+    if (j.contains("translation")) {
+      return Error::InvalidInput(translation_path,
+                                 "must not be given with 'matrix' (the matrix's "
+                                 "last column is the translation)");
+    }
+    return ParseMatrix(j["matrix"], rotation_path, units.length, options);
+  }
+
+  if (!j.contains("translation")) {
+    return Error::InvalidInput(translation_path, "is required with '" + rotation + "'");
+  }
+  auto t = ReadVector3(j["translation"], translation_path);
+  if (!t) return t.error();
+
+  const json& r = j[rotation];
+  Result<Eigen::Matrix3d> R = Eigen::Matrix3d(Eigen::Matrix3d::Identity());
+  if (rotation == "quaternion") {
+    R = ParseQuaternionObject(r, rotation_path, options);
+  } else if (rotation == "quaternion_wxyz" || rotation == "quaternion_xyzw") {
+    R = ParseQuaternionArray(r, rotation_path, rotation == "quaternion_wxyz", options);
+  } else if (rotation == "rotation_vector") {
+    auto v = ReadVector3(r, rotation_path);
+    if (!v) return v.error();
+    R = RotationFromRotationVector(*v * RadiansPer(units.angle));
+  } else {  // euler
+    R = ParseEuler(r, rotation_path, units.angle);
+  }
+  if (!R) return R.error();
+  return MakePose(*R, *t * MetresPer(units.length));
+}
+
+}  // namespace
+
+std::string JsonPointerChild(const std::string& path, std::string_view key) {
+  std::string out = path + "/";
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string JsonPointerChild(const std::string& path, std::size_t index) {
+  return path + "/" + std::to_string(index);
+}
+
+Error TypeError(const std::string& path, std::string_view what, const nlohmann::json& found) {
+  const bool vowel =
+      !what.empty() && std::string_view("aeiou").find(what[0]) != std::string_view::npos;
+  return Error::InvalidInput(path, std::string("must be ") + (vowel ? "an " : "a ") +
+                                       std::string(what) + ", got " + found.type_name());
+}
+
+Result<Pose> ParsePose(const nlohmann::json& j, const Units& defaults, const std::string& path,
+                       const PoseParseOptions& options) {
+  try {
+    return ParsePoseUnchecked(j, defaults, path, options);
+  } catch (const std::exception& e) {  // should not happen: every access above is type-checked
+    return Error::InvalidInput(path, std::string("invalid pose: ") + e.what());
+  }
+}
+
+nlohmann::json PoseToJson(const Pose& T, LengthUnit unit) {
+  const double scale = 1.0 / MetresPer(unit);
+  const Eigen::Matrix3d R = T.linear();
+  const Eigen::Vector3d t = T.translation() * scale;
+  json matrix = json::array();
+  for (int r = 0; r < 3; ++r) matrix.push_back({R(r, 0), R(r, 1), R(r, 2), t(r)});
+  matrix.push_back({0.0, 0.0, 0.0, 1.0});
+  const QuatWxyz q = QuatFromRotation(R);  // w >= 0
+  const Eigen::Vector3d rv = RotationVectorFromRotation(R);
+  return {{"matrix", matrix},
+          {"translation", {t.x(), t.y(), t.z()}},
+          {"quaternion", {{"w", q(0)}, {"x", q(1)}, {"y", q(2)}, {"z", q(3)}}},
+          {"rotation_vector", {rv.x(), rv.y(), rv.z()}},
+          {"length_unit", LengthUnitName(unit)}};
+}
+
+nlohmann::json VendorFormsJson(const Pose& T) {
+  json out = json::object();
+  for (VendorFormat format : kAllVendorFormats) {
+    out[VendorFormatName(format)] = VendorValuesFromPose(format, T);
+  }
+  return out;
+}
+
+}  // namespace handeye

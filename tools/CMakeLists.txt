@@ -1,0 +1,15 @@
+# The paper's simulation experiments (algorithms.md section 6) and the SVG plot writer they use;
+# called by `handeye simulate paper`.
+add_library(handeye_paper_experiments paper_experiments.cc svg_plot.cc)
+target_include_directories(handeye_paper_experiments PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(handeye_paper_experiments PUBLIC handeye_solver PRIVATE handeye_warnings)
+
+# `handeye solve` as a library, so tests can run it in-process.
+add_library(handeye_cli solve_command.cc)
+target_include_directories(handeye_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(handeye_cli PUBLIC handeye_api PRIVATE handeye_warnings)
+
+add_executable(handeye handeye_main.cc)
+target_link_libraries(handeye PRIVATE handeye_cli handeye_paper_experiments CLI11::CLI11
+                      handeye_warnings)
+install(TARGETS handeye RUNTIME DESTINATION bin)

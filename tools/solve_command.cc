@@ -1,0 +1,71 @@
+#include "tools/solve_command.h"
+
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+
+#include "api/calibration_json.h"
+#include "api/dataset_json.h"
+#include "solver/calibrate.h"
+
+namespace handeye {
+
+namespace {
+
+bool ReadAll(const std::string& input, std::istream& in, std::string* text, std::ostream& err) {
+  if (input == "-") {
+    *text = std::string(std::istreambuf_iterator<char>(in), {});
+    return true;
+  }
+  std::ifstream file(input, std::ios::binary);
+  if (!file) {
+    err << "handeye solve: cannot open '" << input << "'\n";
+    return false;
+  }
+  *text = std::string(std::istreambuf_iterator<char>(file), {});
+  return true;
+}
+
+}  // namespace
+
+int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::ostream& out,
+                    std::ostream& err) {
+  std::string text;
+  if (!ReadAll(options.input, in, &text, err)) return kExitBadInput;
+
+  PoseParseOptions parse_options;
+  parse_options.normalize_quaternion = options.normalize_quaternions;
+  Result<Dataset> dataset = ParseDatasetText(text, parse_options);
+  if (!dataset) {
+    const Error& e = dataset.error();
+    err << "handeye solve: invalid input: " << (e.path.empty() ? "" : e.path + ": ") << e.message
+        << "\n";
+    return kExitBadInput;
+  }
+  if (options.refine) {
+    err << "handeye solve: warning: refinement is not available yet; serving the closed-form "
+           "estimate\n";
+  }
+
+  CalibrationOptions calibration_options;
+  calibration_options.configuration = dataset->configuration;
+  calibration_options.pairing = options.pairing.value_or(dataset->pairing);
+  calibration_options.method = options.method;
+  calibration_options.translation_norm = options.translation_norm;
+  Result<Calibration> calibration = Calibrate(dataset->pairs, calibration_options);
+  if (!calibration) {
+    const Error& e = calibration.error();
+    if (e.code == ErrorCode::kDegenerate) {
+      err << "handeye solve: degenerate data: " << e.message << "\n";
+      return kExitDegenerate;
+    }
+    err << "handeye solve: " << e.ToString() << "\n";
+    return kExitFailure;
+  }
+  out << CalibrationToJson(*calibration, dataset->units.length, dataset->ids).dump(options.indent)
+      << "\n";
+  return kExitOk;
+}
+
+}  // namespace handeye

@@ -1,0 +1,30 @@
+// `handeye solve`: dataset document in, calibration document out (api.md "Binaries").
+#pragma once
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "solver/hand_eye.h"
+#include "solver/motions.h"
+
+namespace handeye {
+
+// Process exit statuses of `handeye solve`, fixed by api.md.
+enum ExitStatus : int { kExitOk = 0, kExitBadInput = 2, kExitDegenerate = 3, kExitFailure = 1 };
+
+struct SolveCommandOptions {
+  std::string input = "-";  // a file path, or "-" for stdin
+  Method method = Method::kIdq;
+  TranslationNorm translation_norm = TranslationNorm::kLinf;
+  std::optional<Pairing> pairing;  // overrides the document's
+  bool refine = false;
+  bool normalize_quaternions = false;
+  int indent = 2;  // -1: one line
+};
+
+// Reads, solves and writes the calibration document to `out`; messages go to `err`.
+int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::ostream& out,
+                    std::ostream& err);
+
+}  // namespace handeye
