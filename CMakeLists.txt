@@ -36,6 +36,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(solver)
+add_subdirectory(storage)
 add_subdirectory(api)
 add_subdirectory(tools)
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "solver/motion_quaternions.h"
+#include "solver/streaming_qr.h"
 
 namespace handeye {
 
@@ -24,19 +25,11 @@ Eigen::Matrix<double, 6, 8> DaniilidisBlock(const MotionDualQuats& m) {
   return S;
 }
 
-// Roots of a s² + b s + c = 0 with the guards of algorithms.md: a ~ 0 gives the linear root; a
-// discriminant negative within rounding is clamped to 0.
+// Roots of a s² + b s + c = 0 (a != 0); a discriminant negative within rounding is clamped to 0.
 int QuadraticRoots(double a, double b, double c, double roots[2]) {
-  const double scale = std::max({std::abs(a), std::abs(b), std::abs(c)});
-  if (scale == 0.0) return 0;
-  if (std::abs(a) <= 1e-12 * scale) {
-    if (std::abs(b) <= 1e-12 * scale) return 0;
-    roots[0] = -c / b;
-    return 1;
-  }
   double discriminant = b * b - 4.0 * a * c;
   if (discriminant < 0.0) {
-    if (discriminant < -1e-9 * scale * scale) return 0;
+    if (discriminant < -1e-9 * std::max(b * b, std::abs(4.0 * a * c))) return 0;
     discriminant = 0.0;
   }
   // The numerically stable pair: no cancellation between -b and the square root.
@@ -47,34 +40,52 @@ int QuadraticRoots(double a, double b, double c, double roots[2]) {
   return 2;
 }
 
+// Squared norm of the real part of the unit vector along λ1 v7 + λ2 v8 (v7, v8 orthonormal).
+double RealPartWeight(double lambda1, double lambda2, const Eigen::Vector4d& u1,
+                      const Eigen::Vector4d& u2) {
+  return (lambda1 * u1 + lambda2 * u2).squaredNorm() / (lambda1 * lambda1 + lambda2 * lambda2);
+}
+
 }  // namespace
 
 Result<HandEyeEstimate> SolveCdq(std::span<const Motion> motions) {
   const std::vector<MotionDualQuats> dual_quats = NormalisedMotionDualQuats(motions);
-  const Eigen::Index n = static_cast<Eigen::Index>(dual_quats.size());
-  Eigen::MatrixXd T(6 * n, 8);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    T.middleRows<6>(6 * i) = DaniilidisBlock(dual_quats[static_cast<std::size_t>(i)]);
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(T, Eigen::ComputeFullV);
+  // The stacked T (6n x 8) enters only through its right singular vectors, which its streaming R
+  // factor shares: linear time and O(1) memory in the number of motions.
+  StreamingQr<8> qr;
+  for (const MotionDualQuats& m : dual_quats) qr.Add(DaniilidisBlock(m));
+  Eigen::JacobiSVD<Eigen::Matrix<double, 8, 8>> svd(qr.R(), Eigen::ComputeFullV);
   const Vector8d v7 = svd.matrixV().col(6), v8 = svd.matrixV().col(7);
   const Eigen::Vector4d u1 = v7.head<4>(), v1 = v7.tail<4>();
   const Eigen::Vector4d u2 = v8.head<4>(), v2 = v8.tail<4>();
 
-  // q·q' = 0 for x = λ1 v7 + λ2 v8, with s = λ1/λ2.
-  double roots[2];
-  const int count = QuadraticRoots(u1.dot(v1), u1.dot(v2) + u2.dot(v1), u2.dot(v2), roots);
-  Vector8d x;
-  if (count == 0) {
-    // No finite s: λ2 = 0, the solution is v7 alone (scaled to |q| = 1).
-    if (u1.norm() < 1e-12) return Error::Degenerate("Daniilidis: no unit real part in null space");
-    x = v7 / u1.norm();
+  // q·q' = 0 for x = λ1 v7 + λ2 v8 is a s² + b s + c = 0 in s = λ1/λ2. The null space always holds
+  // the spurious direction (0, q), which satisfies q·q' = 0 with no real part; the true solution
+  // is the other root, the one with the largest f(s) = |s u1 + u2|² (Daniilidis eq. 35).
+  const double a = u1.dot(v1), b = u1.dot(v2) + u2.dot(v1), c = u2.dot(v2);
+  const double scale = std::max({std::abs(a), std::abs(b), std::abs(c)});
+  double lambda1 = 1.0, lambda2 = 0.0;
+  if (std::abs(a) <= 1e-12 * scale) {
+    // Leading coefficient ~0: one root is s = -c/b, the other s = ∞ (λ2 = 0, v7 alone). Choose by
+    // the real part's weight, which stays meaningful at infinity (the limit of the f rule).
+    if (std::abs(b) > 1e-12 * scale &&
+        RealPartWeight(-c / b, 1.0, u1, u2) > RealPartWeight(1.0, 0.0, u1, u2)) {
+      lambda1 = -c / b;
+      lambda2 = 1.0;
+    }
   } else {
+    double roots[2] = {0.0, 0.0};
+    if (QuadraticRoots(a, b, c, roots) == 0) {
+      return Error::Numerical("Daniilidis: no real root for the unit dual quaternion constraint");
+    }
     auto f = [&](double s) { return s * s * u1.dot(u1) + 2.0 * s * u1.dot(u2) + u2.dot(u2); };
-    const double s = (count == 2 && f(roots[1]) > f(roots[0])) ? roots[1] : roots[0];
-    const double lambda2 = 1.0 / std::sqrt(f(s));
-    x = s * lambda2 * v7 + lambda2 * v8;
+    lambda1 = f(roots[1]) > f(roots[0]) ? roots[1] : roots[0];
+    lambda2 = 1.0;
   }
+  Vector8d x = lambda1 * v7 + lambda2 * v8;
+  const double real_norm = x.head<4>().norm();
+  if (!(real_norm > 1e-12)) return Error::Degenerate("Daniilidis: no unit real part in null space");
+  x /= real_norm;  // |q| = 1: λ2 = 1/sqrt(f(s)) for finite roots
   HandEyeEstimate estimate;
   estimate.X = PoseFromDualQuat({x.head<4>(), x.tail<4>()});
   return estimate;

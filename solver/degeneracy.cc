@@ -6,6 +6,7 @@
 #include <string>
 
 #include "solver/geometry.h"
+#include "solver/idq.h"
 #include "solver/motion_quaternions.h"
 
 namespace handeye {
@@ -18,46 +19,35 @@ std::string Format(const char* format, double value) {
   return buffer;
 }
 
-// Angle between two rotation axes taken as lines (sign-free), degrees in [0, 90].
-double AxisAngleDeg(const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
-  return RadToDeg(std::acos(std::min(1.0, std::abs(u.dot(v)))));
-}
+// Angle between two rotation axes taken as lines (sign-free), degrees in [0, 90], from |u·v|.
+double AxisAngleDeg(double abs_dot) { return RadToDeg(std::acos(std::min(1.0, abs_dot))); }
 
-// Widest angle between two axes: exact for up to 1000 motions; beyond, a two-sweep farthest-point
-// search (within a factor of two of the widest, O(n)), which is all a readiness check needs.
+// Widest angle between two axes (the smallest |u·v|): exact for up to 1000 motions; beyond, a
+// two-sweep farthest-point search (within a factor of two of the widest, O(n)), which is all a
+// readiness check needs.
 double MaxAxisAngleDeg(const std::vector<Eigen::Vector3d>& axes) {
-  double widest = 0.0;
+  double smallest_dot = 1.0;
   if (axes.size() <= 1000) {
     for (std::size_t i = 0; i < axes.size(); ++i)
       for (std::size_t j = i + 1; j < axes.size(); ++j)
-        widest = std::max(widest, AxisAngleDeg(axes[i], axes[j]));
-    return widest;
+        smallest_dot = std::min(smallest_dot, std::abs(axes[i].dot(axes[j])));
+    return AxisAngleDeg(smallest_dot);
   }
   std::size_t from = 0;
   for (int sweep = 0; sweep < 2; ++sweep) {
     std::size_t farthest = from;
-    double best = -1.0;
     for (std::size_t k = 0; k < axes.size(); ++k) {
-      const double angle = AxisAngleDeg(axes[from], axes[k]);
-      if (angle > best) best = angle, farthest = k;
+      const double abs_dot = std::abs(axes[from].dot(axes[k]));
+      if (abs_dot < smallest_dot) smallest_dot = abs_dot, farthest = k;
     }
-    widest = std::max(widest, best);
     from = farthest;
   }
-  return widest;
+  return AxisAngleDeg(smallest_dot);
 }
 
 double Conditioning(std::span<const Motion> usable) {
-  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
-  for (const MotionDualQuats& m : NormalisedMotionDualQuats(usable)) {
-    const Eigen::Matrix4d K = KMatrix(m.a.real, m.b.real);
-    normal += K.transpose() * K;
-  }
-  const Eigen::Vector4d eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(
-      normal, Eigen::EigenvaluesOnly).eigenvalues();  // increasing
-  const double sigma1 = std::sqrt(std::max(0.0, eigenvalues(3)));
-  const double sigma3 = std::sqrt(std::max(0.0, eigenvalues(1)));
-  return sigma1 > 0.0 ? sigma3 / sigma1 : 0.0;
+  const Eigen::Vector4d sigma = IdqRealPart(NormalisedMotionDualQuats(usable)).singular_values;
+  return sigma(0) > 0.0 ? sigma(2) / sigma(0) : 0.0;  // σ3/σ1
 }
 
 double TranslationRankSingularValue(std::span<const Motion> usable) {

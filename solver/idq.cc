@@ -1,9 +1,10 @@
 #include "solver/idq.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 
 #include "solver/chebyshev_lp.h"
+#include "solver/streaming_qr.h"
 
 namespace handeye {
 
@@ -19,15 +20,14 @@ Eigen::Matrix<double, 4, 3> ComplementBasis(const QuatWxyz& q) {
 }  // namespace
 
 IdqRotation IdqRealPart(std::span<const MotionDualQuats> motions) {
-  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
-  for (const MotionDualQuats& m : motions) {
-    const Eigen::Matrix4d K = KMatrix(m.a.real, m.b.real);
-    normal.noalias() += K.transpose() * K;
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(normal);
-  QuatWxyz q = eigen.eigenvectors().col(0).normalized();
+  // The right singular vector of the stacked L for its smallest singular value, through the R of a
+  // streaming QR: O(1) memory like the 4x4 accumulator Σ KᵢᵀKᵢ, without squaring L's condition.
+  StreamingQr<4> qr;
+  for (const MotionDualQuats& m : motions) qr.Add(KMatrix(m.a.real, m.b.real));
+  Eigen::JacobiSVD<Eigen::Matrix4d> svd(qr.R(), Eigen::ComputeFullV);
+  QuatWxyz q = svd.matrixV().col(3).normalized();
   if (q(0) < 0) q = -q;
-  return {q, eigen.eigenvalues()};
+  return {q, svd.singularValues()};
 }
 
 Result<IdqDualPart> IdqDualPartFor(std::span<const MotionDualQuats> motions, const QuatWxyz& q,

@@ -1,7 +1,7 @@
 // IDQ: the improved dual-quaternion method of the source paper (algorithms.md section 2).
 //
 //   1. Real part: q = the unit vector minimising |L q|, L = [K(a_i, b_i)] stacked (4n x 4, scalar
-//      parts included): the eigenvector of the smallest eigenvalue of Σ K_iᵀ K_i.
+//      parts included): the right singular vector of its smallest singular value.
 //   2. Dual part: from K(a_i, b_i) q' = -K(a'_i, b'_i) q, i.e. L q' = c with c = -L' q, under
 //      q·q' = 0. L∞ (the paper's "Algorithm 1", solved exactly as one LP) or L2.
 //   3. t = 2 vec(q' ⊗ conj(q)), R = R(q).
@@ -14,10 +14,10 @@
 
 namespace handeye {
 
-// The real part q (w >= 0) and, for diagnostics, the eigenvalues of Σ K_iᵀ K_i in increasing order.
+// The real part q (w >= 0) and, for diagnostics, the singular values of the stacked L (decreasing).
 struct IdqRotation {
   QuatWxyz q;
-  Eigen::Vector4d eigenvalues;
+  Eigen::Vector4d singular_values;
 };
 IdqRotation IdqRealPart(std::span<const MotionDualQuats> motions);
 

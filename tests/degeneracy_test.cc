@@ -115,7 +115,8 @@ TEST(Diagnostics, SmallMotionsAreLeftOutWithAWarning) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothConfigurations, Degenerate,
-                         ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand));
+                         ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
+                         testing::ConfigurationName());
 
 }  // namespace
 }  // namespace handeye

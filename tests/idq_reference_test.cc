@@ -125,7 +125,8 @@ TEST_P(IdqReference, XAndTauAgreeWithIndependentImplementationOnNoisyData) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothConfigurations, IdqReference,
-                         ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand));
+                         ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
+                         testing::ConfigurationName());
 
 TEST(IdqReference, L2VariantIsTheConstrainedLeastSquaresSolution) {
   Rng rng(9);

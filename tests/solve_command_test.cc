@@ -130,7 +130,8 @@ TEST_P(EveryForm, RecoversXFromEveryPoseForm) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothConfigurations, EveryForm,
-                         ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand));
+                         ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
+                         testing::ConfigurationName());
 
 TEST(SolveCommand, OutputLengthsFollowTheDocumentUnit) {
   Rng rng(4);

@@ -32,6 +32,14 @@ double MaxRelativeRotationDeg(const std::vector<Motion>& motions) {
   return widest;
 }
 
+std::string NoiseFreeCaseName(
+    const ::testing::TestParamInfo<std::tuple<Configuration, Pairing, double>>& info) {
+  const auto& [configuration, pairing, tilt_deg] = info.param;
+  return std::string(testing::ConfigurationLabel(configuration)) +
+         (pairing == Pairing::kAll ? "AllPairs" : "Consecutive") + "Tilt" +
+         std::to_string(static_cast<int>(tilt_deg));
+}
+
 class NoiseFree : public ::testing::TestWithParam<std::tuple<Configuration, Pairing, double>> {};
 
 TEST_P(NoiseFree, EveryMethodRecoversXAndY) {
@@ -69,7 +77,8 @@ INSTANTIATE_TEST_SUITE_P(
     AllConfigurations, NoiseFree,
     ::testing::Combine(::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
                        ::testing::Values(Pairing::kAll, Pairing::kConsecutive),
-                       ::testing::Values(40.0, 150.0)));
+                       ::testing::Values(40.0, 150.0)),
+    NoiseFreeCaseName);
 
 TEST(NoiseFree, RelativeRotationsOf175DegreesAboutVaryingAxes) {
   // Consecutive stops turned by ~175° about alternating axes: the case where OpenCV 4.6's Tsai,
@@ -92,6 +101,26 @@ TEST(NoiseFree, RelativeRotationsOf175DegreesAboutVaryingAxes) {
     const Result<Calibration> result = Calibrate(pairs, options);
     ASSERT_TRUE(result.ok()) << CaseName(c) << ": " << result.error().ToString();
     EXPECT_TRUE(testing::PosesNear(result->estimate.X, X, 1e-8, 1e-8)) << CaseName(c);
+  }
+}
+
+TEST(NoiseFree, PaperProtocolFromTwoToTenMotionsOverManySeeds) {
+  // Regression: with exact data the Daniilidis null space holds the spurious direction (0, q); when
+  // the true solution is v7 alone the quadratic's leading coefficient vanishes and a careless root
+  // choice returns a zero real part. And with two motions the L∞ optimum τ = 0 is a degenerate
+  // vertex where every LP row is active.
+  for (int n = 2; n <= 10; ++n) {
+    const unsigned seeds = n == 2 ? 2000 : 200;  // two motions: the hardest case, seen most
+    for (unsigned seed = 0; seed < seeds; ++seed) {
+      Rng rng(seed);
+      const PaperMotions data = SimulatePaperMotions(n, 0.0, rng);
+      for (const MethodCase& c : kMethods) {
+        const Result<HandEyeEstimate> estimate = SolveHandEye(data.motions, c.method, c.norm);
+        ASSERT_TRUE(estimate.ok()) << CaseName(c) << ": " << estimate.error().ToString();
+        ASSERT_TRUE(testing::PosesNear(estimate->X, data.X, 1e-8, 1e-8))
+            << CaseName(c) << " n " << n << " seed " << seed;
+      }
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "solver/geometry.h"
+#include "solver/motions.h"
 
 namespace handeye::testing {
 
@@ -33,5 +34,16 @@ inline std::string SharedDataFile(const std::string& relative) {
   const std::filesystem::path path = std::filesystem::path(HANDEYE_SHARED_DATA_DIR) / relative;
   return std::filesystem::exists(path) ? path.string() : std::string();
 }
+
+inline const char* ConfigurationLabel(Configuration configuration) {
+  return configuration == Configuration::kEyeInHand ? "EyeInHand" : "EyeToHand";
+}
+
+// Readable names for tests parameterised by configuration: ".../EyeInHand".
+struct ConfigurationName {
+  std::string operator()(const ::testing::TestParamInfo<Configuration>& info) const {
+    return ConfigurationLabel(info.param);
+  }
+};
 
 }  // namespace handeye::testing

@@ -13,3 +13,8 @@ add_executable(handeye handeye_main.cc)
 target_link_libraries(handeye PRIVATE handeye_cli handeye_paper_experiments CLI11::CLI11
                       handeye_warnings)
 install(TARGETS handeye RUNTIME DESTINATION bin)
+
+# `handeye backup DB OUT` (tools/backup_command.h), on storage's online backup.
+add_library(handeye_backup_command backup_command.cc)
+target_include_directories(handeye_backup_command PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(handeye_backup_command PUBLIC handeye_storage PRIVATE handeye_warnings)

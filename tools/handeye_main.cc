@@ -1,42 +1,46 @@
 // handeye: the command-line tool (api.md "Binaries").
 #include <CLI/CLI.hpp>
 #include <iostream>
-#include <map>
+#include <string>
+
+#include "api/calibration_json.h"
+#include "api/dataset_json.h"
 
 #include "tools/paper_experiments.h"
 #include "tools/solve_command.h"
 
 namespace {
 
-using handeye::Method;
-using handeye::Pairing;
-using handeye::TranslationNorm;
+// Choice flags are read as names and mapped after parsing, so --help shows the names.
+struct SolveFlags {
+  std::string method = "idq";
+  std::string translation_norm = "linf";
+  std::string pairing;  // empty: the document's
+};
 
-void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, int& status) {
+void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, SolveFlags& flags,
+                     int& status) {
   CLI::App* solve = app.add_subcommand(
       "solve", "Solve a dataset document (JSON) and print the calibration document");
   solve->add_option("FILE", options.input, "Dataset document, or - for stdin")->required();
-  const std::map<std::string, Method> methods{{"idq", Method::kIdq},
-                                              {"cdq", Method::kCdq},
-                                              {"tsai", Method::kTsaiLenz},
-                                              {"park", Method::kParkMartin}};
-  solve->add_option("--method", options.method, "idq (default, the paper's method), cdq, tsai, park")
-      ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case));
-  const std::map<std::string, TranslationNorm> norms{{"linf", TranslationNorm::kLinf},
-                                                     {"l2", TranslationNorm::kL2}};
-  solve->add_option("--translation-norm", options.translation_norm,
-                    "IDQ translation step: linf (the paper's) or l2")
-      ->transform(CLI::CheckedTransformer(norms, CLI::ignore_case));
-  const std::map<std::string, Pairing> pairings{{"all", Pairing::kAll},
-                                                {"consecutive", Pairing::kConsecutive}};
-  solve->add_option("--pairing", options.pairing, "Override the document's pairing: all, consecutive")
-      ->transform(CLI::CheckedTransformer(pairings, CLI::ignore_case));
+  solve->add_option("--method", flags.method, "idq (default, the paper's method), cdq, tsai, park")
+      ->check(CLI::IsMember({"idq", "cdq", "tsai", "park"}));
+  solve->add_option("--translation-norm", flags.translation_norm,
+                    "IDQ translation step: linf (the paper's, default) or l2")
+      ->check(CLI::IsMember({"linf", "l2"}));
+  solve->add_option("--pairing", flags.pairing, "Override the document's pairing: all, consecutive")
+      ->check(CLI::IsMember({"all", "consecutive"}));
   solve->add_flag("--refine,!--no-refine", options.refine,
                   "Nonlinear refinement after the closed form (not available yet)");
   solve->add_flag("--normalize", options.normalize_quaternions,
                   "Accept and normalise quaternions whose norm is not 1");
   solve->add_flag("--compact{-1}", options.indent, "Print the document on one line");
-  solve->callback([&] { status = handeye::RunSolveCommand(options, std::cin, std::cout, std::cerr); });
+  solve->callback([&] {
+    options.method = *handeye::ParseMethod(flags.method);
+    options.translation_norm = *handeye::ParseTranslationNorm(flags.translation_norm);
+    if (!flags.pairing.empty()) options.pairing = *handeye::ParsePairing(flags.pairing);
+    status = handeye::RunSolveCommand(options, std::cin, std::cout, std::cerr);
+  });
 }
 
 void AddSimulateCommand(CLI::App& app, handeye::PaperExperimentOptions& options, int& status) {
@@ -58,7 +62,8 @@ int main(int argc, char** argv) {
   int status = 0;
   handeye::SolveCommandOptions solve_options;
   handeye::PaperExperimentOptions paper_options;
-  AddSolveCommand(app, solve_options, status);
+  SolveFlags solve_flags;
+  AddSolveCommand(app, solve_options, solve_flags, status);
   AddSimulateCommand(app, paper_options, status);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,125 @@
+// Pairs stored per second through the store, for 1-pair and 100-pair transactions in both
+// durability modes, beside a raw sqlite3 insert loop (same columns, same pragmas, one prepared
+// statement) measured in the same run. Files live in $TMPDIR; run on the disk the daemon will use.
+//
+//   storage_bench --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "storage/store.h"
+
+namespace handeye::storage {
+namespace {
+
+std::string FreshPath(const std::string& name) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("handeye_bench_" + std::to_string(getpid()) + "_" + name);
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
+  return path.string();
+}
+
+void RemoveDatabase(const std::string& path) {
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+}
+
+Pose StopPose(int stop) {
+  return MakePose(Eigen::AngleAxisd(0.01 * stop, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                  Eigen::Vector3d(0.001 * stop, 0.0, 0.5));
+}
+
+const char* DurabilityLabel(bool full) { return full ? "synchronous=FULL" : "synchronous=NORMAL"; }
+
+// range(0): pairs per transaction; range(1): 1 = FULL, 0 = NORMAL.
+void BM_StoreAppend(benchmark::State& state) {
+  const int batch_size = static_cast<int>(state.range(0));
+  const bool full = state.range(1) == 1;
+  const std::string path = FreshPath("store.db");
+  StoreOptions options;
+  options.durability = full ? Durability::kFull : Durability::kNormal;
+  auto store = OpenSqliteStore(path, options);
+  if (!store.ok()) {
+    state.SkipWithError(store.status().ToString().c_str());
+    return;
+  }
+  const std::string session = (*store)->CreateSession(SessionSpec{}).value().id;
+  const std::string received = R"({"robot": {"format": "ur", "values": [0.1, 0.2, 0.3, 0, 0, 1]},
+                                   "camera": {"format": "ur", "values": [0, 0, 0.5, 0, 1, 0]}})";
+  std::int64_t stop = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<NewPair> batch;
+    for (int i = 0; i < batch_size; ++i, ++stop) {
+      batch.push_back({"stop-" + std::to_string(stop), received, StopPose(static_cast<int>(stop)),
+                       StopPose(static_cast<int>(stop) + 7)});
+    }
+    state.ResumeTiming();
+    if (!(*store)->AppendPairs(session, batch).ok()) state.SkipWithError("append failed");
+  }
+  state.counters["pairs/s"] =
+      benchmark::Counter(static_cast<double>(stop), benchmark::Counter::kIsRate);
+  state.SetLabel(std::string("store, ") + DurabilityLabel(full));
+  store->reset();
+  RemoveDatabase(path);
+}
+
+void Exec(sqlite3* db, const char* sql) { sqlite3_exec(db, sql, nullptr, nullptr, nullptr); }
+
+// The floor: sqlite3 alone, inserting the same rows into a table of the same shape.
+void BM_RawSqliteInsert(benchmark::State& state) {
+  const int batch_size = static_cast<int>(state.range(0));
+  const bool full = state.range(1) == 1;
+  const std::string path = FreshPath("raw.db");
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  Exec(db, "PRAGMA journal_mode = WAL");
+  Exec(db, full ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
+  Exec(db, R"sql(CREATE TABLE pairs (session_seq INTEGER NOT NULL, idx INTEGER NOT NULL,
+      client_id TEXT, received TEXT NOT NULL, t_base_flange BLOB NOT NULL,
+      t_cam_target BLOB NOT NULL, excluded INTEGER NOT NULL DEFAULT 0,
+      received_at_ms INTEGER NOT NULL, PRIMARY KEY (session_seq, idx)) WITHOUT ROWID)sql");
+  sqlite3_stmt* insert = nullptr;
+  sqlite3_prepare_v2(db, "INSERT INTO pairs VALUES (1, ?, ?, ?, ?, ?, 0, 0)", -1, &insert, nullptr);
+  const std::string received = R"({"robot": {"format": "ur", "values": [0.1, 0.2, 0.3, 0, 0, 1]}})";
+  const std::string blob(128, '\x01');
+  std::int64_t stop = 0;
+  for (auto _ : state) {
+    Exec(db, "BEGIN IMMEDIATE");
+    for (int i = 0; i < batch_size; ++i, ++stop) {
+      const std::string id = "stop-" + std::to_string(stop);
+      sqlite3_bind_int64(insert, 1, stop);
+      sqlite3_bind_text(insert, 2, id.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_text(insert, 3, received.c_str(), -1, SQLITE_STATIC);
+      sqlite3_bind_blob(insert, 4, blob.data(), 128, SQLITE_STATIC);
+      sqlite3_bind_blob(insert, 5, blob.data(), 128, SQLITE_STATIC);
+      if (sqlite3_step(insert) != SQLITE_DONE) state.SkipWithError("insert failed");
+      sqlite3_reset(insert);
+    }
+    Exec(db, "COMMIT");
+  }
+  state.counters["pairs/s"] =
+      benchmark::Counter(static_cast<double>(stop), benchmark::Counter::kIsRate);
+  state.SetLabel(std::string("raw sqlite3, ") + DurabilityLabel(full));
+  sqlite3_finalize(insert);
+  sqlite3_close(db);
+  RemoveDatabase(path);
+}
+
+void Arguments(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"pairs_per_txn", "full"});
+  for (int full : {1, 0}) {
+    for (int batch : {1, 100}) b->Args({batch, full});
+  }
+  b->Unit(benchmark::kMicrosecond)->UseRealTime();
+}
+
+BENCHMARK(BM_StoreAppend)->Apply(Arguments);
+BENCHMARK(BM_RawSqliteInsert)->Apply(Arguments);
+
+}  // namespace
+}  // namespace handeye::storage
+
+BENCHMARK_MAIN();

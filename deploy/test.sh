@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# One command from a fresh Debian 12 machine: install what is missing, build (warnings are errors)
+# and run the whole test suite with CTest. HANDEYE_SANITIZE=address,undefined runs it under the
+# sanitizers in a build folder of its own.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./deploy/install-deps.sh
+if [ -n "${HANDEYE_SANITIZE:-}" ]; then
+  export BUILD_DIR=${BUILD_DIR:-build-sanitize} BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo}
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+fi
+./deploy/build.sh
+ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j"$(nproc)" "$@"

@@ -1,0 +1,51 @@
+// handeyed's configuration: command-line flags, then HANDEYE_* environment variables, then a JSON
+// config file, then defaults (highest precedence first).
+#pragma once
+
+#include <cstddef>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace handeye {
+
+enum class Role { kRead = 0, kWrite = 1, kAdmin = 2 };  // each includes the ones before it
+
+struct ApiToken {
+  std::string token;
+  Role role = Role::kRead;
+  std::string name;  // for logs; never the token itself
+};
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  std::string db_path = "./handeye.db";
+  std::string log_format = "text";  // text | json
+  std::string log_level = "info";   // trace | debug | info | warn | error
+  int threads = 8;                  // HTTP worker threads
+  int solver_threads = 1;           // background solve workers
+  std::size_t body_limit_bytes = 8u << 20;
+  int read_timeout_s = 10;
+  int write_timeout_s = 10;
+  int keep_alive_max = 1000;        // requests per keep-alive connection
+  std::string durability = "full";  // full | normal (SQLite synchronous)
+  std::vector<ApiToken> tokens;     // empty: no authentication
+  bool insecure = false;            // allow a non-loopback listener without tokens
+  std::string tls_cert;
+  std::string tls_key;
+  std::string config_file;
+};
+
+// Parses argv (and the environment, and the config file it names). On --help, prints and returns
+// exit status 0 in *exit_status; on an error, prints it and sets 2. Returns nullopt in both cases.
+std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream& out,
+                                             std::ostream& err, int* exit_status);
+
+// "" when the configuration is usable, else why not (e.g. a public listener without tokens).
+std::string ValidateServerConfig(const ServerConfig& config);
+
+bool IsLoopbackHost(const std::string& host);
+
+}  // namespace handeye
