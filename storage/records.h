@@ -1,0 +1,137 @@
+// What the store keeps: sessions, the pose pairs received for them, and their solves.
+//
+// Conventions:
+// - Times are milliseconds since the Unix epoch, UTC (`_ms`); the API formats them as RFC 3339.
+// - Poses are canonical: T_base_flange and T_cam_target in metres (solver/geometry.h), converted
+// from
+//   the client's units by the API layer before they reach the store.
+// - JSON text (`_json`) is produced and parsed by the API layer; the store checks only that it is
+//   well-formed JSON and keeps it byte for byte.
+// - Units are the API's spellings: length "m"|"mm", angle "rad"|"deg".
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "solver/geometry.h"
+#include "solver/motions.h"
+
+namespace handeye::storage {
+
+// Where a session is in its life; set by the daemon, not derived by the store.
+// DO NOT CHANGE THE NAMES: they are stored as text and are part of the HTTP contract.
+enum class SessionState { kCollecting, kReady, kSolving, kSolved, kDegenerate, kFailed };
+
+enum class SolveTrigger { kAuto, kManual };
+
+std::string_view SessionStateName(SessionState state);  // "collecting", ...
+std::optional<SessionState> ParseSessionState(std::string_view name);
+std::string_view SolveTriggerName(SolveTrigger trigger);  // "auto" | "manual"
+std::optional<SolveTrigger> ParseSolveTrigger(std::string_view name);
+std::string_view ConfigurationName(Configuration configuration);  // "eye_in_hand" | "eye_to_hand"
+std::optional<Configuration> ParseConfiguration(std::string_view name);
+std::string_view PairingName(Pairing pairing);  // "all" | "consecutive"
+std::optional<Pairing> ParsePairing(std::string_view name);
+
+// The session's default solver choice (api.md `solver`), as the API spells it.
+struct SolverSettings {
+  std::string method = "idq";             // "idq" | "cdq" | "tsai" | "park"
+  std::string translation_norm = "linf";  // "linf" | "l2"
+  bool refine = false;
+  std::string options_json = "{}";  // free-form further options, a JSON object (schema v2)
+};
+
+// When the daemon solves by itself (algorithms.md section 5 for the thresholds).
+struct AutoSolveSettings {
+  bool enabled = true;
+  double min_rotation_deg = 5.0;
+  double min_axis_angle_deg = 10.0;
+};
+
+// What a client chooses when it creates a session.
+struct SessionSpec {
+  std::string name;
+  Configuration configuration = Configuration::kEyeInHand;
+  std::string length_unit = "m";
+  std::string angle_unit = "rad";
+  Pairing pairing = Pairing::kAll;
+  SolverSettings solver;
+  AutoSolveSettings auto_solve;
+};
+
+struct Session {
+  std::string id;  // server-generated: 16 characters of lower-case RFC 4648 base32, URL-safe
+  SessionSpec spec;
+  SessionState state = SessionState::kCollecting;
+  std::string state_reason;  // why the state is what it is, for a person ("needs 2 more motions")
+  std::int64_t pair_count = 0;   // pairs stored, excluded ones included; the next pair's index
+  std::int64_t solve_count = 0;  // solves stored; the latest solve's number
+  std::int64_t created_at_ms = 0;
+  std::int64_t updated_at_ms = 0;
+  // Starts at 1 and grows by one on every change to the session, its pairs or its solves (the HTTP
+  // ETag). A batch made only of duplicates changes nothing and leaves it alone.
+  std::int64_t revision = 0;
+};
+
+// One pair as handed to AppendPairs.
+struct NewPair {
+  std::optional<std::string> client_id;  // the client's key; unique within a session when present
+  std::string received_json;             // the pair exactly as received (a JSON object)
+  Pose T_base_flange;                    // canonical, metres; every entry finite
+  Pose T_cam_target;
+};
+
+struct PairRecord {
+  std::int64_t index = 0;  // 0-based arrival order within the session, dense, never reused
+  std::optional<std::string> client_id;
+  std::string received_json;
+  Pose T_base_flange;
+  Pose T_cam_target;
+  bool excluded = false;  // left out of solves (PATCH .../poses/{index})
+  std::int64_t received_at_ms = 0;
+};
+
+// The outcome of one AppendPairs batch, pair by pair in the order given.
+struct AppendOutcome {
+  struct Item {
+    std::int64_t index = 0;  // the index assigned, or for a duplicate the index its id already has
+    bool duplicate = false;  // the id was stored before, or appeared earlier in this same batch
+  };
+  std::vector<Item> items;
+  int accepted = 0;           // pairs stored by this call
+  int duplicates = 0;         // pairs acknowledged but not stored
+  std::int64_t revision = 0;  // the session's revision after the batch
+};
+
+// A solve to record; the store assigns its number and time.
+struct NewSolve {
+  SolveTrigger trigger = SolveTrigger::kManual;
+  std::string method;               // "idq", ...
+  std::string options_json = "{}";  // the options the solve ran with, a JSON object
+  std::string calibration_json;     // the calibration document (api.md)
+  // When set, the session's state and reason are updated in the same transaction.
+  std::optional<SessionState> new_state;
+  std::string new_state_reason;
+};
+
+struct SolveRecord {
+  std::int64_t number = 0;  // 1-based within the session, in the order solves were stored
+  SolveTrigger trigger = SolveTrigger::kManual;
+  std::string method;
+  std::string options_json;
+  std::string calibration_json;
+  std::int64_t created_at_ms = 0;
+};
+
+// One page of a keyset-paginated list. `next_cursor` is opaque to callers; it is empty when this is
+// the last page, and otherwise fetches the page after this one even if rows were added meanwhile.
+template <typename T>
+struct Page {
+  std::vector<T> items;
+  std::optional<std::string> next_cursor;
+};
+
+}  // namespace handeye::storage

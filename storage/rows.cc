@@ -1,0 +1,144 @@
+#include "storage/rows.h"
+
+#include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Statement.h>
+
+#include <array>
+#include <bit>
+#include <charconv>
+#include <chrono>
+#include <cstring>
+
+#include "storage/sqlite_error.h"
+
+namespace handeye::storage {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "pose blobs are little-endian doubles; add byte swapping for this platform");
+constexpr int kPoseBytes = 16 * static_cast<int>(sizeof(double));
+
+template <typename Enum>
+Enum ParseOrThrow(std::optional<Enum> (*parse)(std::string_view), const std::string& text,
+                  const char* column) {
+  const std::optional<Enum> value = parse(text);
+  if (!value) throw CorruptRow(std::string("unknown ") + column + " '" + text + "'");
+  return *value;
+}
+
+std::optional<std::string> OptionalText(const SQLite::Column& column) {
+  if (column.isNull()) return std::nullopt;
+  return column.getString();
+}
+
+}  // namespace
+
+std::string EncodePose(const Pose& T) {
+  std::array<double, 16> rows;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) rows[static_cast<std::size_t>(4 * r + c)] = T.matrix()(r, c);
+  }
+  std::string blob(kPoseBytes, '\0');
+  std::memcpy(blob.data(), rows.data(), kPoseBytes);
+  return blob;
+}
+
+Pose DecodePose(const void* data, int size) {
+  if (size != kPoseBytes || data == nullptr) {
+    throw CorruptRow("pose blob of " + std::to_string(size) + " bytes, expected 128");
+  }
+  std::array<double, 16> rows;
+  std::memcpy(rows.data(), data, kPoseBytes);
+  Pose T;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = rows[static_cast<std::size_t>(4 * r + c)];
+  }
+  return T;
+}
+
+const char* const kSessionColumns =
+    "id, name, configuration, length_unit, angle_unit, pairing, solver_method, "
+    "solver_translation_norm, solver_refine, solver_options, auto_solve_enabled, "
+    "auto_solve_min_rotation_deg, auto_solve_min_axis_angle_deg, state, state_reason, pair_count, "
+    "solve_count, created_at_ms, updated_at_ms, revision";
+const char* const kPairColumns =
+    "idx, client_id, received, t_base_flange, t_cam_target, excluded, received_at_ms";
+const char* const kSolveColumns =
+    "number, solve_trigger, method, options, calibration, created_at_ms";
+
+Session ReadSession(const SQLite::Statement& row) {
+  Session s;
+  s.id = row.getColumn(0).getString();
+  s.spec.name = row.getColumn(1).getString();
+  s.spec.configuration =
+      ParseOrThrow(&ParseConfiguration, row.getColumn(2).getString(), "configuration");
+  s.spec.length_unit = row.getColumn(3).getString();
+  s.spec.angle_unit = row.getColumn(4).getString();
+  s.spec.pairing = ParseOrThrow(&ParsePairing, row.getColumn(5).getString(), "pairing");
+  s.spec.solver.method = row.getColumn(6).getString();
+  s.spec.solver.translation_norm = row.getColumn(7).getString();
+  s.spec.solver.refine = row.getColumn(8).getInt() != 0;
+  s.spec.solver.options_json = row.getColumn(9).getString();
+  s.spec.auto_solve.enabled = row.getColumn(10).getInt() != 0;
+  s.spec.auto_solve.min_rotation_deg = row.getColumn(11).getDouble();
+  s.spec.auto_solve.min_axis_angle_deg = row.getColumn(12).getDouble();
+  s.state = ParseOrThrow(&ParseSessionState, row.getColumn(13).getString(), "state");
+  s.state_reason = row.getColumn(14).getString();
+  s.pair_count = row.getColumn(15).getInt64();
+  s.solve_count = row.getColumn(16).getInt64();
+  s.created_at_ms = row.getColumn(17).getInt64();
+  s.updated_at_ms = row.getColumn(18).getInt64();
+  s.revision = row.getColumn(19).getInt64();
+  return s;
+}
+
+PairRecord ReadPair(const SQLite::Statement& row) {
+  PairRecord p;
+  p.index = row.getColumn(0).getInt64();
+  p.client_id = OptionalText(row.getColumn(1));
+  p.received_json = row.getColumn(2).getString();
+  const SQLite::Column robot = row.getColumn(3);
+  p.T_base_flange = DecodePose(robot.getBlob(), robot.getBytes());
+  const SQLite::Column camera = row.getColumn(4);
+  p.T_cam_target = DecodePose(camera.getBlob(), camera.getBytes());
+  p.excluded = row.getColumn(5).getInt() != 0;
+  p.received_at_ms = row.getColumn(6).getInt64();
+  return p;
+}
+
+SolveRecord ReadSolve(const SQLite::Statement& row) {
+  SolveRecord s;
+  s.number = row.getColumn(0).getInt64();
+  s.trigger = ParseOrThrow(&ParseSolveTrigger, row.getColumn(1).getString(), "solve trigger");
+  s.method = row.getColumn(2).getString();
+  s.options_json = row.getColumn(3).getString();
+  s.calibration_json = row.getColumn(4).getString();
+  s.created_at_ms = row.getColumn(5).getInt64();
+  return s;
+}
+
+std::optional<std::int64_t> FindSessionSeq(SQLite::Database& db, const std::string& id) {
+  SQLite::Statement query(db, "SELECT seq FROM sessions WHERE id = ?");
+  query.bind(1, id);
+  if (!query.executeStep()) return std::nullopt;
+  return query.getColumn(0).getInt64();
+}
+
+std::optional<std::int64_t> ParseCursor(const std::string& cursor, std::int64_t first) {
+  if (cursor.empty()) return first;
+  std::int64_t key = 0;
+  const char* end = cursor.data() + cursor.size();
+  const auto [ptr, ec] = std::from_chars(cursor.data(), end, key);
+  if (ec != std::errc() || ptr != end || key < 0) return std::nullopt;
+  return key;
+}
+
+std::string MakeCursor(std::int64_t key) { return std::to_string(key); }
+
+std::int64_t NowMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace handeye::storage

@@ -1,0 +1,41 @@
+// Rows of the schema (storage/schema.cc) read into records, and poses encoded as blobs. Internal.
+// Decoding a row that breaks the schema's rules throws CorruptRow (storage/sqlite_error.h).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "storage/records.h"
+
+namespace SQLite {
+class Database;
+class Statement;
+}  // namespace SQLite
+
+namespace handeye::storage {
+
+// A pose as 16 little-endian doubles, the 4x4 matrix row by row (128 bytes).
+std::string EncodePose(const Pose& T);
+Pose DecodePose(const void* data, int size);
+
+// Column lists for SELECTs whose rows the Read* functions below decode, in this order.
+extern const char* const kSessionColumns;  // from `sessions`
+extern const char* const kPairColumns;     // from `pairs`
+extern const char* const kSolveColumns;    // from `solves`
+
+Session ReadSession(const SQLite::Statement& row);
+PairRecord ReadPair(const SQLite::Statement& row);
+SolveRecord ReadSolve(const SQLite::Statement& row);
+
+// The integer key of the session with public id `id`, if there is one.
+std::optional<std::int64_t> FindSessionSeq(SQLite::Database& db, const std::string& id);
+
+// Cursors are the last key of the page before, written as decimal; nullopt when malformed. The
+// empty cursor (first page) parses as `first`.
+std::optional<std::int64_t> ParseCursor(const std::string& cursor, std::int64_t first);
+std::string MakeCursor(std::int64_t key);
+
+std::int64_t NowMs();
+
+}  // namespace handeye::storage

@@ -1,0 +1,98 @@
+#include "storage/schema.h"
+
+#include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Transaction.h>
+
+#include <array>
+#include <string>
+
+namespace handeye::storage {
+namespace {
+
+// Version 1: sessions, pairs and solves. Pairs and solves belong to a session by its integer key
+// and go with it. Poses are 16 little-endian IEEE-754 doubles, the 4x4 matrix row by row (128
+// bytes). JSON columns must hold well-formed JSON; `received` must be an object.
+constexpr std::string_view kV1 = R"sql(
+CREATE TABLE sessions (
+  seq INTEGER PRIMARY KEY,
+  id TEXT NOT NULL UNIQUE,
+  name TEXT NOT NULL,
+  configuration TEXT NOT NULL CHECK (configuration IN ('eye_in_hand', 'eye_to_hand')),
+  length_unit TEXT NOT NULL CHECK (length_unit IN ('m', 'mm')),
+  angle_unit TEXT NOT NULL CHECK (angle_unit IN ('rad', 'deg')),
+  pairing TEXT NOT NULL CHECK (pairing IN ('all', 'consecutive')),
+  solver_method TEXT NOT NULL,
+  solver_translation_norm TEXT NOT NULL,
+  solver_refine INTEGER NOT NULL,
+  auto_solve_enabled INTEGER NOT NULL,
+  auto_solve_min_rotation_deg REAL NOT NULL,
+  auto_solve_min_axis_angle_deg REAL NOT NULL,
+  state TEXT NOT NULL,
+  state_reason TEXT NOT NULL DEFAULT '',
+  pair_count INTEGER NOT NULL DEFAULT 0,
+  solve_count INTEGER NOT NULL DEFAULT 0,
+  created_at_ms INTEGER NOT NULL,
+  updated_at_ms INTEGER NOT NULL,
+  revision INTEGER NOT NULL
+);
+CREATE TABLE pairs (
+  session_seq INTEGER NOT NULL REFERENCES sessions (seq) ON DELETE CASCADE,
+  idx INTEGER NOT NULL,
+  client_id TEXT,
+  received TEXT NOT NULL
+    CHECK (CASE WHEN json_valid(received) THEN json_type(received) = 'object' ELSE 0 END),
+  t_base_flange BLOB NOT NULL CHECK (length(t_base_flange) = 128),
+  t_cam_target BLOB NOT NULL CHECK (length(t_cam_target) = 128),
+  excluded INTEGER NOT NULL DEFAULT 0,
+  received_at_ms INTEGER NOT NULL,
+  PRIMARY KEY (session_seq, idx)
+) WITHOUT ROWID;
+CREATE UNIQUE INDEX pairs_by_client_id ON pairs (session_seq, client_id)
+  WHERE client_id IS NOT NULL;
+CREATE TABLE solves (
+  session_seq INTEGER NOT NULL REFERENCES sessions (seq) ON DELETE CASCADE,
+  number INTEGER NOT NULL,
+  solve_trigger TEXT NOT NULL CHECK (solve_trigger IN ('auto', 'manual')),
+  method TEXT NOT NULL,
+  options TEXT NOT NULL CHECK (json_valid(options)),
+  calibration TEXT NOT NULL CHECK (json_valid(calibration)),
+  created_at_ms INTEGER NOT NULL,
+  PRIMARY KEY (session_seq, number)
+) WITHOUT ROWID;
+)sql";
+
+// Version 2: free-form solver options per session (a JSON object), "{}" for existing sessions.
+constexpr std::string_view kV2 = R"sql(
+ALTER TABLE sessions ADD COLUMN solver_options TEXT NOT NULL DEFAULT '{}'
+  CHECK (CASE WHEN json_valid(solver_options) THEN json_type(solver_options) = 'object' ELSE 0 END);
+)sql";
+
+constexpr std::array<std::string_view, kSchemaVersion> kMigrations = {kV1, kV2};
+
+}  // namespace
+
+std::string_view MigrationSql(int to) {
+  return to >= 1 && to <= kSchemaVersion ? kMigrations[static_cast<std::size_t>(to - 1)]
+                                         : std::string_view();
+}
+
+int SchemaVersion(SQLite::Database& db) { return db.execAndGet("PRAGMA user_version").getInt(); }
+
+Status Migrate(SQLite::Database& db) {
+  for (;;) {
+    // BEGIN IMMEDIATE takes the write lock first, so a second process opening the same file at the
+    // same moment waits and then sees the version this one wrote.
+    SQLite::Transaction transaction(db, SQLite::TransactionBehavior::IMMEDIATE);
+    const int version = SchemaVersion(db);
+    if (version > kSchemaVersion) {
+      return Status::Invalid("database schema version " + std::to_string(version) +
+                             " is newer than this program's " + std::to_string(kSchemaVersion));
+    }
+    if (version == kSchemaVersion) return Status::Ok();  // the transaction rolls back: nothing done
+    db.exec(std::string(MigrationSql(version + 1)));
+    db.exec("PRAGMA user_version = " + std::to_string(version + 1));
+    transaction.commit();
+  }
+}
+
+}  // namespace handeye::storage

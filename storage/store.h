@@ -1,0 +1,119 @@
+// The daemon's memory: sessions, their pose pairs and their solves, behind a narrow interface so
+// that another engine (PostgreSQL, for several daemons) could stand beside the SQLite one.
+//
+// Contract shared by every method:
+// - Thread-safe: any number of threads may call any method at once. Writes are serialised; reads
+// run
+//   concurrently with writes and see only committed data.
+// - Every write is one transaction: when a write returns ok it is durable (see Durability), and
+// when it
+//   returns an error nothing of it is stored and nothing committed before is affected.
+// - Failures come back as a Status with a category (storage/status.h); no exception leaves a
+// method.
+// - A missing session is kNotFound.
+// - Lists take `limit` in [1, kMaxPageSize] (else kInvalid) and a cursor from the previous page
+// (empty
+//   for the first page; a malformed cursor is kInvalid).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "storage/records.h"
+#include "storage/status.h"
+
+namespace handeye::storage {
+
+inline constexpr int kMaxPageSize = 1000;
+
+class Store {
+ public:
+  virtual ~Store() = default;
+  Store() = default;
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  // --- Sessions
+  // ------------------------------------------------------------------------------------- Creates a
+  // session with a fresh id, state kCollecting, revision 1.
+  virtual StoreResult<Session> CreateSession(const SessionSpec& spec) = 0;
+  virtual StoreResult<Session> GetSession(const std::string& id) = 0;
+  // Oldest first.
+  virtual StoreResult<Page<Session>> ListSessions(int limit, const std::string& cursor) = 0;
+  // Deletes the session with all its pairs and solves.
+  virtual Status DeleteSession(const std::string& id) = 0;
+  // Sets the state the daemon derived. With `expected_revision`, fails with kConflict unless the
+  // session is still at that revision (so a stale solve cannot overwrite a newer state).
+  virtual StoreResult<Session> UpdateSessionState(
+      const std::string& id, SessionState state, const std::string& reason,
+      std::optional<std::int64_t> expected_revision) = 0;
+
+  // --- Pose pairs
+  // ----------------------------------------------------------------------------------- Stores a
+  // batch atomically, in order, with the next dense indices. A pair whose client id the session
+  // already holds, or which repeats an id earlier in the batch, is reported as a duplicate with the
+  // existing index and not stored again. A pair with a non-finite pose or a received_json that is
+  // not a JSON object fails the whole batch with kInvalid (the message names its position).
+  virtual StoreResult<AppendOutcome> AppendPairs(const std::string& session_id,
+                                                 const std::vector<NewPair>& pairs) = 0;
+  // In index order.
+  virtual StoreResult<Page<PairRecord>> ListPairs(const std::string& session_id, int limit,
+                                                  const std::string& cursor) = 0;
+  // Every pair, excluded ones included, in index order: the input of a solve.
+  virtual StoreResult<std::vector<PairRecord>> GetPairs(const std::string& session_id) = 0;
+  // Marks a pair in or out of solves; the revision grows only when the flag changes.
+  virtual StoreResult<PairRecord> SetExcluded(const std::string& session_id, std::int64_t index,
+                                              bool excluded) = 0;
+
+  // --- Solves
+  // --------------------------------------------------------------------------------------- Appends
+  // a solve with the next number (and the state change it carries, if any).
+  virtual StoreResult<SolveRecord> AddSolve(const std::string& session_id,
+                                            const NewSolve& solve) = 0;
+  virtual StoreResult<SolveRecord> GetSolve(const std::string& session_id, std::int64_t number) = 0;
+  // Newest first.
+  virtual StoreResult<Page<SolveRecord>> ListSolves(const std::string& session_id, int limit,
+                                                    const std::string& cursor) = 0;
+  // The newest solve, or std::nullopt when the session has none.
+  virtual StoreResult<std::optional<SolveRecord>> LatestSolve(const std::string& session_id) = 0;
+
+  // --- Operations
+  // ----------------------------------------------------------------------------------- Writes a
+  // consistent copy of the whole database to `path` while writers go on (SQLite's online backup
+  // API). The copy appears at `path` atomically (written beside it, then renamed); an existing file
+  // there is replaced.
+  virtual Status BackupTo(const std::string& path) = 0;
+  // Ok when the database answers a query (for /readyz).
+  virtual Status Ping() = 0;
+};
+
+enum class Durability {
+  kFull,    // synchronous=FULL: a commit survives a crash of the process and a power cut (default)
+  kNormal,  // synchronous=NORMAL: survives a crash of the process, not of the machine or its power
+};
+
+struct StoreOptions {
+  Durability durability = Durability::kFull;
+  bool create_if_missing = true;  // else a missing file is kIo
+  // Open without writing anything, migrations included: writes fail with kReadOnly. The schema must
+  // already be the current one.
+  bool read_only = false;
+  int busy_timeout_ms = 5000;  // how long a connection waits for another process's lock
+  int reader_connections = 4;  // connections serving reads concurrently with the writer
+  bool quick_check = true;     // run `PRAGMA quick_check` at open; a failure is kCorrupt
+  // Upper bound on the database size in pages (PRAGMA max_page_count); 0 keeps SQLite's. Writes
+  // that would pass it fail with kFull, like a full disk.
+  std::int64_t max_page_count = 0;
+};
+
+// Opens (creating if allowed) the SQLite database at `path`, applies forward schema migrations,
+// each in its own transaction, and checks the file's integrity. Errors: kIo (cannot open or write),
+// kCorrupt (not a database, fails quick_check), kReadOnly (cannot be written, or needs a migration
+// while opened read-only), kInvalid (its schema is newer than this program knows).
+StoreResult<std::unique_ptr<Store>> OpenSqliteStore(const std::string& path,
+                                                    const StoreOptions& options = {});
+
+}  // namespace handeye::storage

@@ -1,0 +1,347 @@
+// The store's contract on one thread: sessions, pose pairs, exclusion and solve history, read back
+// exactly as written; batches all-or-nothing; duplicate client ids acknowledged, not stored twice.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <set>
+
+#include "storage_test_support.h"
+
+namespace handeye::storage::testing {
+namespace {
+
+class StoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    store_ = MustOpen(dir_.File("handeye.db"));
+    ASSERT_NE(store_, nullptr);
+  }
+  std::string NewSessionId(const std::string& name = "cell 4") {
+    StoreResult<Session> session = store_->CreateSession(SampleSpec(name));
+    EXPECT_TRUE(session.ok()) << session.status().ToString();
+    return session.ok() ? session->id : std::string();
+  }
+  Session Get(const std::string& id) { return store_->GetSession(id).value(); }
+
+  TempDir dir_;
+  std::unique_ptr<Store> store_;
+};
+
+using Sessions = StoreTest;
+using Pairs = StoreTest;
+using Solves = StoreTest;
+
+TEST_F(Sessions, CreateAndRead) {
+  SessionSpec spec = SampleSpec("bench cell");
+  spec.configuration = Configuration::kEyeToHand;
+  spec.length_unit = "mm";
+  spec.angle_unit = "deg";
+  spec.pairing = Pairing::kConsecutive;
+  spec.solver = {"cdq", "l2", true, R"({"max_iterations": 20})"};
+  spec.auto_solve = {false, 7.5, 12.0};
+  const StoreResult<Session> created = store_->CreateSession(spec);
+  ASSERT_OK(created);
+  EXPECT_EQ(created->id.size(), 16u);
+  EXPECT_EQ(created->id.find_first_not_of("abcdefghijklmnopqrstuvwxyz234567"), std::string::npos);
+  EXPECT_EQ(created->revision, 1);
+  EXPECT_EQ(created->state, SessionState::kCollecting);
+  EXPECT_GT(created->created_at_ms, 1'600'000'000'000);
+  EXPECT_EQ(created->created_at_ms, created->updated_at_ms);
+
+  const Session read = Get(created->id);
+  EXPECT_EQ(read.spec.name, "bench cell");
+  EXPECT_EQ(read.spec.configuration, Configuration::kEyeToHand);
+  EXPECT_EQ(read.spec.length_unit, "mm");
+  EXPECT_EQ(read.spec.angle_unit, "deg");
+  EXPECT_EQ(read.spec.pairing, Pairing::kConsecutive);
+  EXPECT_EQ(read.spec.solver.method, "cdq");
+  EXPECT_EQ(read.spec.solver.translation_norm, "l2");
+  EXPECT_TRUE(read.spec.solver.refine);
+  EXPECT_EQ(read.spec.solver.options_json, R"({"max_iterations": 20})");
+  EXPECT_FALSE(read.spec.auto_solve.enabled);
+  EXPECT_EQ(read.spec.auto_solve.min_rotation_deg, 7.5);
+  EXPECT_EQ(read.spec.auto_solve.min_axis_angle_deg, 12.0);
+  EXPECT_EQ(read.pair_count, 0);
+  EXPECT_EQ(read.solve_count, 0);
+}
+
+TEST_F(Sessions, IdsAreUnique) {
+  std::set<std::string> ids;
+  for (int i = 0; i < 50; ++i) ids.insert(NewSessionId());
+  EXPECT_EQ(ids.size(), 50u);
+}
+
+TEST_F(Sessions, InvalidSpecIsRejected) {
+  SessionSpec spec = SampleSpec();
+  spec.length_unit = "furlong";
+  EXPECT_TRUE(store_->CreateSession(spec).status().IsInvalid());
+  spec = SampleSpec();
+  spec.solver.options_json = "[1, 2";
+  EXPECT_TRUE(store_->CreateSession(spec).status().IsInvalid());
+}
+
+TEST_F(Sessions, ListPagesInCreationOrderWithStableCursors) {
+  std::vector<std::string> created;
+  for (int i = 0; i < 7; ++i) created.push_back(NewSessionId("s" + std::to_string(i)));
+  std::vector<std::string> listed;
+  std::string cursor;
+  int pages = 0;
+  do {
+    const StoreResult<Page<Session>> page = store_->ListSessions(3, cursor);
+    ASSERT_OK(page);
+    for (const Session& s : page->items) listed.push_back(s.id);
+    if (pages++ == 0) created.push_back(NewSessionId("late"));  // appears at the end, once
+    cursor = page->next_cursor.value_or("");
+  } while (!cursor.empty());
+  EXPECT_EQ(listed, created);
+  EXPECT_EQ(pages, 3);
+}
+
+TEST_F(Sessions, DeleteRemovesSessionPairsAndSolves) {
+  const std::string doomed = NewSessionId();
+  const std::string kept = NewSessionId();
+  ASSERT_OK(store_->AppendPairs(doomed, SampleBatch(0, 3, "p")));
+  ASSERT_OK(store_->AppendPairs(kept, SampleBatch(0, 2, "p")));
+  ASSERT_OK(store_->AddSolve(doomed, {SolveTrigger::kAuto, "idq", "{}", "{}", {}, ""}));
+  ASSERT_OK(store_->DeleteSession(doomed));
+  EXPECT_TRUE(store_->GetSession(doomed).status().IsNotFound());
+  EXPECT_TRUE(store_->GetPairs(doomed).status().IsNotFound());
+  EXPECT_TRUE(store_->DeleteSession(doomed).IsNotFound());
+  EXPECT_EQ(store_->GetPairs(kept)->size(), 2u);
+}
+
+TEST_F(Sessions, StateUpdatesBumpRevisionAndDetectConflicts) {
+  const std::string id = NewSessionId();
+  const StoreResult<Session> ready =
+      store_->UpdateSessionState(id, SessionState::kReady, "enough motions", std::nullopt);
+  ASSERT_OK(ready);
+  EXPECT_EQ(ready->state, SessionState::kReady);
+  EXPECT_EQ(ready->state_reason, "enough motions");
+  EXPECT_EQ(ready->revision, 2);
+  EXPECT_TRUE(store_->UpdateSessionState(id, SessionState::kSolved, "", 1).status().IsConflict());
+  EXPECT_EQ(Get(id).state, SessionState::kReady);
+  ASSERT_OK(store_->UpdateSessionState(id, SessionState::kSolved, "", 2));
+  EXPECT_EQ(Get(id).revision, 3);
+}
+
+TEST_F(Sessions, EveryCallOnAnUnknownSessionIsNotFound) {
+  const std::string id = "nosuchsession000";
+  EXPECT_TRUE(store_->GetSession(id).status().IsNotFound());
+  EXPECT_TRUE(store_->DeleteSession(id).IsNotFound());
+  EXPECT_TRUE(store_->UpdateSessionState(id, SessionState::kReady, "", {}).status().IsNotFound());
+  EXPECT_TRUE(store_->AppendPairs(id, SampleBatch(0, 1, "")).status().IsNotFound());
+  EXPECT_TRUE(store_->ListPairs(id, 10, "").status().IsNotFound());
+  EXPECT_TRUE(store_->GetPairs(id).status().IsNotFound());
+  EXPECT_TRUE(store_->SetExcluded(id, 0, true).status().IsNotFound());
+  EXPECT_TRUE(store_->AddSolve(id, {}).status().IsNotFound());
+  EXPECT_TRUE(store_->GetSolve(id, 1).status().IsNotFound());
+  EXPECT_TRUE(store_->ListSolves(id, 10, "").status().IsNotFound());
+  EXPECT_TRUE(store_->LatestSolve(id).status().IsNotFound());
+}
+
+TEST_F(Sessions, BadLimitsAndCursorsAreInvalid) {
+  const std::string id = NewSessionId();
+  EXPECT_TRUE(store_->ListSessions(0, "").status().IsInvalid());
+  EXPECT_TRUE(store_->ListSessions(kMaxPageSize + 1, "").status().IsInvalid());
+  EXPECT_TRUE(store_->ListSessions(10, "x1").status().IsInvalid());
+  EXPECT_TRUE(store_->ListPairs(id, 10, "-3").status().IsInvalid());
+  EXPECT_TRUE(store_->ListSolves(id, 10, "12abc").status().IsInvalid());
+}
+
+TEST_F(Pairs, AppendAssignsDenseIndicesAndKeepsEverythingExactly) {
+  const std::string id = NewSessionId();
+  const StoreResult<AppendOutcome> first = store_->AppendPairs(id, SampleBatch(0, 3, "a"));
+  ASSERT_OK(first);
+  EXPECT_EQ(first->accepted, 3);
+  EXPECT_EQ(first->duplicates, 0);
+  const StoreResult<AppendOutcome> second = store_->AppendPairs(id, SampleBatch(3, 2, ""));
+  ASSERT_OK(second);
+  EXPECT_EQ(second->items[0].index, 3);
+  EXPECT_EQ(second->items[1].index, 4);
+  EXPECT_EQ(second->revision, 3);
+
+  const std::vector<PairRecord> pairs = store_->GetPairs(id).value();
+  ASSERT_EQ(pairs.size(), 5u);
+  ExpectDenseIndices(pairs);
+  for (int i = 0; i < 5; ++i) {
+    const NewPair expected = SamplePair(i);
+    const PairRecord& pair = pairs[static_cast<std::size_t>(i)];
+    EXPECT_EQ(pair.received_json, expected.received_json);
+    EXPECT_EQ(pair.T_base_flange.matrix(), expected.T_base_flange.matrix());  // bit for bit
+    EXPECT_EQ(pair.T_cam_target.matrix(), expected.T_cam_target.matrix());
+    EXPECT_FALSE(pair.excluded);
+    EXPECT_GT(pair.received_at_ms, 0);
+  }
+  EXPECT_EQ(pairs[1].client_id, "a1");
+  EXPECT_EQ(pairs[4].client_id, std::nullopt);
+  EXPECT_EQ(Get(id).pair_count, 5);
+}
+
+// A batch with one bad pair in the middle stores nothing at all.
+TEST_F(Pairs, ABadPairRollsBackTheWholeBatch) {
+  struct Case {
+    const char* what;
+    void (*spoil)(NewPair&);
+  };
+  const Case cases[] = {
+      {"NaN in the robot pose", [](NewPair& p) { p.T_base_flange.matrix()(0, 3) = std::nan(""); }},
+      {"infinite camera pose",
+       [](NewPair& p) { p.T_cam_target.matrix()(1, 1) = std::numeric_limits<double>::infinity(); }},
+      {"malformed JSON", [](NewPair& p) { p.received_json = R"({"robot": )"; }},
+      {"JSON that is not an object", [](NewPair& p) { p.received_json = "[1, 2, 3]"; }},
+  };
+  const std::string id = NewSessionId();
+  ASSERT_OK(store_->AppendPairs(id, SampleBatch(0, 2, "ok")));
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    std::vector<NewPair> batch = SampleBatch(10, 4, std::string("bad-") + c.what);
+    c.spoil(batch[2]);
+    const Status status = store_->AppendPairs(id, batch).status();
+    EXPECT_TRUE(status.IsInvalid()) << status.ToString();
+    EXPECT_NE(status.message().find("pair 2"), std::string::npos) << status.message();
+    EXPECT_EQ(Get(id).pair_count, 2);
+    EXPECT_EQ(Get(id).revision, 2);
+    EXPECT_EQ(store_->GetPairs(id)->size(), 2u);
+  }
+  // The ids of the failed batches were not kept: the same batch, repaired, is stored whole.
+  const StoreResult<AppendOutcome> retry = store_->AppendPairs(id, SampleBatch(10, 4,
+                                                                               "bad-"
+                                                                               "NaN in the "
+                                                                               "robot pose"));
+  ASSERT_OK(retry);
+  EXPECT_EQ(retry->accepted, 4);
+  EXPECT_EQ(retry->items[0].index, 2);
+}
+
+TEST_F(Pairs, DuplicateIdsAreAcknowledgedWithTheirIndexAndNotStoredTwice) {
+  const std::string id = NewSessionId();
+  ASSERT_OK(store_->AppendPairs(id, {SamplePair(0, "stop-0"), SamplePair(1, "stop-1")}));
+  // A retry of stop-1, a new stop-2 given twice in one batch, and two pairs without ids.
+  const StoreResult<AppendOutcome> outcome =
+      store_->AppendPairs(id, {SamplePair(1, "stop-1"), SamplePair(2, "stop-2"),
+                               SamplePair(2, "stop-2"), SamplePair(3), SamplePair(3)});
+  ASSERT_OK(outcome);
+  EXPECT_EQ(outcome->accepted, 3);
+  EXPECT_EQ(outcome->duplicates, 2);
+  const std::vector<std::pair<std::int64_t, bool>> expected = {
+      {1, true}, {2, false}, {2, true}, {3, false}, {4, false}};
+  ASSERT_EQ(outcome->items.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(outcome->items[i].index, expected[i].first) << i;
+    EXPECT_EQ(outcome->items[i].duplicate, expected[i].second) << i;
+  }
+  EXPECT_EQ(store_->GetPairs(id)->size(), 5u);
+  // Ids are per session: another session may use the same ones.
+  const std::string other = NewSessionId();
+  EXPECT_EQ(store_->AppendPairs(other, {SamplePair(0, "stop-1")})->accepted, 1);
+}
+
+TEST_F(Pairs, AllDuplicateBatchChangesNothing) {
+  const std::string id = NewSessionId();
+  ASSERT_OK(store_->AppendPairs(id, SampleBatch(0, 3, "p")));
+  const Session before = Get(id);
+  const StoreResult<AppendOutcome> again = store_->AppendPairs(id, SampleBatch(0, 3, "p"));
+  ASSERT_OK(again);
+  EXPECT_EQ(again->duplicates, 3);
+  EXPECT_EQ(again->revision, before.revision);
+  EXPECT_EQ(Get(id).revision, before.revision);
+  EXPECT_EQ(Get(id).updated_at_ms, before.updated_at_ms);
+}
+
+TEST_F(Pairs, ListPagesInIndexOrder) {
+  const std::string id = NewSessionId();
+  ASSERT_OK(store_->AppendPairs(id, SampleBatch(0, 10, "")));
+  std::vector<std::int64_t> indices;
+  std::string cursor;
+  do {
+    const StoreResult<Page<PairRecord>> page = store_->ListPairs(id, 4, cursor);
+    ASSERT_OK(page);
+    for (const PairRecord& pair : page->items) indices.push_back(pair.index);
+    cursor = page->next_cursor.value_or("");
+  } while (!cursor.empty());
+  EXPECT_EQ(indices, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  // An exact multiple of the page size ends without an empty extra page.
+  EXPECT_FALSE(store_->ListPairs(id, 10, "")->next_cursor.has_value());
+}
+
+TEST_F(Pairs, ExclusionTogglesAndCountsAsAChangeOnlyWhenItIsOne) {
+  const std::string id = NewSessionId();
+  ASSERT_OK(store_->AppendPairs(id, SampleBatch(0, 3, "")));
+  const std::int64_t revision = Get(id).revision;
+  const StoreResult<PairRecord> excluded = store_->SetExcluded(id, 1, true);
+  ASSERT_OK(excluded);
+  EXPECT_TRUE(excluded->excluded);
+  EXPECT_EQ(Get(id).revision, revision + 1);
+  ASSERT_OK(store_->SetExcluded(id, 1, true));  // no change
+  EXPECT_EQ(Get(id).revision, revision + 1);
+  const std::vector<PairRecord> pairs = store_->GetPairs(id).value();
+  EXPECT_FALSE(pairs[0].excluded);
+  EXPECT_TRUE(pairs[1].excluded);
+  EXPECT_EQ(pairs.size(), 3u);  // excluded pairs stay, with their index
+  ASSERT_OK(store_->SetExcluded(id, 1, false));
+  EXPECT_FALSE(store_->GetPairs(id)->at(1).excluded);
+  EXPECT_TRUE(store_->SetExcluded(id, 3, true).status().IsNotFound());
+}
+
+TEST_F(Solves, HistoryIsNumberedAndListedNewestFirst) {
+  const std::string id = NewSessionId();
+  EXPECT_EQ(store_->LatestSolve(id).value(), std::nullopt);
+  for (int n = 1; n <= 5; ++n) {
+    NewSolve solve{n % 2 ? SolveTrigger::kAuto : SolveTrigger::kManual,
+                   n < 3 ? "idq" : "cdq",
+                   R"({"refine": false})",
+                   R"({"pose_count": )" + std::to_string(n) + "}",
+                   {},
+                   ""};
+    const StoreResult<SolveRecord> added = store_->AddSolve(id, solve);
+    ASSERT_OK(added);
+    EXPECT_EQ(added->number, n);
+  }
+  const SolveRecord second = store_->GetSolve(id, 2).value();
+  EXPECT_EQ(second.trigger, SolveTrigger::kManual);
+  EXPECT_EQ(second.method, "idq");
+  EXPECT_EQ(second.options_json, R"({"refine": false})");
+  EXPECT_EQ(second.calibration_json, R"({"pose_count": 2})");
+  EXPECT_TRUE(store_->GetSolve(id, 6).status().IsNotFound());
+  EXPECT_EQ(store_->LatestSolve(id).value()->number, 5);
+  EXPECT_EQ(Get(id).solve_count, 5);
+
+  std::vector<std::int64_t> numbers;
+  std::string cursor;
+  do {
+    const StoreResult<Page<SolveRecord>> page = store_->ListSolves(id, 2, cursor);
+    ASSERT_OK(page);
+    for (const SolveRecord& solve : page->items) numbers.push_back(solve.number);
+    cursor = page->next_cursor.value_or("");
+  } while (!cursor.empty());
+  EXPECT_EQ(numbers, (std::vector<std::int64_t>{5, 4, 3, 2, 1}));
+}
+
+TEST_F(Solves, ASolveCarriesItsStateChangeInTheSameTransaction) {
+  const std::string id = NewSessionId();
+  NewSolve solve{SolveTrigger::kAuto, "idq", "{}", "{}", SessionState::kSolved, "rms 0.1 deg"};
+  ASSERT_OK(store_->AddSolve(id, solve));
+  const Session session = Get(id);
+  EXPECT_EQ(session.state, SessionState::kSolved);
+  EXPECT_EQ(session.state_reason, "rms 0.1 deg");
+  EXPECT_EQ(session.revision, 2);
+  // A calibration that is not JSON is refused, and takes the state change down with it.
+  solve = {SolveTrigger::kAuto, "idq", "{}", "{not json", SessionState::kFailed, "x"};
+  EXPECT_TRUE(store_->AddSolve(id, solve).status().IsInvalid());
+  EXPECT_EQ(Get(id).state, SessionState::kSolved);
+  EXPECT_EQ(Get(id).solve_count, 1);
+}
+
+TEST(Names, RoundTrip) {
+  for (SessionState s : {SessionState::kCollecting, SessionState::kReady, SessionState::kSolving,
+                         SessionState::kSolved, SessionState::kDegenerate, SessionState::kFailed}) {
+    EXPECT_EQ(ParseSessionState(SessionStateName(s)), s);
+  }
+  EXPECT_EQ(SessionStateName(SessionState::kDegenerate), "degenerate");
+  EXPECT_EQ(ParseSolveTrigger("auto"), SolveTrigger::kAuto);
+  EXPECT_EQ(ParseSessionState("done"), std::nullopt);
+  EXPECT_EQ(std::string(StorageErrorName(StorageError::kFull)), "full");
+}
+
+}  // namespace
+}  // namespace handeye::storage::testing

@@ -1,0 +1,27 @@
+#include "tools/backup_command.h"
+
+#include <ostream>
+
+#include "storage/store.h"
+
+namespace handeye {
+
+int RunBackupCommand(const std::string& db, const std::string& out, std::ostream& err) {
+  storage::StoreOptions options;
+  options.create_if_missing = false;
+  options.read_only = true;
+  options.reader_connections = 1;
+  storage::StoreResult<std::unique_ptr<storage::Store>> store =
+      storage::OpenSqliteStore(db, options);
+  if (!store.ok()) {
+    err << "handeye backup: cannot open " << db << ": " << store.status().ToString() << "\n";
+    return 1;
+  }
+  if (storage::Status status = (*store)->BackupTo(out); !status.ok()) {
+    err << "handeye backup: " << status.ToString() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace handeye
