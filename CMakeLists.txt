@@ -39,6 +39,7 @@ add_subdirectory(solver)
 add_subdirectory(storage)
 add_subdirectory(api)
 add_subdirectory(tools)
+add_subdirectory(server)
 
 if(HANDEYE_BUILD_TESTS)
   enable_testing()

@@ -20,10 +20,18 @@ Result<HandEyeEstimate> SolveHandEye(std::span<const Motion> motions, Method met
   return Error::InvalidInput("/method", "unknown method");
 }
 
+Pairing EffectivePairing(std::size_t stops, const CalibrationOptions& options) {
+  if (options.pairing == Pairing::kAll && options.max_all_pairs_motions > 0 &&
+      MotionCount(stops, Pairing::kAll) > options.max_all_pairs_motions) {
+    return Pairing::kConsecutive;
+  }
+  return options.pairing;
+}
+
 Result<Calibration> Calibrate(std::span<const PosePair> pairs, const CalibrationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<Motion> motions =
-      FormMotions(pairs, options.configuration, options.pairing);
+  const Pairing pairing = EffectivePairing(pairs.size(), options);
+  const std::vector<Motion> motions = FormMotions(pairs, options.configuration, pairing);
   const std::vector<Motion> usable = UsableMotions(motions, options.thresholds);
 
   Calibration calibration;
@@ -34,6 +42,13 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
   calibration.diagnostics = Diagnose(usable, calibration.motion_count, calibration.pose_count,
                                      options.thresholds);
   if (!calibration.diagnostics.ready) return Error::Degenerate(calibration.diagnostics.reason);
+  if (pairing != options.pairing) {
+    calibration.options.pairing = pairing;
+    calibration.diagnostics.warnings.push_back(
+        std::to_string(pairs.size()) + " stops would give " +
+        std::to_string(MotionCount(pairs.size(), Pairing::kAll)) +
+        " all-pairs motions: solved with consecutive pairs");
+  }
 
   Result<HandEyeEstimate> estimate =
       SolveHandEye(usable, options.method, options.translation_norm);

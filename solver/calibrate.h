@@ -21,7 +21,13 @@ struct CalibrationOptions {
   Method method = Method::kIdq;
   TranslationNorm translation_norm = TranslationNorm::kLinf;
   UsabilityThresholds thresholds;
+  // When all-pairs pairing would form more motions than this, consecutive pairs are used instead
+  // (with a warning): all pairs grow quadratically with the stops. 0: no limit.
+  std::size_t max_all_pairs_motions = 0;
 };
+
+// The pairing Calibrate uses for `stops` stops under `options` (see max_all_pairs_motions).
+Pairing EffectivePairing(std::size_t stops, const CalibrationOptions& options);
 
 // One method's X with the summary of its residuals (the "estimates" of the calibration document).
 struct StageEstimate {

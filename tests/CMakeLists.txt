@@ -38,3 +38,4 @@ target_link_libraries(storage_crash_child PRIVATE handeye_storage handeye_test_s
 handeye_add_test(storage_crash_test storage_crash_test.cc LIBS handeye_storage)
 add_dependencies(storage_crash_test storage_crash_child)
 handeye_add_test(storage_backup_test storage_backup_test.cc LIBS handeye_backup_command)
+handeye_add_test(openapi_test openapi_test.cc LIBS handeye_openapi)

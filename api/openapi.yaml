@@ -1,0 +1,1788 @@
+openapi: 3.1.0
+jsonSchemaDialect: https://spec.openapis.org/oas/3.1/dialect/base
+info:
+  title: handeyed — hand-eye calibration daemon
+  version: 0.1.0
+  license:
+    name: MIT
+    identifier: MIT
+  summary: Collect robot/camera pose pairs per session, solve AX = XB, keep the history.
+  description: |
+    `handeyed` collects pose pairs from a robot cell, one **session** per calibration, and solves
+    the hand-eye problem `A X = X B` (by default with IDQ, the improved dual-quaternion method, with
+    an exact L∞ translation step). Every request and response body is JSON unless stated otherwise;
+    every error is an RFC 9457 problem document (`application/problem+json`, schema `Problem`).
+
+    ## Frames
+
+    - A pose `T_a_b` is the 4x4 rigid transform that maps coordinates in frame b to frame a
+      (`p_a = T_a_b p_b`).
+    - A **pair** is what the cell controller sends at one robot stop:
+      `robot` = `T_base_flange` (flange or TCP in the robot base frame, from the robot controller) and
+      `camera` = `T_cam_target` (calibration target in the camera frame; OpenCV's `target2cam`,
+      ViSP's `cMo`).
+    - **eye_in_hand** (camera on the flange): the result `X` is `T_flange_cam`, and the constant
+      `Y` is `T_base_target`; `G_i X C_i = Y`.
+    - **eye_to_hand** (camera fixed, target on the flange): `X` is `T_base_cam`, and `Y` is
+      `T_flange_target`; `inv(G_i) X C_i = Y`.
+    - Motions are built from two stops i < j: all pairs i < j (`pairing: all`, the default) or only
+      consecutive stops (`pairing: consecutive`).
+
+    ## Rotations and units
+
+    - Quaternions are **Hamilton** quaternions, written **scalar first** (`{"w","x","y","z"}` or
+      `quaternion_wxyz`); `quaternion_xyzw` is accepted for ROS/Eigen-style input. `q` and `-q` are the
+      same rotation; outputs have `w >= 0`.
+    - Euler sequences: upper case = intrinsic (rotating axes), lower case = extrinsic (fixed axes);
+      `"ZYX"` means `R = Rz(a) Ry(b) Rx(c)`.
+    - Lengths are metres (`m`) or millimetres (`mm`), angles radians (`rad`) or degrees (`deg`). A
+      session's `units` (default `m` and `rad`) apply to the poses it receives; a pose's own
+      `length_unit` / `angle_unit` override them; vendor formats fix their own units. Output lengths
+      are in the session's length unit (every length-carrying object says which); output angles are
+      in degrees where the field name ends in `_deg`, radians otherwise (`rotation_vector`).
+    - Input validation: finite numbers only; a matrix must be orthonormal with determinant +1 within
+      1e-6 and last row `[0,0,0,1]` (it is rejected, never silently re-orthonormalised); a
+      quaternion's norm must be within 1e-6 of 1; arrays must have the right length. Every error
+      names the JSON pointer (RFC 6901) of the offending field in `errors[].path`, e.g.
+      `/pairs/3/robot/matrix/1/2`.
+
+    ## Conventions
+
+    - Session ids are server-generated, URL-safe strings (16 lower-case base32 characters).
+    - Times are RFC 3339 strings in UTC.
+    - Lists are paginated alike: `?limit=` (default 100, at most 1000) and `?cursor=` taken from the
+      previous page's `next_cursor`, which is `null` on the last page. Cursors are opaque; a cursor
+      keeps working while rows are added.
+    - `GET /v1/sessions/{id}` carries an `ETag` (the session's `revision`, which grows on every change
+      to the session, its pairs or its solves); `If-None-Match` with the current tag answers `304`
+      with no body, so dashboards can poll cheaply.
+    - Posting a pair whose `id` the session already holds acknowledges it as a duplicate and does not
+      store it twice, so a controller may retry after a timeout without doubling a stop. `201` means
+      the pairs are durable: they survive a crash of the daemon the instant after.
+    - Auto-solve: once a session is ready (enough usable motions about at least two distinct axes),
+      every accepted batch schedules a background solve; bursts are coalesced into one solve, and
+      ingestion never waits for a solve.
+    - Request bodies are limited to 8 MiB by default (`--body-limit`); larger bodies get `413`.
+    - A method a path does not support gets `405` with an `Allow` header; every `GET` also answers
+      `HEAD`. Every error, including `404` for an unknown path, is a problem document whose `type`
+      is `https://handeye.dev/problems/<slug>`; match on the slug.
+
+    ## Authentication
+
+    When the daemon is configured with API tokens, every route except `/healthz`, `/readyz` and the
+    dashboard page `/` (which asks for a token itself) needs `Authorization: Bearer <token>`. Each token has one role, and each role includes the ones before it:
+    `read` (every `GET`), `write` (create sessions, post poses, `PATCH` poses, solve) and `admin`
+    (`DELETE`). A missing or unknown token gets `401` (with `WWW-Authenticate: Bearer`), a token whose
+    role is too low `403`. With no tokens configured (loopback listeners only) authentication is off.
+servers:
+  - url: http://127.0.0.1:8080
+    description: Default listener of handeyed
+tags:
+  - name: sessions
+    description: Calibration sessions and their live status.
+  - name: poses
+    description: Pose pairs received for a session.
+  - name: solves
+    description: Solving and the calibration history.
+  - name: operations
+    description: Health, readiness, metrics, this document and the dashboard.
+security:
+  - bearerAuth: [read]
+
+paths:
+  /v1/sessions:
+    post:
+      tags: [sessions]
+      operationId: createSession
+      summary: Create a session
+      security:
+        - bearerAuth: [write]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/SessionCreate'
+            example:
+              name: cell 4 wrist camera
+              configuration: eye_in_hand
+              units: {length: mm, angle: deg}
+              solver: {method: idq, translation_norm: linf, refine: true}
+              auto_solve: {enabled: true, min_rotation_deg: 5, min_axis_angle_deg: 10}
+      responses:
+        '201':
+          description: Created. The body is the new session's status document.
+          headers:
+            Location:
+              $ref: '#/components/headers/Location'
+            ETag:
+              $ref: '#/components/headers/ETag'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Session'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/UnprocessableEntity'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+        '507':
+          $ref: '#/components/responses/InsufficientStorage'
+    get:
+      tags: [sessions]
+      operationId: listSessions
+      summary: List sessions
+      description: Sessions with their live status, oldest first, one page at a time.
+      parameters:
+        - $ref: '#/components/parameters/Limit'
+        - $ref: '#/components/parameters/Cursor'
+      responses:
+        '200':
+          description: One page of sessions.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SessionList'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+
+  /v1/sessions/{id}:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    get:
+      tags: [sessions]
+      operationId: getSession
+      summary: A session and its live status
+      parameters:
+        - $ref: '#/components/parameters/IfNoneMatch'
+      responses:
+        '200':
+          description: The session's status document.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Cache-Control:
+              $ref: '#/components/headers/CacheControl'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Session'
+        '304':
+          $ref: '#/components/responses/NotModified'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+    delete:
+      tags: [sessions]
+      operationId: deleteSession
+      summary: Delete a session with its pairs and solves
+      security:
+        - bearerAuth: [admin]
+      responses:
+        '204':
+          description: Deleted. No body.
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+
+  /v1/sessions/{id}/poses:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    post:
+      tags: [poses]
+      operationId: addPoses
+      summary: Add pose pairs
+      description: |
+        Three request forms:
+
+        - `application/json`, **one pair** object: stored, or rejected with `422`.
+        - `application/json`, **`{"pairs": [...]}`**: atomic, all pairs stored or none; one invalid
+          pair rejects the whole batch with `422` (every error names its JSON path, e.g.
+          `/pairs/3/robot/matrix/1/2`) and nothing is stored.
+        - `application/x-ndjson`, **one pair per line**, which may be streamed with chunked transfer
+          encoding: each valid line is stored (one transaction per received chunk, durable before the
+          next is read), an invalid line is reported and skipped. The response lists one result per
+          non-blank line (`{"line", "index"}`, with `"duplicate": true` for a duplicate, or
+          `{"line", "errors"}`); lines are numbered from 1 counting blank ones, which are skipped;
+          error paths are relative to the line's pair (`/robot/quaternion`). The status is `201` when
+          at least one line was stored or acknowledged, `422` (with the same body) when every line
+          was rejected. A storage error mid-stream answers with its problem; lines of earlier chunks
+          stay stored.
+
+        A pair whose `id` the session already holds (or which repeats an `id` earlier in the same
+        request) is acknowledged as a duplicate with the index it already has, and is not stored
+        again. `201` means the stored pairs are durable. Once the session is ready and auto-solve is
+        enabled, an accepted batch schedules a background solve; the response never waits for it.
+      security:
+        - bearerAuth: [write]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              oneOf:
+                - $ref: '#/components/schemas/Pair'
+                - $ref: '#/components/schemas/PairBatch'
+            examples:
+              one:
+                summary: One pair
+                value:
+                  id: stop-001
+                  robot: {format: ur, values: [0.412, -0.133, 0.305, 2.221, -2.221, 0.0]}
+                  camera: {translation: [0.02, -0.01, 0.48], quaternion: {w: 0.98, x: 0.0, y: 0.199, z: 0.0}}
+              batch:
+                summary: An atomic batch
+                value:
+                  pairs:
+                    - id: stop-001
+                      robot: {translation: [412, -133, 305], euler: {sequence: ZYX, angles: [10, 0, 180]}, length_unit: mm, angle_unit: deg}
+                      camera: {translation: [0.02, -0.01, 0.48], quaternion_wxyz: [0.98, 0.0, 0.199, 0.0]}
+                    - id: stop-002
+                      robot: {matrix: [[1, 0, 0, 0.4], [0, -1, 0, -0.1], [0, 0, -1, 0.3], [0, 0, 0, 1]]}
+                      camera: {translation: [0.0, 0.01, 0.5], rotation_vector: [0.1, 0.2, 0.0]}
+          application/x-ndjson:
+            schema:
+              type: string
+              description: >-
+                Newline-delimited JSON: one `Pair` object per line (each line must be a complete JSON
+                object; see the `Pair` schema).
+            example: |
+              {"id":"stop-001","robot":{"format":"kuka","values":[412,-133,305,10,0,180]},"camera":{"translation":[0.02,-0.01,0.48],"quaternion_xyzw":[0,0.199,0,0.98]}}
+              {"id":"stop-002","robot":{"format":"kuka","values":[430,-120,310,40,5,175]},"camera":{"translation":[0.01,-0.02,0.47],"quaternion_xyzw":[0.05,0.2,0,0.978]}}
+      responses:
+        '201':
+          description: >-
+            Stored (all pairs of a JSON request; for NDJSON, every valid line). The body depends on
+            the request form: `IngestResult` for JSON requests, `NdjsonIngestResult` for NDJSON ones.
+          content:
+            application/json:
+              schema:
+                oneOf:
+                  - $ref: '#/components/schemas/IngestResult'
+                  - $ref: '#/components/schemas/NdjsonIngestResult'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          description: >-
+            JSON request: a pair is invalid and nothing was stored (a problem whose `errors` name
+            every offending field). NDJSON request: every line was rejected (the line-by-line
+            result).
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/NdjsonIngestResult'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+        '507':
+          $ref: '#/components/responses/InsufficientStorage'
+    get:
+      tags: [poses]
+      operationId: listPoses
+      summary: The pairs as received, in arrival order
+      parameters:
+        - $ref: '#/components/parameters/Limit'
+        - $ref: '#/components/parameters/Cursor'
+      responses:
+        '200':
+          description: One page of pairs.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PairList'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+
+  /v1/sessions/{id}/poses/{index}:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+      - $ref: '#/components/parameters/PoseIndex'
+    patch:
+      tags: [poses]
+      operationId: updatePose
+      summary: Exclude a pair from solves, or include it again
+      description: >-
+        Leave a bad stop out of solves (`{"excluded": true}`) or bring it back. The pair itself is
+        never changed or deleted; indices stay as they are. May schedule an auto-solve.
+      security:
+        - bearerAuth: [write]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/PairPatch'
+            example: {excluded: true}
+      responses:
+        '200':
+          description: The pair after the change.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/StoredPair'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/UnprocessableEntity'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+        '507':
+          $ref: '#/components/responses/InsufficientStorage'
+
+  /v1/sessions/{id}/solve:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    post:
+      tags: [solves]
+      operationId: solveSession
+      summary: Solve now (synchronously)
+      description: >-
+        Solves the session's non-excluded pairs with the session's solver settings, overridden by any
+        field of the body (an empty body or `{}` uses the session's settings), stores the result in
+        the history (trigger `manual`) and returns the calibration document. Degenerate data (too few
+        usable motions, rotations about one axis) answer `409` with the reason; the attempt is
+        recorded in the session's `state` and `state_reason`.
+      security:
+        - bearerAuth: [write]
+      requestBody:
+        required: false
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/SolveRequest'
+            example: {method: idq, translation_norm: linf, refine: true}
+      responses:
+        '200':
+          description: The calibration document of this solve.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Calibration'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '409':
+          $ref: '#/components/responses/NotReady'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/UnprocessableEntity'
+        '500':
+          $ref: '#/components/responses/SolveFailed'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+        '507':
+          $ref: '#/components/responses/InsufficientStorage'
+
+  /v1/sessions/{id}/calibration:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    get:
+      tags: [solves]
+      operationId: getCalibration
+      summary: The latest calibration document
+      responses:
+        '200':
+          description: The calibration document of the session's latest solve.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Calibration'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '409':
+          $ref: '#/components/responses/NotReady'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+
+  /v1/sessions/{id}/solves:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    get:
+      tags: [solves]
+      operationId: listSolves
+      summary: The solve history, newest first
+      parameters:
+        - $ref: '#/components/parameters/Limit'
+        - $ref: '#/components/parameters/Cursor'
+      responses:
+        '200':
+          description: One page of solve summaries, newest first.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SolveList'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+
+  /v1/sessions/{id}/solves/{n}:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+      - $ref: '#/components/parameters/SolveNumber'
+    get:
+      tags: [solves]
+      operationId: getSolve
+      summary: One solve of the history
+      responses:
+        '200':
+          description: The solve with its options and full calibration document.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Solve'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+
+  /healthz:
+    get:
+      tags: [operations]
+      operationId: health
+      summary: Liveness
+      description: The process is up and serving HTTP. Needs no token.
+      security: []
+      responses:
+        '200':
+          description: Alive.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Health'
+              example: {status: ok}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+
+  /readyz:
+    get:
+      tags: [operations]
+      operationId: ready
+      summary: Readiness
+      description: >-
+        `200` when the database answers, `503` otherwise (also while the daemon shuts down).
+        Needs no token.
+      security: []
+      responses:
+        '200':
+          description: Ready to serve.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Health'
+              example: {status: ready}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+
+  /metrics:
+    get:
+      tags: [operations]
+      operationId: metrics
+      summary: Prometheus metrics
+      description: >-
+        Prometheus text exposition format (version 0.0.4). Families include
+        `handeye_http_requests_total`, `handeye_http_request_duration_seconds`,
+        `handeye_poses_stored_total`, `handeye_sessions`, `handeye_solves_total` (by trigger and
+        outcome) and `handeye_solve_duration_seconds`.
+      responses:
+        '200':
+          description: The metrics.
+          content:
+            text/plain; version=0.0.4:
+              schema:
+                type: string
+              example: |
+                # HELP handeye_solves_total Solves run, by trigger and outcome.
+                # TYPE handeye_solves_total counter
+                handeye_solves_total{trigger="auto",outcome="solved"} 3
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+
+  /v1/openapi.yaml:
+    get:
+      tags: [operations]
+      operationId: openapi
+      summary: This document
+      description: The OpenAPI 3.1 description of this API, as built into the daemon.
+      responses:
+        '200':
+          description: The OpenAPI document (YAML).
+          content:
+            application/yaml:
+              schema:
+                type: string
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+
+  /:
+    get:
+      tags: [operations]
+      operationId: dashboard
+      summary: The dashboard page
+      description: >-
+        A self-contained HTML page that lists the sessions and shows a session's status, pairs,
+        residuals and history live (it polls `GET /v1/sessions/{id}` with `If-None-Match`). The page
+        itself needs no token; it asks for one when the API does.
+      security: []
+      responses:
+        '200':
+          description: The dashboard.
+          content:
+            text/html:
+              schema:
+                type: string
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+
+components:
+  securitySchemes:
+    bearerAuth:
+      type: http
+      scheme: bearer
+      description: >-
+        An API token from the daemon's configuration, sent as `Authorization: Bearer <token>`.
+        The security requirements list the least role an operation needs: `read` < `write` < `admin`
+        (each role includes the ones before it).
+
+  parameters:
+    SessionId:
+      name: id
+      in: path
+      required: true
+      description: The session id (server-generated, URL-safe).
+      schema:
+        type: string
+        pattern: '^[A-Za-z0-9_-]{1,64}$'
+        examples: [k3v7q2m9x4p8t6wa]
+    PoseIndex:
+      name: index
+      in: path
+      required: true
+      description: The pair's index (0-based arrival order within the session).
+      schema:
+        type: integer
+        minimum: 0
+    SolveNumber:
+      name: n
+      in: path
+      required: true
+      description: The solve's number (1-based within the session, in the order solves were stored).
+      schema:
+        type: integer
+        minimum: 1
+    Limit:
+      name: limit
+      in: query
+      required: false
+      description: Page size. Values outside 1..1000 are rejected with `400`.
+      schema:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 100
+    Cursor:
+      name: cursor
+      in: query
+      required: false
+      description: >-
+        Opaque cursor, the `next_cursor` of the previous page. Omit it for the first page. A cursor
+        that cannot be decoded is rejected with `400`.
+      schema:
+        type: string
+    IfNoneMatch:
+      name: If-None-Match
+      in: header
+      required: false
+      description: An ETag from an earlier response; if it is still current the answer is `304`.
+      schema:
+        type: string
+        examples: ['"17"']
+
+  headers:
+    ETag:
+      description: The session's current revision as an entity tag.
+      schema:
+        type: string
+        examples: ['"17"']
+    Location:
+      description: The new session's URL, `/v1/sessions/{id}`.
+      schema:
+        type: string
+        format: uri-reference
+    Allow:
+      description: The methods the path supports.
+      schema:
+        type: string
+        examples: [GET, DELETE]
+    WWWAuthenticate:
+      description: '`Bearer` (with an `error` parameter when a token was given but is invalid).'
+      schema:
+        type: string
+    CacheControl:
+      description: '`no-cache`: revalidate with `If-None-Match` before using a stored copy.'
+      schema:
+        type: string
+
+  responses:
+    NotModified:
+      description: The tag in `If-None-Match` is current. No body.
+      headers:
+        ETag:
+          $ref: '#/components/headers/ETag'
+        Cache-Control:
+          $ref: '#/components/headers/CacheControl'
+    BadRequest:
+      description: >-
+        The request is malformed (`bad-json`: the body is not JSON; `bad-request`: a query parameter
+        is out of range, a cursor is not one the daemon issued, or the body ended early).
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    Unauthorized:
+      description: A bearer token is required and was missing or invalid.
+      headers:
+        WWW-Authenticate:
+          $ref: '#/components/headers/WWWAuthenticate'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    Forbidden:
+      description: The token's role is too low for this operation.
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    NotFound:
+      description: No such session (or pair, or solve, or path) (`not-found`).
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    MethodNotAllowed:
+      description: The path exists but does not support the request's method.
+      headers:
+        Allow:
+          $ref: '#/components/headers/Allow'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    NotReady:
+      description: >-
+        The session cannot be (or has not been) solved yet: fewer than two usable motions, rotations
+        about a single axis, or no solve stored so far. The problem's `type` ends in `not-ready` and
+        its `detail` is the readiness reason, phrased so a person can act on it.
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          example:
+            type: https://handeye.dev/problems/not-ready
+            title: No calibration yet
+            status: 409
+            detail: 'all rotations are about one axis: rotate the tool about a second axis'
+    PayloadTooLarge:
+      description: The request body is over the limit (8 MiB by default).
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    UnsupportedMediaType:
+      description: >-
+        The `Content-Type` is not one this operation accepts (`application/json`, and for posting
+        poses also `application/x-ndjson`).
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    UnprocessableEntity:
+      description: >-
+        The body is JSON but invalid: each entry of `errors` names the JSON pointer of an offending
+        field and the reason. For a pose batch nothing is stored.
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          example:
+            type: https://handeye.dev/problems/invalid-input
+            title: Invalid input
+            status: 422
+            detail: '/pairs/3/robot/matrix: matrix is not a rigid transform: |RᵀR - I| = 0.012 exceeds 1e-06'
+            errors:
+              - path: /pairs/3/robot/matrix
+                message: 'matrix is not a rigid transform: |RᵀR - I| = 0.012 exceeds 1e-06'
+    SolveFailed:
+      description: The solver failed for a reason other than degenerate data (`solve-failed`).
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    InsufficientStorage:
+      description: The database's disk is full; nothing was stored. Retry once space is freed.
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    ServiceUnavailable:
+      description: >-
+        The database does not answer or is read-only (`storage-unavailable`, `read-only`; for
+        `/readyz`, `not-ready`). Nothing was stored; retry later.
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+
+  schemas:
+    # ---------------------------------------------------------------- errors
+    Problem:
+      type: object
+      description: RFC 9457 problem details, served as `application/problem+json`.
+      required: [type, title, status]
+      properties:
+        type:
+          type: string
+          format: uri-reference
+          description: >-
+            `https://handeye.dev/problems/<slug>`; clients should match on the slug: `bad-json`,
+            `bad-request`, `unauthorized`, `forbidden`, `not-found`, `method-not-allowed`,
+            `not-ready`, `payload-too-large`, `unsupported-media-type`, `invalid-input`,
+            `storage-full`, `storage-unavailable`, `read-only`, `solve-failed`, ...
+          examples: [https://handeye.dev/problems/not-ready]
+        title:
+          type: string
+          description: A short, fixed summary of the kind of problem.
+        status:
+          type: integer
+          description: The HTTP status code.
+        detail:
+          type: string
+          description: What went wrong in this occurrence, for a person.
+        instance:
+          type: string
+          format: uri-reference
+        errors:
+          type: array
+          description: For validation problems, one entry per offending field.
+          items:
+            $ref: '#/components/schemas/FieldError'
+    FieldError:
+      type: object
+      required: [path, message]
+      properties:
+        path:
+          type: string
+          description: JSON pointer (RFC 6901) of the offending field; `""` is the document itself.
+          examples: [/pairs/3/robot/matrix/1/2]
+        message:
+          type: string
+          examples: ['must be a number, got string']
+
+    # ---------------------------------------------------------------- units
+    LengthUnit:
+      type: string
+      enum: [m, mm]
+    AngleUnit:
+      type: string
+      enum: [rad, deg]
+    Units:
+      type: object
+      description: Default units of the poses a session receives.
+      properties:
+        length:
+          allOf: [{$ref: '#/components/schemas/LengthUnit'}]
+          default: m
+        angle:
+          allOf: [{$ref: '#/components/schemas/AngleUnit'}]
+          default: rad
+
+    # ---------------------------------------------------------------- poses (input)
+    Vector3:
+      type: array
+      items: {type: number}
+      minItems: 3
+      maxItems: 3
+    Matrix4:
+      type: array
+      description: >-
+        4x4 homogeneous transform, row-major: `[[r00,r01,r02,tx],[r10,r11,r12,ty],[r20,r21,r22,tz],[0,0,0,1]]`.
+      items:
+        type: array
+        items: {type: number}
+        minItems: 4
+        maxItems: 4
+      minItems: 4
+      maxItems: 4
+    QuaternionObject:
+      type: object
+      description: Hamilton unit quaternion, `w` the scalar part.
+      required: [w, x, y, z]
+      additionalProperties: false
+      properties:
+        w: {type: number}
+        x: {type: number}
+        y: {type: number}
+        z: {type: number}
+    LengthUnitOverride:
+      allOf: [{$ref: '#/components/schemas/LengthUnit'}]
+      description: >-
+        Unit of this pose's translation (or the matrix's last column); overrides the session's
+        `units.length`.
+    AngleUnitOverride:
+      allOf: [{$ref: '#/components/schemas/AngleUnit'}]
+      description: >-
+        Unit of this pose's `rotation_vector` or `euler.angles` (no effect on the other forms);
+        overrides the session's `units.angle`.
+    Pose:
+      description: >-
+        A rigid transform, in exactly one of these forms (exactly one rotation field). Unknown fields
+        are rejected.
+      oneOf:
+        - $ref: '#/components/schemas/MatrixPose'
+        - $ref: '#/components/schemas/QuaternionPose'
+        - $ref: '#/components/schemas/QuaternionWxyzPose'
+        - $ref: '#/components/schemas/QuaternionXyzwPose'
+        - $ref: '#/components/schemas/RotationVectorPose'
+        - $ref: '#/components/schemas/EulerPose'
+        - $ref: '#/components/schemas/VendorPose'
+    MatrixPose:
+      type: object
+      description: >-
+        A 4x4 matrix. Its rotation block must be orthonormal with determinant +1 within 1e-6 and its
+        last row `[0,0,0,1]` (within 1e-6); it is never re-orthonormalised. `translation` must not be
+        given (the last column is the translation).
+      required: [matrix]
+      additionalProperties: false
+      properties:
+        matrix: {$ref: '#/components/schemas/Matrix4'}
+        length_unit: {$ref: '#/components/schemas/LengthUnitOverride'}
+        angle_unit: {$ref: '#/components/schemas/AngleUnitOverride'}
+      examples:
+        - matrix: [[1, 0, 0, 0.4], [0, -1, 0, -0.1], [0, 0, -1, 0.3], [0, 0, 0, 1]]
+    QuaternionPose:
+      type: object
+      description: Translation and a Hamilton unit quaternion as an object (norm within 1e-6 of 1).
+      required: [translation, quaternion]
+      additionalProperties: false
+      properties:
+        translation: {$ref: '#/components/schemas/Vector3'}
+        quaternion: {$ref: '#/components/schemas/QuaternionObject'}
+        length_unit: {$ref: '#/components/schemas/LengthUnitOverride'}
+        angle_unit: {$ref: '#/components/schemas/AngleUnitOverride'}
+      examples:
+        - translation: [0.02, -0.01, 0.48]
+          quaternion: {w: 1, x: 0, y: 0, z: 0}
+    QuaternionWxyzPose:
+      type: object
+      description: Translation and a Hamilton unit quaternion as `[w, x, y, z]` (scalar first).
+      required: [translation, quaternion_wxyz]
+      additionalProperties: false
+      properties:
+        translation: {$ref: '#/components/schemas/Vector3'}
+        quaternion_wxyz:
+          type: array
+          items: {type: number}
+          minItems: 4
+          maxItems: 4
+        length_unit: {$ref: '#/components/schemas/LengthUnitOverride'}
+        angle_unit: {$ref: '#/components/schemas/AngleUnitOverride'}
+    QuaternionXyzwPose:
+      type: object
+      description: >-
+        Translation and a Hamilton unit quaternion as `[x, y, z, w]` (scalar last, as ROS and Eigen's
+        `coeffs()` write it).
+      required: [translation, quaternion_xyzw]
+      additionalProperties: false
+      properties:
+        translation: {$ref: '#/components/schemas/Vector3'}
+        quaternion_xyzw:
+          type: array
+          items: {type: number}
+          minItems: 4
+          maxItems: 4
+        length_unit: {$ref: '#/components/schemas/LengthUnitOverride'}
+        angle_unit: {$ref: '#/components/schemas/AngleUnitOverride'}
+    RotationVectorPose:
+      type: object
+      description: >-
+        Translation and a rotation vector (axis times angle, the angle in the pose's angle unit).
+      required: [translation, rotation_vector]
+      additionalProperties: false
+      properties:
+        translation: {$ref: '#/components/schemas/Vector3'}
+        rotation_vector: {$ref: '#/components/schemas/Vector3'}
+        length_unit: {$ref: '#/components/schemas/LengthUnitOverride'}
+        angle_unit: {$ref: '#/components/schemas/AngleUnitOverride'}
+    EulerPose:
+      type: object
+      description: Translation and Euler angles.
+      required: [translation, euler]
+      additionalProperties: false
+      properties:
+        translation: {$ref: '#/components/schemas/Vector3'}
+        euler: {$ref: '#/components/schemas/Euler'}
+        length_unit: {$ref: '#/components/schemas/LengthUnitOverride'}
+        angle_unit: {$ref: '#/components/schemas/AngleUnitOverride'}
+      examples:
+        - translation: [412, -133, 305]
+          euler: {sequence: ZYX, angles: [90, 0, 180]}
+          length_unit: mm
+          angle_unit: deg
+    Euler:
+      type: object
+      required: [sequence, angles]
+      additionalProperties: false
+      properties:
+        sequence:
+          type: string
+          pattern: '^(?:[XYZ]{3}|[xyz]{3})$'
+          description: >-
+            Three axis letters, neighbouring letters different (Tait-Bryan such as `ZYX` or proper
+            Euler such as `ZXZ`). Upper case = intrinsic (rotating axes), lower case = extrinsic
+            (fixed axes). `ZYX` means `R = Rz(a) Ry(b) Rx(c)`; `xyz` is the same rotation as `ZYX`
+            with the angles reversed.
+          examples: [ZYX, xyz, ZXZ]
+        angles:
+          allOf: [{$ref: '#/components/schemas/Vector3'}]
+          description: '`[a, b, c]` for the three letters in order, in the pose''s angle unit.'
+    VendorPose:
+      type: object
+      description: |
+        A robot controller's native pose. The format fixes its own units, so `length_unit` and
+        `angle_unit` are rejected here.
+
+        | format    | values                    | units            | rotation                               |
+        |-----------|---------------------------|------------------|----------------------------------------|
+        | `ur`      | `[x, y, z, rx, ry, rz]`   | metres, radians  | rotation vector (axis * angle)         |
+        | `kuka`    | `[X, Y, Z, A, B, C]`      | mm, degrees      | `R = Rz(A) Ry(B) Rx(C)`                |
+        | `abb`     | `[x, y, z, q1, q2, q3, q4]` | mm             | unit quaternion, scalar first (q1 = w) |
+        | `fanuc`   | `[X, Y, Z, W, P, R]`      | mm, degrees      | `R = Rz(R) Ry(P) Rx(W)`                |
+        | `yaskawa` | `[X, Y, Z, Rx, Ry, Rz]`   | mm, degrees      | `R = Rz(Rz) Ry(Ry) Rx(Rx)`             |
+      required: [format, values]
+      additionalProperties: false
+      properties:
+        format:
+          type: string
+          enum: [ur, kuka, abb, fanuc, yaskawa]
+        values:
+          type: array
+          items: {type: number}
+          minItems: 6
+          maxItems: 7
+      allOf:
+        - if:
+            properties: {format: {const: abb}}
+          then:
+            properties: {values: {minItems: 7, maxItems: 7}}
+          else:
+            properties: {values: {minItems: 6, maxItems: 6}}
+      examples:
+        - {format: ur, values: [0.412, -0.133, 0.305, 2.221, -2.221, 0.0]}
+        - {format: kuka, values: [412.0, -133.0, 305.0, 90.0, 0.0, 180.0]}
+        - {format: abb, values: [412.0, -133.0, 305.0, 0.0, 0.7071068, 0.7071068, 0.0]}
+
+    # ---------------------------------------------------------------- pairs
+    Pair:
+      type: object
+      description: One robot stop. Unknown fields are rejected.
+      required: [robot, camera]
+      additionalProperties: false
+      properties:
+        robot:
+          allOf: [{$ref: '#/components/schemas/Pose'}]
+          description: '`T_base_flange`: the flange (or TCP) in the robot base frame.'
+        camera:
+          allOf: [{$ref: '#/components/schemas/Pose'}]
+          description: '`T_cam_target`: the calibration target in the camera frame.'
+        id:
+          type: string
+          minLength: 1
+          description: >-
+            The client's key for this stop, unique within the session. A pair whose id the session
+            already holds is acknowledged as a duplicate and not stored twice.
+        timestamp:
+          type: [string, number]
+          description: The client's time of the stop (kept as given; not interpreted).
+    PairBatch:
+      type: object
+      description: Pairs stored atomically, all or none.
+      required: [pairs]
+      additionalProperties: false
+      properties:
+        pairs:
+          type: array
+          items: {$ref: '#/components/schemas/Pair'}
+    IngestResult:
+      type: object
+      description: Outcome of a JSON pose request (one pair or a batch).
+      required: [accepted, duplicates, indices, session]
+      properties:
+        accepted:
+          type: integer
+          minimum: 0
+          description: Pairs stored by this request.
+        duplicates:
+          type: integer
+          minimum: 0
+          description: Pairs acknowledged as duplicates (their id was already held), not stored.
+        indices:
+          type: array
+          description: >-
+            One index per pair of the request, in request order: the index assigned, or for a
+            duplicate the index its id already has.
+          items: {type: integer, minimum: 0}
+        session:
+          allOf: [{$ref: '#/components/schemas/SessionBrief'}]
+          description: The session's status after the request.
+    NdjsonLineResult:
+      description: The result of one NDJSON line.
+      oneOf:
+        - type: object
+          title: stored
+          required: [line, index]
+          properties:
+            line:
+              type: integer
+              minimum: 1
+              description: 1-based line number in the request body (blank lines count).
+            index:
+              type: integer
+              minimum: 0
+              description: The index assigned (or, for a duplicate, the index its id already has).
+            duplicate:
+              type: boolean
+              description: True when the line's id was already held and nothing was stored.
+        - type: object
+          title: rejected
+          required: [line, errors]
+          properties:
+            line:
+              type: integer
+              minimum: 1
+            errors:
+              type: array
+              description: >-
+                Why the line was rejected; paths are relative to the line's pair (`""` with
+                "malformed JSON" when the line is not JSON).
+              items: {$ref: '#/components/schemas/FieldError'}
+    NdjsonIngestResult:
+      type: object
+      description: Outcome of an NDJSON pose request, line by line.
+      required: [accepted, duplicates, rejected, lines, session]
+      properties:
+        accepted:
+          type: integer
+          minimum: 0
+          description: Lines stored.
+        duplicates:
+          type: integer
+          minimum: 0
+          description: Lines acknowledged as duplicates, not stored.
+        rejected:
+          type: integer
+          minimum: 0
+          description: Invalid lines, not stored.
+        lines:
+          type: array
+          description: One result per non-blank line, in order.
+          items: {$ref: '#/components/schemas/NdjsonLineResult'}
+        session:
+          $ref: '#/components/schemas/SessionBrief'
+    CanonicalPose:
+      type: object
+      required: [matrix]
+      properties:
+        matrix:
+          allOf: [{$ref: '#/components/schemas/Matrix4'}]
+          description: The pose as a 4x4 matrix, translation in metres (whatever the input's units).
+    StoredPair:
+      type: object
+      required: [index, id, robot, camera, excluded, received_at, canonical]
+      properties:
+        index:
+          type: integer
+          minimum: 0
+          description: 0-based arrival order within the session; dense, never reused.
+        id:
+          type: [string, 'null']
+          description: The client's id, or null when the pair had none.
+        robot:
+          allOf: [{$ref: '#/components/schemas/Pose'}]
+          description: The robot pose exactly as received.
+        camera:
+          allOf: [{$ref: '#/components/schemas/Pose'}]
+          description: The camera pose exactly as received.
+        timestamp:
+          type: [string, number]
+          description: The client's timestamp, when it sent one.
+        excluded:
+          type: boolean
+          description: Left out of solves (see `PATCH /v1/sessions/{id}/poses/{index}`).
+        received_at:
+          type: string
+          format: date-time
+        canonical:
+          type: object
+          description: Both poses as the daemon understood them (`robot` = `T_base_flange`, `camera` = `T_cam_target`).
+          required: [robot, camera]
+          properties:
+            robot: {$ref: '#/components/schemas/CanonicalPose'}
+            camera: {$ref: '#/components/schemas/CanonicalPose'}
+    PairList:
+      type: object
+      required: [pairs, next_cursor]
+      properties:
+        pairs:
+          type: array
+          items: {$ref: '#/components/schemas/StoredPair'}
+        next_cursor:
+          $ref: '#/components/schemas/NextCursor'
+    PairPatch:
+      type: object
+      required: [excluded]
+      additionalProperties: false
+      properties:
+        excluded:
+          type: boolean
+
+    # ---------------------------------------------------------------- sessions
+    Configuration:
+      type: string
+      enum: [eye_in_hand, eye_to_hand]
+      description: >-
+        `eye_in_hand`: camera on the flange, X = `T_flange_cam`, Y = `T_base_target`.
+        `eye_to_hand`: camera fixed, target on the flange, X = `T_base_cam`, Y = `T_flange_target`.
+    Pairing:
+      type: string
+      enum: [all, consecutive]
+      description: Which stop pairs (i < j) form motions; `all` (as OpenCV does) or `(i, i+1)` only.
+    Method:
+      type: string
+      enum: [idq, cdq, tsai, park]
+      description: >-
+        `idq` improved dual quaternion (default), `cdq` classical dual quaternion (Daniilidis),
+        `tsai` Tsai-Lenz, `park` Park-Martin.
+    TranslationNorm:
+      type: string
+      enum: [linf, l2]
+      description: Norm of IDQ's translation step, L∞ (exact, by linear programming) or L2.
+    SolverSettings:
+      type: object
+      additionalProperties: false
+      properties:
+        method:
+          allOf: [{$ref: '#/components/schemas/Method'}]
+          default: idq
+        translation_norm:
+          allOf: [{$ref: '#/components/schemas/TranslationNorm'}]
+          default: linf
+        refine:
+          type: boolean
+          default: false
+          description: Refine by nonlinear least squares over all pose residuals (gives `uncertainty`).
+    AutoSolveSettings:
+      type: object
+      additionalProperties: false
+      properties:
+        enabled:
+          type: boolean
+          default: true
+          description: Solve in the background after each accepted batch once the session is ready.
+        min_rotation_deg:
+          type: number
+          minimum: 0
+          maximum: 180
+          default: 5
+          description: Motions that rotate less than this carry no rotation information and are ignored.
+        min_axis_angle_deg:
+          type: number
+          minimum: 0
+          maximum: 180
+          default: 10
+          description: >-
+            A session is ready once two usable motions have rotation axes at least this far apart.
+    SessionCreate:
+      type: object
+      description: Unknown fields are rejected (`422`).
+      required: [configuration]
+      additionalProperties: false
+      properties:
+        name:
+          type: string
+          maxLength: 200
+          default: ''
+          description: A label for people.
+        configuration:
+          $ref: '#/components/schemas/Configuration'
+        units:
+          $ref: '#/components/schemas/Units'
+        pairing:
+          allOf: [{$ref: '#/components/schemas/Pairing'}]
+          default: all
+        solver:
+          $ref: '#/components/schemas/SolverSettings'
+        auto_solve:
+          $ref: '#/components/schemas/AutoSolveSettings'
+    SessionState:
+      type: string
+      enum: [collecting, ready, solving, solved, degenerate, failed]
+      description: >-
+        `collecting`: not enough usable motions yet; `ready`: solvable, not solved yet; `solving`: a
+        solve runs; `solved`: the latest solve succeeded; `degenerate`: the motions cannot determine
+        X (e.g. all rotations about one axis; `state_reason` says what to do); `failed`: the latest
+        solve failed for another reason.
+    Readiness:
+      type: object
+      required: [ready, reason]
+      properties:
+        ready:
+          type: boolean
+        reason:
+          type: string
+          description: >-
+            Why the session is or is not ready, for a person
+            (e.g. "needs 2 more usable motions", "all rotations are about one axis: rotate the tool
+            about a second axis").
+    Session:
+      type: object
+      description: A session's settings and live status.
+      required:
+        - id
+        - name
+        - configuration
+        - units
+        - pairing
+        - solver
+        - auto_solve
+        - pose_count
+        - motion_count
+        - usable_motion_count
+        - state
+        - state_reason
+        - readiness
+        - latest_solve
+        - revision
+        - created_at
+        - updated_at
+      properties:
+        id:
+          type: string
+          description: Server-generated, URL-safe.
+          examples: [k3v7q2m9x4p8t6wa]
+        name:
+          type: string
+        configuration:
+          $ref: '#/components/schemas/Configuration'
+        units:
+          type: object
+          required: [length, angle]
+          properties:
+            length: {$ref: '#/components/schemas/LengthUnit'}
+            angle: {$ref: '#/components/schemas/AngleUnit'}
+        pairing:
+          $ref: '#/components/schemas/Pairing'
+        solver:
+          type: object
+          required: [method, translation_norm, refine]
+          properties:
+            method: {$ref: '#/components/schemas/Method'}
+            translation_norm: {$ref: '#/components/schemas/TranslationNorm'}
+            refine: {type: boolean}
+        auto_solve:
+          type: object
+          required: [enabled, min_rotation_deg, min_axis_angle_deg]
+          properties:
+            enabled: {type: boolean}
+            min_rotation_deg: {type: number}
+            min_axis_angle_deg: {type: number}
+        pose_count:
+          type: integer
+          minimum: 0
+          description: Pairs stored, excluded ones included.
+        excluded_count:
+          type: integer
+          minimum: 0
+          description: Pairs excluded from solves.
+        motion_count:
+          type: integer
+          minimum: 0
+          description: Motions the pairing forms from the non-excluded pairs.
+        usable_motion_count:
+          type: integer
+          minimum: 0
+          description: Motions that rotate at least `auto_solve.min_rotation_deg`.
+        state:
+          $ref: '#/components/schemas/SessionState'
+        state_reason:
+          type: string
+          description: Why the state is what it is, for a person.
+        readiness:
+          $ref: '#/components/schemas/Readiness'
+        diagnostics:
+          $ref: '#/components/schemas/SessionDiagnostics'
+        latest_solve:
+          description: Summary of the latest solve, or null before the first.
+          oneOf:
+            - $ref: '#/components/schemas/SolveSummary'
+            - type: 'null'
+        solve_count:
+          type: integer
+          minimum: 0
+          description: Solves stored; the latest solve's number.
+        revision:
+          type: integer
+          minimum: 1
+          description: Grows by one on every change to the session, its pairs or its solves (the ETag).
+        created_at:
+          type: string
+          format: date-time
+        updated_at:
+          type: string
+          format: date-time
+    SessionDiagnostics:
+      type: object
+      description: The current pairs' motion diagnostics (as in the calibration document), live.
+      properties:
+        conditioning: {type: number}
+        max_axis_angle_deg: {type: number}
+        translation_rank_sv: {type: number}
+        warnings:
+          type: array
+          items: {type: string}
+    SessionBrief:
+      type: object
+      description: The short status a pose post answers with; `GET /v1/sessions/{id}` has the full one.
+      required: [id, pose_count, state, state_reason, revision]
+      properties:
+        id: {type: string}
+        pose_count: {type: integer, minimum: 0}
+        state: {$ref: '#/components/schemas/SessionState'}
+        state_reason: {type: string}
+        revision: {type: integer, minimum: 1}
+    SessionList:
+      type: object
+      required: [sessions, next_cursor]
+      properties:
+        sessions:
+          type: array
+          items: {$ref: '#/components/schemas/Session'}
+        next_cursor:
+          $ref: '#/components/schemas/NextCursor'
+    NextCursor:
+      type: [string, 'null']
+      description: Pass as `?cursor=` to get the next page; null on the last page.
+
+    # ---------------------------------------------------------------- solves
+    SolveRequest:
+      type: object
+      description: >-
+        Overrides of the session's solver settings for this solve; every field optional, unknown
+        fields rejected.
+      additionalProperties: false
+      properties:
+        method: {$ref: '#/components/schemas/Method'}
+        translation_norm: {$ref: '#/components/schemas/TranslationNorm'}
+        refine: {type: boolean}
+    SolveTrigger:
+      type: string
+      enum: [auto, manual]
+      description: '`auto`: scheduled by auto-solve; `manual`: `POST /v1/sessions/{id}/solve`.'
+    SolveSummary:
+      type: object
+      description: >-
+        One entry of the history: who triggered it and the headline figures of its calibration
+        document (the full document is at `GET /v1/sessions/{id}/solves/{n}`). The figures are
+        absent when the solve stored no calibration.
+      required: [number, trigger, method, created_at]
+      properties:
+        number:
+          type: integer
+          minimum: 1
+          description: 1-based within the session, in the order solves were stored.
+        trigger:
+          $ref: '#/components/schemas/SolveTrigger'
+        method:
+          $ref: '#/components/schemas/Method'
+        created_at:
+          type: string
+          format: date-time
+        X:
+          $ref: '#/components/schemas/Transform'
+        pose_count:
+          type: integer
+          minimum: 0
+        motions_used:
+          type: integer
+          minimum: 0
+        translation_norm:
+          oneOf:
+            - $ref: '#/components/schemas/TranslationNorm'
+            - type: 'null'
+        duration_ms:
+          type: number
+          minimum: 0
+        residuals:
+          type: object
+          description: The summary statistics of the calibration's `residuals` (no per-pose lists).
+          properties:
+            rotation_deg: {$ref: '#/components/schemas/StatDeg'}
+            translation: {$ref: '#/components/schemas/StatLength'}
+            pose_rotation_deg: {$ref: '#/components/schemas/StatDeg'}
+            pose_translation: {$ref: '#/components/schemas/StatLength'}
+            linf: {type: [number, 'null']}
+    SolveList:
+      type: object
+      required: [solves, next_cursor]
+      properties:
+        solves:
+          type: array
+          description: Newest first.
+          items: {$ref: '#/components/schemas/SolveSummary'}
+        next_cursor:
+          $ref: '#/components/schemas/NextCursor'
+    Solve:
+      description: One solve of the history, with its options and full calibration document.
+      allOf:
+        - $ref: '#/components/schemas/SolveSummary'
+        - type: object
+          required: [options, calibration]
+          properties:
+            options:
+              type: object
+              description: >-
+                The options the solve ran with (the session's solver settings with the request's
+                overrides).
+              properties:
+                method: {$ref: '#/components/schemas/Method'}
+                translation_norm: {$ref: '#/components/schemas/TranslationNorm'}
+                refine: {type: boolean}
+            calibration:
+              $ref: '#/components/schemas/Calibration'
+
+    # ---------------------------------------------------------------- calibration document
+    Transform:
+      type: object
+      description: A rigid transform in every output form at once; lengths in `length_unit`.
+      required: [matrix, translation, quaternion, rotation_vector, length_unit]
+      properties:
+        matrix: {$ref: '#/components/schemas/Matrix4'}
+        translation: {$ref: '#/components/schemas/Vector3'}
+        quaternion:
+          allOf: [{$ref: '#/components/schemas/QuaternionObject'}]
+          description: Hamilton, scalar first, `w >= 0`.
+        rotation_vector:
+          allOf: [{$ref: '#/components/schemas/Vector3'}]
+          description: Axis times angle, radians.
+        length_unit: {$ref: '#/components/schemas/LengthUnit'}
+    StatDeg:
+      type: object
+      description: Statistics of angles in degrees.
+      required: [rms, mean, max]
+      properties:
+        rms: {type: number}
+        mean: {type: number}
+        max: {type: number}
+    StatLength:
+      type: object
+      description: Statistics of lengths in `unit`.
+      required: [rms, mean, max, unit]
+      properties:
+        rms: {type: number}
+        mean: {type: number}
+        max: {type: number}
+        unit: {$ref: '#/components/schemas/LengthUnit'}
+    ResidualSummary:
+      type: object
+      description: >-
+        `rotation_deg` / `translation`: residuals of `A X = X B` over the motions used;
+        `pose_rotation_deg` / `pose_translation`: per-pose consistency (how far each stop's
+        `G_i X C_i` (eye-in-hand) or `inv(G_i) X C_i` (eye-to-hand) is from `Y`).
+      required: [rotation_deg, translation]
+      properties:
+        rotation_deg: {$ref: '#/components/schemas/StatDeg'}
+        translation: {$ref: '#/components/schemas/StatLength'}
+        pose_rotation_deg: {$ref: '#/components/schemas/StatDeg'}
+        pose_translation: {$ref: '#/components/schemas/StatLength'}
+    Residuals:
+      allOf:
+        - $ref: '#/components/schemas/ResidualSummary'
+        - type: object
+          required: [linf, per_pose, per_motion]
+          properties:
+            linf:
+              type: [number, 'null']
+              description: >-
+                τ, the optimal L∞ translation residual of IDQ's L∞ step (session length unit);
+                null for methods that have none.
+            per_pose:
+              type: array
+              items: {$ref: '#/components/schemas/PoseResidual'}
+            per_motion:
+              type: array
+              items: {$ref: '#/components/schemas/MotionResidual'}
+    PoseResidual:
+      type: object
+      required: [index, id, rotation_deg, translation, outlier]
+      properties:
+        index:
+          type: integer
+          minimum: 0
+          description: The pair's index (0-based arrival order).
+        id:
+          type: [string, 'null']
+          description: The client's id for the pair, if it had one.
+        rotation_deg: {type: number}
+        translation:
+          type: number
+          description: In the calibration's length unit.
+        outlier:
+          type: boolean
+          description: Flagged as an outlier; a candidate to exclude.
+    MotionResidual:
+      type: object
+      required: [i, j, rotation_deg, translation]
+      properties:
+        i: {type: integer, minimum: 0}
+        j: {type: integer, minimum: 0}
+        rotation_deg: {type: number}
+        translation:
+          type: number
+          description: In the calibration's length unit.
+    Diagnostics:
+      type: object
+      required: [conditioning, max_axis_angle_deg, translation_rank_sv, warnings]
+      properties:
+        conditioning:
+          type: number
+          description: σ3/σ1 of the stacked motion matrix (about sin(φ/2) for two motions whose axes are φ apart).
+        max_axis_angle_deg:
+          type: number
+          description: Largest angle between the rotation axes of two usable motions.
+        translation_rank_sv:
+          type: number
+          description: Smallest singular value of the stacked `(R_A - I)`; near 0 means translation is undetermined.
+        usable_motion_count:
+          type: integer
+          minimum: 0
+        warnings:
+          type: array
+          items: {type: string}
+    Estimate:
+      type: object
+      required: [X, residuals]
+      properties:
+        X: {$ref: '#/components/schemas/Transform'}
+        residuals: {$ref: '#/components/schemas/ResidualSummary'}
+    Uncertainty:
+      type: object
+      description: >-
+        When refinement ran: standard deviations of X's rotation about each axis and of each
+        translation component; `total` is the square root of the trace (the RMS size of the expected
+        error).
+      required: [rotation_deg, translation]
+      properties:
+        rotation_deg:
+          type: object
+          required: [x, y, z, total]
+          properties:
+            x: {type: number}
+            y: {type: number}
+            z: {type: number}
+            total: {type: number}
+        translation:
+          type: object
+          required: [x, y, z, total, unit]
+          properties:
+            x: {type: number}
+            y: {type: number}
+            z: {type: number}
+            total: {type: number}
+            unit: {$ref: '#/components/schemas/LengthUnit'}
+    Calibration:
+      type: object
+      description: >-
+        The calibration document: the same document `handeye solve` prints. Lengths are in the
+        session's length unit.
+      required:
+        - method
+        - translation_norm
+        - refined
+        - configuration
+        - pose_count
+        - motion_count
+        - motions_used
+        - X
+        - Y
+        - residuals
+        - diagnostics
+        - estimates
+        - uncertainty
+        - duration_ms
+      properties:
+        method:
+          $ref: '#/components/schemas/Method'
+        translation_norm:
+          description: IDQ's translation norm; null for the other methods.
+          oneOf:
+            - $ref: '#/components/schemas/TranslationNorm'
+            - type: 'null'
+        refined:
+          type: boolean
+        configuration:
+          $ref: '#/components/schemas/Configuration'
+        pairing:
+          $ref: '#/components/schemas/Pairing'
+        pose_count:
+          type: integer
+          minimum: 0
+        motion_count:
+          type: integer
+          minimum: 0
+        motions_used:
+          type: integer
+          minimum: 0
+        X:
+          allOf: [{$ref: '#/components/schemas/Transform'}]
+          description: '`T_flange_cam` (eye-in-hand) or `T_base_cam` (eye-to-hand).'
+        Y:
+          allOf: [{$ref: '#/components/schemas/Transform'}]
+          description: '`T_base_target` (eye-in-hand) or `T_flange_target` (eye-to-hand).'
+        residuals:
+          $ref: '#/components/schemas/Residuals'
+        diagnostics:
+          $ref: '#/components/schemas/Diagnostics'
+        estimates:
+          type: object
+          description: One entry per stage or method run (e.g. `idq`, `refined`), keyed by its name.
+          additionalProperties:
+            $ref: '#/components/schemas/Estimate'
+        uncertainty:
+          description: Present as an object when refinement ran, else null.
+          oneOf:
+            - $ref: '#/components/schemas/Uncertainty'
+            - type: 'null'
+        duration_ms:
+          type: number
+          minimum: 0
+
+    # ---------------------------------------------------------------- operations
+    Health:
+      type: object
+      required: [status]
+      properties:
+        status:
+          type: string
+          examples: [ok]

@@ -1,0 +1,81 @@
+#include "server/daemon.h"
+
+#include <spdlog/spdlog.h>
+
+#include "server/session_solver.h"
+
+namespace handeye::server {
+
+using storage::SessionState;
+
+DaemonContext::DaemonContext(ServerConfig config_in, std::unique_ptr<storage::Store> store_in)
+    : config(std::move(config_in)),
+      store(std::move(store_in)),
+      scheduler(config.solver_threads, [this](const std::string& id) { BackgroundSolve(id); }) {}
+
+void DaemonContext::OnPairsChanged(const std::string& session_id) {
+  auto session = store->GetSession(session_id);
+  if (!session || !session->spec.auto_solve.enabled) return;
+  // Readiness is evaluated on a solver worker, never on the request thread.
+  scheduler.Schedule(session_id);
+}
+
+void DaemonContext::BackgroundSolve(const std::string& session_id) {
+  auto session = store->GetSession(session_id);
+  if (!session) return;  // deleted meanwhile
+  auto status = status_cache.Get(*store, *session);
+  if (!status) {
+    spdlog::warn("session {}: cannot read pairs: {}", session_id, status.status().ToString());
+    return;
+  }
+  if (!status->diagnostics.ready) {
+    // Not ready yet: say why, without bumping the revision when nothing changed. Under 3 stops
+    // the session is simply collecting; from 3 on, the motions so far cannot fix X.
+    const SessionState state = status->pose_count - status->excluded_count < 3
+                                   ? SessionState::kCollecting
+                                   : SessionState::kDegenerate;
+    if (session->state != state || session->state_reason != status->diagnostics.reason) {
+      store->UpdateSessionState(session_id, state, status->diagnostics.reason, session->revision);
+    }
+    return;
+  }
+  if (!session->spec.auto_solve.enabled) {
+    if (session->state == SessionState::kCollecting) {
+      store->UpdateSessionState(session_id, SessionState::kReady, "", session->revision);
+    }
+    return;
+  }
+  auto outcome = SolveAndRecord(*store, session_id, storage::SolveTrigger::kAuto, std::nullopt);
+  if (!outcome) {
+    spdlog::error("session {}: background solve not recorded: {}", session_id,
+                  outcome.status().ToString());
+    metrics.RecordSolve("auto", "error", 0.0);
+    return;
+  }
+  metrics.RecordSolve("auto", std::string(storage::SessionStateName(outcome->state)),
+                      outcome->seconds);
+  spdlog::info("session {}: auto solve {} in {:.1f} ms", session_id,
+               storage::SessionStateName(outcome->state), outcome->seconds * 1e3);
+}
+
+void DaemonContext::ResumeInterruptedSolves() {
+  std::string cursor;
+  for (;;) {
+    auto page = store->ListSessions(storage::kMaxPageSize, cursor);
+    if (!page) {
+      spdlog::error("cannot list sessions at start: {}", page.status().ToString());
+      return;
+    }
+    for (const storage::Session& session : page->items) {
+      if (session.state != SessionState::kSolving) continue;
+      spdlog::warn("session {} was left solving by a restart: solving again", session.id);
+      store->UpdateSessionState(session.id, SessionState::kReady, "interrupted by a restart",
+                                std::nullopt);
+      scheduler.Schedule(session.id);
+    }
+    if (!page->next_cursor) return;
+    cursor = *page->next_cursor;
+  }
+}
+
+}  // namespace handeye::server

@@ -1,0 +1,226 @@
+#include "api/dataset_json.h"
+#include "api/pose_json.h"
+#include "server/handlers.h"
+#include "server/http_util.h"
+#include "server/session_json.h"
+
+namespace handeye::server {
+
+namespace {
+
+using nlohmann::json;
+
+Units SessionUnits(const storage::Session& session) {
+  Units units;
+  if (auto length = ParseLengthUnit(session.spec.length_unit)) units.length = *length;
+  if (auto angle = ParseAngleUnit(session.spec.angle_unit)) units.angle = *angle;
+  return units;
+}
+
+// One pair object validated into what the store takes; `path` is its JSON pointer.
+Result<storage::NewPair> ToNewPair(const json& pair, const Units& units, const std::string& path) {
+  std::string id;
+  Result<PosePair> parsed = ParsePairJson(pair, units, path, 0, &id);
+  if (!parsed) return parsed.error();
+  storage::NewPair out;
+  if (!id.empty()) out.client_id = id;
+  out.received_json = pair.dump(-1, ' ', false, json::error_handler_t::replace);
+  out.T_base_flange = parsed->T_base_flange;
+  out.T_cam_target = parsed->T_cam_target;
+  return out;
+}
+
+// The light status a POST answers with: polling clients read the full one from GET.
+json BriefSession(DaemonContext& ctx, const std::string& id) {
+  auto session = ctx.store->GetSession(id);
+  if (!session) return nullptr;
+  return {{"id", session->id},
+          {"pose_count", session->pair_count},
+          {"state", storage::SessionStateName(session->state)},
+          {"state_reason", session->state_reason},
+          {"revision", session->revision}};
+}
+
+// Stores a validated batch; writes the storage failure and returns nullopt on error.
+std::optional<storage::AppendOutcome> Append(DaemonContext& ctx, const std::string& id,
+                                             const std::vector<storage::NewPair>& pairs,
+                                             Response& res) {
+  auto outcome = ctx.store->AppendPairs(id, pairs);
+  if (!outcome) {
+    WriteStorageError(res, outcome.status());
+    return std::nullopt;
+  }
+  ctx.metrics.RecordPosesStored(static_cast<std::size_t>(outcome->accepted));
+  if (outcome->accepted > 0) ctx.OnPairsChanged(id);
+  return *outcome;
+}
+
+void PostPosesJson(DaemonContext& ctx, const storage::Session& session, const json& body,
+                   Response& res) {
+  const Units units = SessionUnits(session);
+  const bool batch = body.is_object() && body.contains("pairs");
+  if (batch && body.size() != 1) {
+    return WriteValidationErrors(
+        res, json::array({{{"path", ""}, {"message", "a batch holds only \"pairs\""}}}));
+  }
+  if (batch && !body["pairs"].is_array()) {
+    return WriteValidationError(res, TypeError("/pairs", "array", body["pairs"]));
+  }
+  std::vector<storage::NewPair> pairs;
+  json errors = json::array();
+  auto add = [&](const json& pair, const std::string& path) {
+    Result<storage::NewPair> parsed = ToNewPair(pair, units, path);
+    if (parsed) {
+      pairs.push_back(std::move(*parsed));
+    } else {
+      errors.push_back({{"path", parsed.error().path}, {"message", parsed.error().message}});
+    }
+  };
+  if (batch) {
+    for (std::size_t k = 0; k < body["pairs"].size(); ++k) add(body["pairs"][k], "/pairs/" + std::to_string(k));
+  } else {
+    add(body, "");
+  }
+  if (!errors.empty()) return WriteValidationErrors(res, errors);  // atomic: nothing stored
+  const std::optional<storage::AppendOutcome> outcome = Append(ctx, session.id, pairs, res);
+  if (!outcome) return;
+  json indices = json::array();
+  for (const auto& item : outcome->items) indices.push_back(item.index);
+  WriteJson(res, 201, {{"accepted", outcome->accepted},
+                       {"duplicates", outcome->duplicates},
+                       {"indices", indices},
+                       {"session", BriefSession(ctx, session.id)}});
+}
+
+// NDJSON: one pair per line, possibly streamed in chunks. Valid lines are stored as each chunk
+// completes (one transaction per chunk); every line is answered with its index or its errors.
+void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session,
+                     const httplib::ContentReader& content, Response& res) {
+  const Units units = SessionUnits(session);
+  json results = json::array();
+  int accepted = 0, duplicates = 0, rejected = 0;
+  std::string pending;
+  std::int64_t line_number = 0;
+  bool failed = false;
+
+  auto flush = [&](std::vector<storage::NewPair>& batch, std::vector<std::size_t>& slots) {
+    if (batch.empty()) return true;
+    const std::optional<storage::AppendOutcome> outcome = Append(ctx, session.id, batch, res);
+    if (!outcome) return false;
+    for (std::size_t k = 0; k < slots.size(); ++k) {
+      results[slots[k]]["index"] = outcome->items[k].index;
+      if (outcome->items[k].duplicate) results[slots[k]]["duplicate"] = true;
+    }
+    accepted += outcome->accepted;
+    duplicates += outcome->duplicates;
+    batch.clear();
+    slots.clear();
+    return true;
+  };
+  auto take_lines = [&](bool final_chunk) {
+    std::vector<storage::NewPair> batch;
+    std::vector<std::size_t> slots;
+    std::size_t start = 0;
+    for (;;) {
+      std::size_t end = pending.find('\n', start);
+      if (end == std::string::npos) {
+        if (!final_chunk || start >= pending.size()) break;
+        end = pending.size();
+      }
+      std::string line = pending.substr(start, end - start);
+      start = end + 1;
+      ++line_number;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines
+      const json pair = json::parse(line, nullptr, false);
+      Result<storage::NewPair> parsed =
+          pair.is_discarded() ? Result<storage::NewPair>(Error::InvalidInput("", "malformed JSON"))
+                              : ToNewPair(pair, units, "");
+      results.push_back({{"line", line_number}});
+      if (!parsed) {
+        ++rejected;
+        results.back()["errors"] =
+            json::array({{{"path", parsed.error().path}, {"message", parsed.error().message}}});
+        continue;
+      }
+      batch.push_back(std::move(*parsed));
+      slots.push_back(results.size() - 1);
+    }
+    pending.erase(0, std::min(start, pending.size()));
+    return flush(batch, slots);
+  };
+
+  const bool read = content([&](const char* data, std::size_t length) {
+    pending.append(data, length);
+    if (!take_lines(false)) failed = true;
+    return !failed;
+  });
+  if (failed) return;  // the storage error is written; earlier chunks stay stored
+  if (!read) return WriteProblem(res, 400, "bad-request", "Bad request", "incomplete body");
+  if (!take_lines(true)) return;
+  const int status = accepted + duplicates == 0 && rejected > 0 ? 422 : 201;
+  WriteJson(res, status, {{"accepted", accepted},
+                          {"duplicates", duplicates},
+                          {"rejected", rejected},
+                          {"lines", results},
+                          {"session", BriefSession(ctx, session.id)}});
+}
+
+}  // namespace
+
+void PostPoses(DaemonContext& ctx, const Request& req, Response& res,
+               const httplib::ContentReader& content) {
+  const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
+  if (!session) return;
+  const std::string type = MediaType(req);
+  if (type == kNdjson) return PostPosesNdjson(ctx, *session, content, res);
+  if (type != kJson) {
+    return WriteProblem(res, 415, "unsupported-media-type", "Unsupported media type",
+                        "send application/json (one pair or {\"pairs\": [...]}) or "
+                        "application/x-ndjson (one pair per line)");
+  }
+  std::string body;
+  content([&](const char* data, std::size_t length) {
+    body.append(data, length);
+    return true;
+  });
+  const json parsed = json::parse(body, nullptr, false);
+  if (parsed.is_discarded()) {
+    return WriteProblem(res, 400, "bad-json", "Malformed JSON", "the body is not valid JSON");
+  }
+  PostPosesJson(ctx, *session, parsed, res);
+}
+
+void ListPoses(DaemonContext& ctx, const Request& req, Response& res) {
+  int limit = 0;
+  std::string cursor;
+  if (!ReadPageParams(req, res, &limit, &cursor)) return;
+  auto page = ctx.store->ListPairs(req.matches[1], limit, cursor);
+  if (!page) return WriteStorageError(res, page.status());
+  json pairs = json::array();
+  for (const storage::PairRecord& pair : page->items) pairs.push_back(PairToJson(pair));
+  WriteJson(res, 200, {{"pairs", pairs},
+                       {"next_cursor", page->next_cursor ? json(*page->next_cursor) : json(nullptr)}});
+}
+
+void PatchPose(DaemonContext& ctx, const Request& req, Response& res) {
+  const std::optional<json> body = ParseJsonBody(req, res);
+  if (!body) return;
+  if (!body->is_object() || !body->contains("excluded") || !(*body)["excluded"].is_boolean() ||
+      body->size() != 1) {
+    return WriteValidationErrors(
+        res, json::array({{{"path", "/excluded"}, {"message", "required: true or false, and only it"}}}));
+  }
+  std::int64_t index = 0;
+  try {
+    index = std::stoll(req.matches[2]);
+  } catch (const std::exception&) {
+    return WriteProblem(res, 404, "not-found", "Not found", "no such pose index");
+  }
+  auto pair = ctx.store->SetExcluded(req.matches[1], index, (*body)["excluded"].get<bool>());
+  if (!pair) return WriteStorageError(res, pair.status());
+  ctx.OnPairsChanged(req.matches[1]);
+  WriteJson(res, 200, PairToJson(*pair));
+}
+
+}  // namespace handeye::server

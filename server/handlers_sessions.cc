@@ -1,0 +1,82 @@
+#include "server/handlers.h"
+#include "server/http_util.h"
+#include "server/session_json.h"
+
+namespace handeye::server {
+
+using nlohmann::json;
+
+std::optional<storage::Session> SessionOr404(DaemonContext& ctx, const Request& req,
+                                             Response& res) {
+  auto session = ctx.store->GetSession(req.matches[1]);
+  if (!session) {
+    WriteStorageError(res, session.status());
+    return std::nullopt;
+  }
+  return *session;
+}
+
+std::optional<json> SessionDocument(DaemonContext& ctx, const storage::Session& session,
+                                    Response& res) {
+  auto status = ctx.status_cache.Get(*ctx.store, session);
+  if (!status) {
+    WriteStorageError(res, status.status());
+    return std::nullopt;
+  }
+  return SessionToJson(session, *status);
+}
+
+void CreateSession(DaemonContext& ctx, const Request& req, Response& res) {
+  const std::optional<json> body = ParseJsonBody(req, res);
+  if (!body) return;
+  Result<storage::SessionSpec> spec = ParseSessionSpec(*body);
+  if (!spec) return WriteValidationError(res, spec.error());
+  auto session = ctx.store->CreateSession(*spec);
+  if (!session) return WriteStorageError(res, session.status());
+  const std::optional<json> doc = SessionDocument(ctx, *session, res);
+  if (!doc) return;
+  res.set_header("Location", "/v1/sessions/" + session->id);
+  res.set_header("ETag", "\"" + std::to_string(session->revision) + "\"");
+  WriteJson(res, 201, *doc);
+}
+
+void ListSessions(DaemonContext& ctx, const Request& req, Response& res) {
+  int limit = 0;
+  std::string cursor;
+  if (!ReadPageParams(req, res, &limit, &cursor)) return;
+  auto page = ctx.store->ListSessions(limit, cursor);
+  if (!page) return WriteStorageError(res, page.status());
+  json sessions = json::array();
+  for (const storage::Session& session : page->items) {
+    const std::optional<json> doc = SessionDocument(ctx, session, res);
+    if (!doc) return;
+    sessions.push_back(*doc);
+  }
+  WriteJson(res, 200,
+            {{"sessions", sessions},
+             {"next_cursor", page->next_cursor ? json(*page->next_cursor) : json(nullptr)}});
+}
+
+void GetSession(DaemonContext& ctx, const Request& req, Response& res) {
+  const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
+  if (!session) return;
+  // Strong ETag from the revision: unchanged sessions cost one small read and no body.
+  const std::string etag = "\"" + std::to_string(session->revision) + "\"";
+  res.set_header("ETag", etag);
+  res.set_header("Cache-Control", "no-cache");
+  if (req.get_header_value("If-None-Match") == etag) {
+    res.status = 304;
+    return;
+  }
+  const std::optional<json> doc = SessionDocument(ctx, *session, res);
+  if (doc) WriteJson(res, 200, *doc);
+}
+
+void DeleteSession(DaemonContext& ctx, const Request& req, Response& res) {
+  const storage::Status status = ctx.store->DeleteSession(req.matches[1]);
+  if (!status.ok()) return WriteStorageError(res, status);
+  ctx.status_cache.Forget(req.matches[1]);
+  res.status = 204;
+}
+
+}  // namespace handeye::server

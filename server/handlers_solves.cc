@@ -1,0 +1,86 @@
+#include "server/handlers.h"
+#include "server/http_util.h"
+#include "server/session_json.h"
+#include "server/session_solver.h"
+
+namespace handeye::server {
+
+namespace {
+
+using nlohmann::json;
+
+void WriteNotReady(Response& res, const std::string& reason) {
+  WriteProblem(res, 409, "not-ready", "No calibration yet", reason);
+}
+
+}  // namespace
+
+void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
+  const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
+  if (!session) return;
+  json body = nullptr;
+  if (!req.body.empty()) {
+    const std::optional<json> parsed = ParseJsonBody(req, res);
+    if (!parsed) return;
+    body = *parsed;
+  }
+  Result<storage::SolverSettings> settings = ParseSolveRequest(body, session->spec.solver);
+  if (!settings) return WriteValidationError(res, settings.error());
+  auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
+  if (!outcome) return WriteStorageError(res, outcome.status());
+  ctx.metrics.RecordSolve("manual", std::string(storage::SessionStateName(outcome->state)),
+                          outcome->seconds);
+  if (outcome->state != storage::SessionState::kSolved) {
+    if (outcome->state == storage::SessionState::kDegenerate) return WriteNotReady(res, outcome->reason);
+    return WriteProblem(res, 500, "solve-failed", "Solve failed", outcome->reason);
+  }
+  WriteJson(res, 200, outcome->calibration);
+}
+
+void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
+  const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
+  if (!session) return;
+  auto latest = ctx.store->LatestSolve(session->id);
+  if (!latest) return WriteStorageError(res, latest.status());
+  if (!*latest) {
+    auto status = ctx.status_cache.Get(*ctx.store, *session);
+    if (!status) return WriteStorageError(res, status.status());
+    const std::string reason = !session->state_reason.empty() ? session->state_reason
+                               : status->diagnostics.ready
+                                   ? "ready: the solve is queued or running"
+                                   : status->diagnostics.reason;
+    return WriteNotReady(res, reason);
+  }
+  res.set_header("ETag", "\"" + std::to_string(session->revision) + "\"");
+  res.status = 200;
+  res.set_content((*latest)->calibration_json, kJson);
+}
+
+void ListSolves(DaemonContext& ctx, const Request& req, Response& res) {
+  int limit = 0;
+  std::string cursor;
+  if (!ReadPageParams(req, res, &limit, &cursor)) return;
+  auto page = ctx.store->ListSolves(req.matches[1], limit, cursor);
+  if (!page) return WriteStorageError(res, page.status());
+  json solves = json::array();
+  for (const storage::SolveRecord& solve : page->items) solves.push_back(SolveSummaryJson(solve));
+  WriteJson(res, 200, {{"solves", solves},
+                       {"next_cursor", page->next_cursor ? json(*page->next_cursor) : json(nullptr)}});
+}
+
+void GetSolve(DaemonContext& ctx, const Request& req, Response& res) {
+  std::int64_t number = 0;
+  try {
+    number = std::stoll(req.matches[2]);
+  } catch (const std::exception&) {
+    return WriteProblem(res, 404, "not-found", "Not found", "no such solve");
+  }
+  auto solve = ctx.store->GetSolve(req.matches[1], number);
+  if (!solve) return WriteStorageError(res, solve.status());
+  json doc = SolveSummaryJson(*solve);
+  doc["options"] = json::parse(solve->options_json, nullptr, false);
+  doc["calibration"] = json::parse(solve->calibration_json, nullptr, false);
+  WriteJson(res, 200, doc);
+}
+
+}  // namespace handeye::server

@@ -1,0 +1,127 @@
+#include "server/http_util.h"
+
+#include <algorithm>
+#include <cctype>
+#include <ctime>
+
+namespace handeye::server {
+
+using nlohmann::json;
+
+void WriteJson(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  // Invalid UTF-8 from a client is echoed replaced, never a thrown exception.
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), kJson);
+}
+
+void WriteProblem(httplib::Response& res, int status, const std::string& slug,
+                  const std::string& title, const std::string& detail, const json& errors) {
+  json body = {{"type", "https://handeye.dev/problems/" + slug},
+               {"title", title},
+               {"status", status},
+               {"detail", detail}};
+  if (!errors.empty()) body["errors"] = errors;
+  res.status = status;
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), kProblemJson);
+}
+
+void WriteValidationErrors(httplib::Response& res, const json& errors) {
+  const std::string detail = errors.size() == 1
+                                 ? errors[0].value("path", "") + ": " + errors[0].value("message", "")
+                                 : std::to_string(errors.size()) + " invalid fields";
+  WriteProblem(res, 422, "invalid-input", "Invalid input", detail, errors);
+}
+
+void WriteValidationError(httplib::Response& res, const Error& error) {
+  WriteValidationErrors(res, json::array({{{"path", error.path}, {"message", error.message}}}));
+}
+
+void WriteStorageError(httplib::Response& res, const storage::Status& status) {
+  using storage::StorageError;
+  switch (status.code()) {
+    case StorageError::kNotFound:
+      return WriteProblem(res, 404, "not-found", "Not found", status.message());
+    case StorageError::kConflict:
+      return WriteProblem(res, 409, "conflict", "Conflict", status.message());
+    case StorageError::kDuplicate:
+      return WriteProblem(res, 409, "duplicate", "Duplicate", status.message());
+    case StorageError::kFull:
+      return WriteProblem(res, 507, "storage-full", "Insufficient storage",
+                          "the database is full; nothing of this request was stored: " +
+                              status.message());
+    case StorageError::kReadOnly:
+      return WriteProblem(res, 503, "read-only", "Storage is read-only", status.message());
+    case StorageError::kIo:
+      return WriteProblem(res, 503, "storage-unavailable", "Storage unavailable", status.message());
+    case StorageError::kInvalid:
+      return WriteProblem(res, 400, "bad-request", "Bad request", status.message());
+    case StorageError::kCorrupt:
+    case StorageError::kOk:
+      break;
+  }
+  WriteProblem(res, 500, "storage-error", "Storage error", status.message());
+}
+
+std::string MediaType(const httplib::Request& req) {
+  std::string type = req.get_header_value("Content-Type");
+  type = type.substr(0, type.find(';'));
+  type.erase(std::remove_if(type.begin(), type.end(), [](unsigned char c) { return std::isspace(c); }),
+             type.end());
+  std::transform(type.begin(), type.end(), type.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return type;
+}
+
+std::optional<json> ParseJsonBody(const httplib::Request& req, httplib::Response& res) {
+  const std::string type = MediaType(req);
+  if (type != kJson) {
+    WriteProblem(res, 415, "unsupported-media-type", "Unsupported media type",
+                 "send Content-Type: application/json" +
+                     std::string(type.empty() ? "" : " (got " + type + ")"));
+    return std::nullopt;
+  }
+  try {
+    return json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    WriteProblem(res, 400, "bad-json", "Malformed JSON", e.what());
+  } catch (const json::exception& e) {
+    WriteProblem(res, 400, "bad-json", "Malformed JSON", e.what());
+  }
+  return std::nullopt;
+}
+
+bool ReadPageParams(const httplib::Request& req, httplib::Response& res, int* limit,
+                    std::string* cursor) {
+  *limit = 100;
+  if (req.has_param("limit")) {
+    const std::string text = req.get_param_value("limit");
+    int value = 0;
+    std::size_t used = 0;
+    try {
+      value = std::stoi(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != text.size() || value < 1 || value > 1000) {
+      WriteProblem(res, 400, "bad-request", "Bad request",
+                   "limit must be an integer from 1 to 1000, got '" + text + "'",
+                   json::array({{{"path", "?limit"}, {"message", "must be 1..1000"}}}));
+      return false;
+    }
+    *limit = value;
+  }
+  *cursor = req.has_param("cursor") ? req.get_param_value("cursor") : "";
+  return true;
+}
+
+std::string FormatTime(std::int64_t unix_ms) {
+  const std::time_t seconds = static_cast<std::time_t>(unix_ms / 1000);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char buffer[40];
+  const std::size_t n = std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &utc);
+  std::snprintf(buffer + n, sizeof buffer - n, ".%03dZ", static_cast<int>(unix_ms % 1000));
+  return buffer;
+}
+
+}  // namespace handeye::server

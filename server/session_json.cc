@@ -1,0 +1,203 @@
+#include "server/session_json.h"
+
+#include <cmath>
+
+#include "api/calibration_json.h"
+#include "api/dataset_json.h"
+#include "api/pose_json.h"
+#include "server/http_util.h"
+
+namespace handeye::server {
+
+namespace {
+
+using nlohmann::json;
+
+Error Invalid(const std::string& path, const std::string& message) {
+  return Error::InvalidInput(path, message);
+}
+
+// Rejects keys outside `allowed` at `path`.
+std::optional<Error> UnknownKey(const json& object, const std::string& path,
+                                std::initializer_list<const char*> allowed) {
+  for (const auto& [key, value] : object.items()) {
+    bool known = false;
+    for (const char* name : allowed) known = known || key == name;
+    if (!known) return Invalid(JsonPointerChild(path, key), "unknown field '" + key + "'");
+  }
+  return std::nullopt;
+}
+
+std::optional<Error> ReadString(const json& object, const std::string& path, const char* key,
+                                std::string* out) {
+  if (!object.contains(key)) return std::nullopt;
+  if (!object[key].is_string()) return TypeError(JsonPointerChild(path, key), "string", object[key]);
+  *out = object[key].get<std::string>();
+  return std::nullopt;
+}
+
+std::optional<Error> ReadBool(const json& object, const std::string& path, const char* key,
+                              bool* out) {
+  if (!object.contains(key)) return std::nullopt;
+  if (!object[key].is_boolean()) return TypeError(JsonPointerChild(path, key), "boolean", object[key]);
+  *out = object[key].get<bool>();
+  return std::nullopt;
+}
+
+std::optional<Error> ReadAngle(const json& object, const std::string& path, const char* key,
+                               double* out) {
+  if (!object.contains(key)) return std::nullopt;
+  const json& v = object[key];
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0 ||
+      v.get<double>() > 180) {
+    return Invalid(JsonPointerChild(path, key), "must be a number of degrees from 0 to 180");
+  }
+  *out = v.get<double>();
+  return std::nullopt;
+}
+
+std::optional<Error> ReadSolverSettings(const json& solver, const std::string& path,
+                                        storage::SolverSettings* out) {
+  if (!solver.is_object()) return TypeError(path, "object", solver);
+  if (auto e = UnknownKey(solver, path, {"method", "translation_norm", "refine"})) return e;
+  if (auto e = ReadString(solver, path, "method", &out->method)) return e;
+  if (!ParseMethod(out->method)) {
+    return Invalid(path + "/method", "unknown method '" + out->method +
+                                         "' (expected idq, cdq, tsai or park)");
+  }
+  if (auto e = ReadString(solver, path, "translation_norm", &out->translation_norm)) return e;
+  if (!ParseTranslationNorm(out->translation_norm)) {
+    return Invalid(path + "/translation_norm", "unknown translation norm '" +
+                                                   out->translation_norm + "' (expected linf or l2)");
+  }
+  return ReadBool(solver, path, "refine", &out->refine);
+}
+
+}  // namespace
+
+Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
+  if (!body.is_object()) return TypeError("", "object", body);
+  if (auto e = UnknownKey(body, "", {"name", "configuration", "units", "pairing", "solver",
+                                     "auto_solve"})) {
+    return *e;
+  }
+  storage::SessionSpec spec;
+  if (auto e = ReadString(body, "", "name", &spec.name)) return *e;
+  if (spec.name.size() > 200) return Invalid("/name", "must be at most 200 characters");
+  if (!body.contains("configuration")) return Invalid("/configuration", "is required");
+  std::string configuration;
+  if (auto e = ReadString(body, "", "configuration", &configuration)) return *e;
+  Result<Configuration> parsed = ParseConfiguration(configuration);
+  if (!parsed) return Invalid("/configuration", parsed.error().message);
+  spec.configuration = *parsed;
+  if (body.contains("units")) {
+    Result<Units> units = ParseUnits(body["units"], "/units");
+    if (!units) return units.error();
+    spec.length_unit = LengthUnitName(units->length);
+    spec.angle_unit = AngleUnitName(units->angle);
+  }
+  if (body.contains("pairing")) {
+    std::string pairing;
+    if (auto e = ReadString(body, "", "pairing", &pairing)) return *e;
+    Result<Pairing> p = ParsePairing(pairing);
+    if (!p) return Invalid("/pairing", p.error().message);
+    spec.pairing = *p;
+  }
+  if (body.contains("solver")) {
+    if (auto e = ReadSolverSettings(body["solver"], "/solver", &spec.solver)) return *e;
+  }
+  if (body.contains("auto_solve")) {
+    const json& a = body["auto_solve"];
+    if (!a.is_object()) return TypeError("/auto_solve", "object", a);
+    if (auto e = UnknownKey(a, "/auto_solve", {"enabled", "min_rotation_deg", "min_axis_angle_deg"}))
+      return *e;
+    if (auto e = ReadBool(a, "/auto_solve", "enabled", &spec.auto_solve.enabled)) return *e;
+    if (auto e = ReadAngle(a, "/auto_solve", "min_rotation_deg", &spec.auto_solve.min_rotation_deg))
+      return *e;
+    if (auto e = ReadAngle(a, "/auto_solve", "min_axis_angle_deg",
+                           &spec.auto_solve.min_axis_angle_deg))
+      return *e;
+  }
+  return spec;
+}
+
+Result<storage::SolverSettings> ParseSolveRequest(const json& body,
+                                                  const storage::SolverSettings& defaults) {
+  storage::SolverSettings settings = defaults;
+  if (body.is_null()) return settings;
+  if (auto e = ReadSolverSettings(body, "", &settings)) return *e;
+  return settings;
+}
+
+json SessionToJson(const storage::Session& s, const SessionStatus& status) {
+  const Diagnostics& d = status.diagnostics;
+  return {{"id", s.id},
+          {"name", s.spec.name},
+          {"configuration", storage::ConfigurationName(s.spec.configuration)},
+          {"units", {{"length", s.spec.length_unit}, {"angle", s.spec.angle_unit}}},
+          {"pairing", storage::PairingName(s.spec.pairing)},
+          {"solver",
+           {{"method", s.spec.solver.method},
+            {"translation_norm", s.spec.solver.translation_norm},
+            {"refine", s.spec.solver.refine}}},
+          {"auto_solve",
+           {{"enabled", s.spec.auto_solve.enabled},
+            {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},
+            {"min_axis_angle_deg", s.spec.auto_solve.min_axis_angle_deg}}},
+          {"pose_count", status.pose_count},
+          {"excluded_count", status.excluded_count},
+          {"motion_count", d.motion_count},
+          {"usable_motion_count", d.usable_motion_count},
+          {"state", storage::SessionStateName(s.state)},
+          {"state_reason", s.state_reason},
+          {"readiness", {{"ready", d.ready}, {"reason", d.reason}}},
+          {"diagnostics",
+           {{"conditioning", d.conditioning},
+            {"max_axis_angle_deg", d.max_axis_angle_deg},
+            {"translation_rank_sv", d.translation_rank_sv},
+            {"warnings", d.warnings}}},
+          {"latest_solve", status.latest_solve},
+          {"solve_count", s.solve_count},
+          {"revision", s.revision},
+          {"created_at", FormatTime(s.created_at_ms)},
+          {"updated_at", FormatTime(s.updated_at_ms)}};
+}
+
+json PairToJson(const storage::PairRecord& pair) {
+  json received = json::parse(pair.received_json, nullptr, false);
+  auto matrix = [](const Pose& T) {
+    json rows = json::array();
+    for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
+    return json{{"matrix", rows}};
+  };
+  return {{"index", pair.index},
+          {"id", pair.client_id ? json(*pair.client_id) : json(nullptr)},
+          {"robot", received.is_object() ? received.value("robot", json()) : json()},
+          {"camera", received.is_object() ? received.value("camera", json()) : json()},
+          {"excluded", pair.excluded},
+          {"received_at", FormatTime(pair.received_at_ms)},
+          {"canonical", {{"robot", matrix(pair.T_base_flange)}, {"camera", matrix(pair.T_cam_target)}}}};
+}
+
+json SolveSummaryJson(const storage::SolveRecord& solve) {
+  json summary = {{"number", solve.number},
+                  {"trigger", storage::SolveTriggerName(solve.trigger)},
+                  {"method", solve.method},
+                  {"created_at", FormatTime(solve.created_at_ms)}};
+  const json doc = json::parse(solve.calibration_json, nullptr, false);
+  if (doc.is_object()) {
+    for (const char* key : {"X", "pose_count", "motions_used", "translation_norm", "duration_ms"}) {
+      if (doc.contains(key)) summary[key] = doc[key];
+    }
+    if (doc.contains("residuals")) {
+      const json& r = doc["residuals"];
+      for (const char* key : {"rotation_deg", "translation", "pose_rotation_deg", "pose_translation",
+                              "linf"}) {
+        if (r.contains(key)) summary["residuals"][key] = r[key];
+      }
+    }
+  }
+  return summary;
+}
+
+}  // namespace handeye::server

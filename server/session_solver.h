@@ -1,0 +1,46 @@
+// Solving a stored session: stored pairs -> solver input -> calibration document, and the state
+// the session moves to. Shared by POST .../solve and the background scheduler.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "solver/calibrate.h"
+#include "storage/records.h"
+#include "storage/store.h"
+
+namespace handeye::server {
+
+// The included pairs in arrival order (PosePair::index = stored index) and every pair's client id
+// by index ("" when none).
+struct SolverInput {
+  std::vector<PosePair> pairs;
+  std::vector<std::string> ids;
+  std::int64_t excluded = 0;
+};
+SolverInput ToSolverInput(const std::vector<storage::PairRecord>& records);
+
+CalibrationOptions OptionsFor(const storage::Session& session,
+                              const storage::SolverSettings& settings);
+
+// Readiness (algorithms.md section 5) of the included pairs with the session's thresholds.
+Diagnostics Readiness(const storage::Session& session, const SolverInput& input);
+
+struct SolveOutcome {
+  storage::SessionState state = storage::SessionState::kFailed;
+  std::string reason;            // for degenerate / failed
+  nlohmann::json calibration;    // the document when solved, else null
+  double seconds = 0.0;
+};
+SolveOutcome SolveSession(const storage::Session& session, const SolverInput& input,
+                          const storage::SolverSettings& settings);
+
+// Runs a solve on the store's current data and records it: a solved outcome is stored as a solve
+// (with the session's new state in the same transaction), a degenerate or failed one as the
+// session's state and reason. Returns the outcome, or the storage failure.
+storage::StoreResult<SolveOutcome> SolveAndRecord(storage::Store& store, const std::string& id,
+                                                  storage::SolveTrigger trigger,
+                                                  const std::optional<storage::SolverSettings>& settings);
+
+}  // namespace handeye::server

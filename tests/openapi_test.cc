@@ -1,0 +1,94 @@
+// The embedded OpenAPI document (api/openapi_document.h): it is api/openapi.yaml byte for byte,
+// an OpenAPI 3.1 document, and it describes every route of the HTTP contract (api.md) and method.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "api/openapi_document.h"
+
+namespace handeye {
+namespace {
+
+struct Route {
+  std::string_view path;
+  std::vector<std::string_view> methods;
+};
+
+// Every route of api.md, with the methods it answers.
+const std::vector<Route> kRoutes = {
+    {"/v1/sessions", {"get", "post"}},
+    {"/v1/sessions/{id}", {"get", "delete"}},
+    {"/v1/sessions/{id}/poses", {"get", "post"}},
+    {"/v1/sessions/{id}/poses/{index}", {"patch"}},
+    {"/v1/sessions/{id}/solve", {"post"}},
+    {"/v1/sessions/{id}/calibration", {"get"}},
+    {"/v1/sessions/{id}/solves", {"get"}},
+    {"/v1/sessions/{id}/solves/{n}", {"get"}},
+    {"/healthz", {"get"}},
+    {"/readyz", {"get"}},
+    {"/metrics", {"get"}},
+    {"/v1/openapi.yaml", {"get"}},
+    {"/", {"get"}},
+};
+
+// The YAML block of one path item under `paths:`: its key line and the lines after it indented by
+// at least four spaces (blank lines included), or "" when the document has no such path.
+std::string_view PathItem(std::string_view doc, std::string_view path) {
+  const std::string key = "\n  " + std::string(path) + ":\n";
+  const std::size_t begin = doc.find(key);
+  if (begin == std::string_view::npos) return {};
+  std::size_t end = begin + key.size();
+  while (end < doc.size()) {
+    const std::string_view line = doc.substr(end, doc.find('\n', end) - end);
+    if (!line.empty() && !line.starts_with("    ")) break;
+    end += line.size() + 1;
+  }
+  return doc.substr(begin, end - begin);
+}
+
+TEST(OpenApiTest, IsAnOpenApi31Document) {
+  const std::string_view doc = OpenApiYaml();
+  EXPECT_TRUE(doc.starts_with("openapi: 3.1")) << doc.substr(0, 40);
+  EXPECT_NE(doc.find("\npaths:\n"), std::string_view::npos);
+  EXPECT_NE(doc.find("\ncomponents:\n"), std::string_view::npos);
+  EXPECT_EQ(kOpenApiYaml[doc.size()], '\0');
+}
+
+TEST(OpenApiTest, IsTheSourceFileByteForByte) {
+  std::ifstream in(HANDEYE_TEST_DATA_DIR "/../../api/openapi.yaml", std::ios::binary);
+  ASSERT_TRUE(in) << "cannot open api/openapi.yaml";
+  std::ostringstream source;
+  source << in.rdbuf();
+  EXPECT_EQ(OpenApiYaml(), source.str());
+}
+
+TEST(OpenApiTest, DescribesEveryRouteWithItsMethods) {
+  const std::string_view doc = OpenApiYaml();
+  for (const Route& route : kRoutes) {
+    const std::string_view item = PathItem(doc, route.path);
+    ASSERT_FALSE(item.empty()) << "no path item for " << route.path;
+    for (std::string_view method : route.methods) {
+      EXPECT_NE(item.find("\n    " + std::string(method) + ":\n"), std::string_view::npos)
+          << route.path << " has no " << method << " operation";
+    }
+  }
+}
+
+TEST(OpenApiTest, DescribesTheSharedShapes) {
+  const std::string_view doc = OpenApiYaml();
+  for (std::string_view schema :
+       {"Pose", "Pair", "SessionCreate", "Session", "Calibration", "Problem", "StoredPair",
+        "SolveSummary", "Solve", "IngestResult", "NdjsonIngestResult"}) {
+    EXPECT_NE(doc.find("\n    " + std::string(schema) + ":\n"), std::string_view::npos) << schema;
+  }
+  EXPECT_NE(doc.find("scheme: bearer"), std::string_view::npos);
+  EXPECT_NE(doc.find("application/problem+json"), std::string_view::npos);
+  EXPECT_NE(doc.find("application/x-ndjson"), std::string_view::npos);
+}
+
+}  // namespace
+}  // namespace handeye
