@@ -17,3 +17,11 @@ endif()
 add_executable(storage_bench storage_bench.cc)
 target_link_libraries(storage_bench PRIVATE handeye_storage SQLite::SQLite3 benchmark::benchmark
                       handeye_warnings)
+
+# The reference server of bench/http_bench.sh: cpp-httplib answering a fixed JSON body on GET and
+# POST, configured like handeyed (8 threads, keep-alive, TCP_NODELAY on the listening socket).
+pkg_check_modules(HTTPLIB_BENCH REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(Threads REQUIRED)
+add_executable(bare_http_server bare_server.cc)
+target_link_libraries(bare_http_server PRIVATE PkgConfig::HTTPLIB_BENCH Threads::Threads
+                      handeye_warnings)

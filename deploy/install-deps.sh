@@ -15,7 +15,7 @@ PACKAGES=(
   libceres-dev
   coinor-libclp-dev
   libcli11-dev
-  curl
+  curl jq
 )
 # Extra packages (e.g. EXTRA_PACKAGES="chromium wrk") for CI or benchmarks.
 read -r -a EXTRA <<<"${EXTRA_PACKAGES:-}"

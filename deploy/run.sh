@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
-# One command from a fresh Debian 12 machine: install what is missing, build, and run handeye.
-# Until the daemon lands, this solves the bundled example data set (real data, ETH ASL robot arm
-# with an Intel SR300 on the flange) and prints the calibration document. Arguments after the
-# script replace the example: ./deploy/run.sh solve my_dataset.json --method cdq
+# One command from a fresh Debian 12 machine: install what is missing, build, and start the daemon
+# on 127.0.0.1:8080 with its SQLite database in ./data/handeye.db (Ctrl-C stops it cleanly).
+# Extra arguments go to handeyed (./deploy/run.sh --listen 0.0.0.0:8080 --config cell.json);
+# `./deploy/run.sh handeye ARGS...` runs the command-line tool instead
+# (./deploy/run.sh handeye solve examples/ethz_sr300_eye_in_hand.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./deploy/install-deps.sh
 ./deploy/build.sh
-if [ $# -eq 0 ]; then
-  set -- solve examples/ethz_sr300_eye_in_hand.json
+BUILD_DIR=${BUILD_DIR:-build}
+if [ "${1:-}" = "handeye" ]; then
+  shift
+  exec "$BUILD_DIR/tools/handeye" "$@"
 fi
-exec "${BUILD_DIR:-build}/tools/handeye" "$@"
+mkdir -p data
+exec "$BUILD_DIR/server/handeyed" --listen "${HANDEYE_LISTEN:-127.0.0.1:8080}" \
+  --db "${HANDEYE_DB:-./data/handeye.db}" "$@"

@@ -10,7 +10,8 @@ target_include_directories(handeye_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_cli PUBLIC handeye_api PRIVATE handeye_warnings)
 
 add_executable(handeye handeye_main.cc)
-target_link_libraries(handeye PRIVATE handeye_cli handeye_paper_experiments CLI11::CLI11
+target_link_libraries(handeye PRIVATE handeye_cli handeye_paper_experiments handeye_backup_command
+                      CLI11::CLI11
                       handeye_warnings)
 install(TARGETS handeye RUNTIME DESTINATION bin)
 

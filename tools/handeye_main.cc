@@ -6,6 +6,7 @@
 #include "api/calibration_json.h"
 #include "api/dataset_json.h"
 
+#include "tools/backup_command.h"
 #include "tools/paper_experiments.h"
 #include "tools/solve_command.h"
 
@@ -54,6 +55,14 @@ void AddSimulateCommand(CLI::App& app, handeye::PaperExperimentOptions& options,
   paper->callback([&] { status = handeye::RunPaperExperiments(options, std::cout); });
 }
 
+void AddBackupCommand(CLI::App& app, std::string& db, std::string& out, int& status) {
+  CLI::App* backup = app.add_subcommand(
+      "backup", "Copy a handeyed database consistently, even while the daemon runs");
+  backup->add_option("DB", db, "The database file (e.g. ./data/handeye.db)")->required();
+  backup->add_option("OUT", out, "The copy to write (replaced atomically)")->required();
+  backup->callback([&] { status = handeye::RunBackupCommand(db, out, std::cerr); });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -65,6 +74,8 @@ int main(int argc, char** argv) {
   SolveFlags solve_flags;
   AddSolveCommand(app, solve_options, solve_flags, status);
   AddSimulateCommand(app, paper_options, status);
+  std::string backup_db, backup_out;
+  AddBackupCommand(app, backup_db, backup_out, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
