@@ -79,8 +79,8 @@ TEST_P(PublishedX, L2MethodsLandNearThePublishedX) {
 INSTANTIATE_TEST_SUITE_P(Sets, PublishedX,
                          ::testing::Values(PublishedCase{"visp_franka_eye_in_hand", 0.1, 1e-3},
                                            PublishedCase{"visp_franka_eye_to_hand", 0.3, 2.5e-3}),
-                         [](const ::testing::TestParamInfo<PublishedCase>& info) {
-                           return std::string(info.param.folder);
+                         [](const ::testing::TestParamInfo<PublishedCase>& param_info) {
+                           return std::string(param_info.param.folder);
                          });
 
 TEST(RealData, IdqLinfIsTheChebyshevOptimumOnRealData) {
