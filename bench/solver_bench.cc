@@ -105,7 +105,7 @@ void BM_Eigen4x4(benchmark::State& state) {
 }
 
 // IDQ's stages on their own, to attribute its time: sign normalisation to dual quaternions, the
-// real part (4x4 accumulation and eigen-decomposition), and the L∞ LP alone on IDQ's (LZ, c).
+// real part (streaming QR of the stacked K and a 4x4 SVD), and the L∞ LP alone on IDQ's (LZ, c).
 void BM_IdqNormalise(benchmark::State& state, Pairing pairing) {
   const std::vector<Motion>& motions = MotionsFor(static_cast<int>(state.range(0)), pairing);
   for (auto _ : state) {
@@ -125,28 +125,10 @@ void BM_IdqRealPart(benchmark::State& state, Pairing pairing) {
   SetMotionCounters(state, motions.size());
 }
 
-// Builds the translation step's (LZ, c) exactly as idq.cc does.
-std::pair<Eigen::MatrixXd, Eigen::VectorXd> IdqTranslationSystem(
-    const std::vector<MotionDualQuats>& dual_quats, const QuatWxyz& q) {
-  Eigen::Matrix4d basis = Eigen::Matrix4d::Identity();
-  Eigen::HouseholderQR<Eigen::Vector4d> qr(q);
-  basis = qr.householderQ() * basis;
-  const Eigen::Matrix<double, 4, 3> Z = basis.rightCols<3>();
-  const Eigen::Index n = static_cast<Eigen::Index>(dual_quats.size());
-  Eigen::MatrixXd LZ(4 * n, 3);
-  Eigen::VectorXd c(4 * n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const MotionDualQuats& m = dual_quats[static_cast<std::size_t>(i)];
-    LZ.middleRows<4>(4 * i) = KMatrix(m.a.real, m.b.real) * Z;
-    c.segment<4>(4 * i) = -KMatrix(m.a.dual, m.b.dual) * q;
-  }
-  return {std::move(LZ), std::move(c)};
-}
-
 void BM_ChebyshevLp(benchmark::State& state, Pairing pairing) {
   const std::vector<Motion>& motions = MotionsFor(static_cast<int>(state.range(0)), pairing);
   const std::vector<MotionDualQuats> dual_quats = NormalisedMotionDualQuats(motions);
-  const auto [LZ, c] = IdqTranslationSystem(dual_quats, IdqRealPart(dual_quats).q);
+  const auto [Z, LZ, c] = BuildIdqTranslationSystem(dual_quats, IdqRealPart(dual_quats).q);
   for (auto _ : state) {
     Result<ChebyshevFit> fit = SolveChebyshev(LZ, c);
     if (!fit) {

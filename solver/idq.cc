@@ -30,17 +30,21 @@ IdqRotation IdqRealPart(std::span<const MotionDualQuats> motions) {
   return {q, svd.singularValues()};
 }
 
-Result<IdqDualPart> IdqDualPartFor(std::span<const MotionDualQuats> motions, const QuatWxyz& q,
-                                   TranslationNorm norm) {
+IdqTranslationSystem BuildIdqTranslationSystem(std::span<const MotionDualQuats> motions,
+                                               const QuatWxyz& q) {
   const Eigen::Index n = static_cast<Eigen::Index>(motions.size());
-  const Eigen::Matrix<double, 4, 3> Z = ComplementBasis(q);
-  Eigen::MatrixXd LZ(4 * n, 3);
-  Eigen::VectorXd c(4 * n);
+  IdqTranslationSystem system{ComplementBasis(q), Eigen::MatrixXd(4 * n, 3), Eigen::VectorXd(4 * n)};
   for (Eigen::Index i = 0; i < n; ++i) {
     const MotionDualQuats& m = motions[static_cast<std::size_t>(i)];
-    LZ.middleRows<4>(4 * i) = KMatrix(m.a.real, m.b.real) * Z;
-    c.segment<4>(4 * i) = -KMatrix(m.a.dual, m.b.dual) * q;
+    system.LZ.middleRows<4>(4 * i) = KMatrix(m.a.real, m.b.real) * system.Z;
+    system.c.segment<4>(4 * i) = -KMatrix(m.a.dual, m.b.dual) * q;
   }
+  return system;
+}
+
+Result<IdqDualPart> IdqDualPartFor(std::span<const MotionDualQuats> motions, const QuatWxyz& q,
+                                   TranslationNorm norm) {
+  const auto [Z, LZ, c] = BuildIdqTranslationSystem(motions, q);
   Eigen::Vector3d y;
   if (norm == TranslationNorm::kL2) {
     y = LZ.colPivHouseholderQr().solve(c);

@@ -21,6 +21,16 @@ struct IdqRotation {
 };
 IdqRotation IdqRealPart(std::span<const MotionDualQuats> motions);
 
+// Step 2's linear system for a given q, with the constraint eliminated: q' = Z y (Z a 4x3
+// orthonormal basis of q's complement) and the rows L Z y = c, c = -L' q (4 per motion).
+struct IdqTranslationSystem {
+  Eigen::Matrix<double, 4, 3> Z;
+  Eigen::MatrixXd LZ;
+  Eigen::VectorXd c;
+};
+IdqTranslationSystem BuildIdqTranslationSystem(std::span<const MotionDualQuats> motions,
+                                               const QuatWxyz& q);
+
 // The dual part q' for a given q, and its L∞ residual τ = max |L q' - c|.
 struct IdqDualPart {
   QuatWxyz q_dual;
