@@ -13,10 +13,14 @@ option(HANDEYE_WERROR "Treat compiler warnings as errors (CI builds)" OFF)
 set(HANDEYE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 option(HANDEYE_BUILD_TESTS "Build the test suite" ON)
 option(HANDEYE_BUILD_BENCH "Build the benchmarks" ON)
+option(HANDEYE_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 add_library(handeye_warnings INTERFACE)
 target_compile_options(handeye_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual)
+                       -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+                       # Embedded assets (OpenAPI, dashboard) are long string literals; GCC and
+                       # Clang take any length, the 65536 of -Wpedantic is a portability note.
+                       -Wno-overlength-strings)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105329).
   target_compile_options(handeye_warnings INTERFACE -Wno-restrict)
@@ -27,6 +31,9 @@ endif()
 if(HANDEYE_SANITIZE)
   add_compile_options(-fsanitize=${HANDEYE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${HANDEYE_SANITIZE})
+endif()
+if(HANDEYE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzers in all our code
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -45,7 +52,11 @@ if(HANDEYE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+if(HANDEYE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(HANDEYE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+add_subdirectory(deploy)

@@ -49,6 +49,24 @@ json ResidualsJson(const Calibration& c, LengthUnit unit, const std::vector<std:
   return j;
 }
 
+// Standard deviations of X (refine.h's error coordinates) in degrees and the session's unit.
+json UncertaintyJson(const Calibration& c, LengthUnit unit) {
+  if (!c.refinement || !c.refinement->uncertainty) return nullptr;
+  const PoseUncertainty& u = *c.refinement->uncertainty;
+  const Eigen::Vector3d r = u.rotation_std_rad(), t = u.translation_std_m() / MetresPer(unit);
+  return {{"rotation_deg",
+           {{"x", RadToDeg(r.x())},
+            {"y", RadToDeg(r.y())},
+            {"z", RadToDeg(r.z())},
+            {"total", RadToDeg(u.rotation_total_rad())}}},
+          {"translation",
+           {{"x", t.x()},
+            {"y", t.y()},
+            {"z", t.z()},
+            {"total", u.translation_total_m() / MetresPer(unit)},
+            {"unit", LengthUnitName(unit)}}}};
+}
+
 json DiagnosticsJson(const Diagnostics& d) {
   return {{"conditioning", d.conditioning},
           {"max_axis_angle_deg", d.max_axis_angle_deg},
@@ -90,7 +108,7 @@ json CalibrationToJson(const Calibration& c, LengthUnit unit, const std::vector<
   const bool idq = c.options.method == Method::kIdq;
   return {{"method", MethodName(c.options.method)},
           {"translation_norm", idq ? json(NormName(c.options.translation_norm)) : json(nullptr)},
-          {"refined", false},
+          {"refined", c.refinement.has_value()},
           {"configuration", ConfigurationName(c.options.configuration)},
           {"pairing", PairingName(c.options.pairing)},
           {"pose_count", c.pose_count},
@@ -101,7 +119,7 @@ json CalibrationToJson(const Calibration& c, LengthUnit unit, const std::vector<
           {"residuals", ResidualsJson(c, unit, ids)},
           {"diagnostics", DiagnosticsJson(c.diagnostics)},
           {"estimates", std::move(estimates)},
-          {"uncertainty", nullptr},
+          {"uncertainty", UncertaintyJson(c, unit)},
           {"duration_ms", c.duration_ms}};
 }
 

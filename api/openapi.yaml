@@ -69,8 +69,8 @@ info:
 
     ## Authentication
 
-    When the daemon is configured with API tokens, every route except `/healthz`, `/readyz` and the
-    dashboard page `/` (which asks for a token itself) needs `Authorization: Bearer <token>`. Each token has one role, and each role includes the ones before it:
+    When the daemon is configured with API tokens, every route except `/healthz`, `/readyz`, the
+    dashboard page `/` and its files `/ui/{file}` (the page asks for a token itself) needs `Authorization: Bearer <token>`. Each token has one role, and each role includes the ones before it:
     `read` (every `GET`), `write` (create sessions, post poses, `PATCH` poses, solve) and `admin`
     (`DELETE`). A missing or unknown token gets `401` (with `WWW-Authenticate: Bearer`), a token whose
     role is too low `403`. With no tokens configured (loopback listeners only) authentication is off.
@@ -643,6 +643,48 @@ paths:
             text/html:
               schema:
                 type: string
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+
+  /ui/{file}:
+    get:
+      tags: [operations]
+      operationId: dashboardFile
+      summary: A file of the dashboard page
+      description: >-
+        The dashboard's scripts and style sheet (`app.js`, `api.js`, `views.js`, `charts.js`,
+        `geometry.js`, `style.css`, `index.html`), built into the daemon. Served with an `ETag` and
+        `Cache-Control: no-cache` (`If-None-Match` answers `304`). Needs no token.
+      security: []
+      parameters:
+        - name: file
+          in: path
+          required: true
+          description: The file name, e.g. `app.js`.
+          schema:
+            type: string
+            pattern: '^[A-Za-z0-9_-]{1,64}\.[a-z]{1,8}$'
+      responses:
+        '200':
+          description: The file, as `text/javascript`, `text/css` or `text/html`.
+          headers:
+            ETag:
+              description: A strong tag of the file's bytes.
+              schema:
+                type: string
+            Cache-Control:
+              $ref: '#/components/headers/CacheControl'
+          content:
+            text/javascript:
+              schema:
+                type: string
+            text/css:
+              schema:
+                type: string
+        '304':
+          description: The tag in `If-None-Match` is current. No body.
+        '404':
+          $ref: '#/components/responses/NotFound'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
 

@@ -12,6 +12,16 @@ if(OpenCV_FOUND)
   target_link_libraries(opencv_reference PRIVATE handeye_solver ${OpenCV_LIBS} handeye_warnings)
 endif()
 
+# Accuracy against the Cramér–Rao bound (issue 5), with OpenCV's methods beside ours when OpenCV is
+# installed (a benchmark dependency only).
+add_executable(accuracy accuracy.cc)
+target_link_libraries(accuracy PRIVATE handeye_solver handeye_warnings)
+if(OpenCV_FOUND)
+  target_compile_definitions(accuracy PRIVATE HANDEYE_HAVE_OPENCV)
+  target_include_directories(accuracy SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(accuracy PRIVATE ${OpenCV_LIBS})
+endif()
+
 # Pairs stored per second through the store (1- and 100-pair transactions, FULL and NORMAL) beside a
 # raw sqlite3 insert loop.
 add_executable(storage_bench storage_bench.cc)

@@ -1,13 +1,18 @@
 // Pairs stored per second through the store, for 1-pair and 100-pair transactions in both
-// durability modes, beside a raw sqlite3 insert loop (same columns, same pragmas, one prepared
-// statement) measured in the same run. Files live in $TMPDIR; run on the disk the daemon will use.
+// durability modes, from 1 and from 16 writer threads at once (the daemon's HTTP threads: the store
+// commits concurrent writes as one group), beside a raw sqlite3 insert loop (same columns, same
+// pragmas, one prepared statement, one thread) measured in the same run; and GetSession calls per
+// second from 1 and 8 threads (the 304 path of GET /sessions/{id}). Files live in $TMPDIR; run on
+// the disk the daemon will use.
 //
 //   storage_bench --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "storage/store.h"
@@ -33,37 +38,84 @@ Pose StopPose(int stop) {
 
 const char* DurabilityLabel(bool full) { return full ? "synchronous=FULL" : "synchronous=NORMAL"; }
 
-// range(0): pairs per transaction; range(1): 1 = FULL, 0 = NORMAL.
-void BM_StoreAppend(benchmark::State& state) {
-  const int batch_size = static_cast<int>(state.range(0));
-  const bool full = state.range(1) == 1;
-  const std::string path = FreshPath("store.db");
+// The store every thread of one benchmark run shares (Setup opens it, Teardown removes it).
+struct Shared {
+  std::string path;
+  std::unique_ptr<Store> store;
+  std::string session;
+  std::atomic<std::int64_t> next_stop{0};
+};
+Shared* shared = nullptr;
+
+// range(1): 1 = FULL, 0 = NORMAL.
+void OpenShared(const benchmark::State& state) {
+  shared = new Shared;
+  shared->path = FreshPath("store.db");
   StoreOptions options;
-  options.durability = full ? Durability::kFull : Durability::kNormal;
-  auto store = OpenSqliteStore(path, options);
-  if (!store.ok()) {
-    state.SkipWithError(store.status().ToString().c_str());
+  options.durability = state.range(1) == 1 ? Durability::kFull : Durability::kNormal;
+  StoreResult<std::unique_ptr<Store>> store = OpenSqliteStore(shared->path, options);
+  if (!store.ok()) return;  // the benchmark reports the error
+  shared->store = std::move(store).value();
+  shared->session = shared->store->CreateSession(SessionSpec{}).value().id;
+}
+
+void CloseShared(const benchmark::State&) {
+  shared->store.reset();
+  RemoveDatabase(shared->path);
+  delete shared;
+  shared = nullptr;
+}
+
+// range(0): pairs per transaction (per AppendPairs call); range(1): 1 = FULL, 0 = NORMAL. Every
+// thread appends its own batches to the one session.
+void BM_StoreAppend(benchmark::State& state) {
+  if (shared->store == nullptr) {
+    state.SkipWithError("cannot open the store");
     return;
   }
-  const std::string session = (*store)->CreateSession(SessionSpec{}).value().id;
+  const int batch_size = static_cast<int>(state.range(0));
+  const bool full = state.range(1) == 1;
   const std::string received = R"({"robot": {"format": "ur", "values": [0.1, 0.2, 0.3, 0, 0, 1]},
                                    "camera": {"format": "ur", "values": [0, 0, 0.5, 0, 1, 0]}})";
-  std::int64_t stop = 0;
+  std::int64_t pairs = 0;
   for (auto _ : state) {
     state.PauseTiming();
     std::vector<NewPair> batch;
-    for (int i = 0; i < batch_size; ++i, ++stop) {
+    const std::int64_t first = shared->next_stop.fetch_add(batch_size);
+    for (std::int64_t stop = first; stop < first + batch_size; ++stop) {
       batch.push_back({"stop-" + std::to_string(stop), received, StopPose(static_cast<int>(stop)),
                        StopPose(static_cast<int>(stop) + 7)});
     }
     state.ResumeTiming();
-    if (!(*store)->AppendPairs(session, batch).ok()) state.SkipWithError("append failed");
+    if (!shared->store->AppendPairs(shared->session, batch).ok()) {
+      state.SkipWithError("append failed");
+      break;
+    }
+    pairs += batch_size;
   }
+  // Summed over the threads and divided by the wall time: pairs stored per second in all.
   state.counters["pairs/s"] =
-      benchmark::Counter(static_cast<double>(stop), benchmark::Counter::kIsRate);
+      benchmark::Counter(static_cast<double>(pairs), benchmark::Counter::kIsRate);
   state.SetLabel(std::string("store, ") + DurabilityLabel(full));
-  store->reset();
-  RemoveDatabase(path);
+}
+
+// GetSession on a session with a few pairs, as the daemon's conditional GET does once a request.
+void BM_GetSession(benchmark::State& state) {
+  if (shared->store == nullptr) {
+    state.SkipWithError("cannot open the store");
+    return;
+  }
+  std::int64_t reads = 0;
+  for (auto _ : state) {
+    if (!shared->store->GetSession(shared->session).ok()) {
+      state.SkipWithError("get failed");
+      break;
+    }
+    ++reads;
+  }
+  state.counters["reads/s"] =
+      benchmark::Counter(static_cast<double>(reads), benchmark::Counter::kIsRate);
+  state.SetLabel("store");
 }
 
 void Exec(sqlite3* db, const char* sql) { sqlite3_exec(db, sql, nullptr, nullptr, nullptr); }
@@ -116,7 +168,21 @@ void Arguments(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMicrosecond)->UseRealTime();
 }
 
-BENCHMARK(BM_StoreAppend)->Apply(Arguments);
+BENCHMARK(BM_StoreAppend)
+    ->Apply(Arguments)
+    ->Setup(OpenShared)
+    ->Teardown(CloseShared)
+    ->Threads(1)
+    ->Threads(16);
+BENCHMARK(BM_GetSession)
+    ->ArgNames({"unused", "full"})
+    ->Args({0, 1})
+    ->Setup(OpenShared)
+    ->Teardown(CloseShared)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime()
+    ->Threads(1)
+    ->Threads(8);
 BENCHMARK(BM_RawSqliteInsert)->Apply(Arguments);
 
 }  // namespace

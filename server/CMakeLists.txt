@@ -27,3 +27,24 @@ target_link_libraries(handeye_server
 add_executable(handeyed main.cc)
 target_link_libraries(handeyed PRIVATE handeye_server handeye_warnings)
 install(TARGETS handeyed RUNTIME DESTINATION bin)
+
+# The dashboard (server/ui/): its files become one generated ui_assets.cc (server/ui_assets.h),
+# regenerated whenever one of them changes; served at / and /ui/{file}.
+set(HANDEYE_UI_FILES index.html style.css app.js api.js geometry.js charts.js views.js)
+set(ui_inputs "")
+foreach(name IN LISTS HANDEYE_UI_FILES)
+  list(APPEND ui_inputs ${CMAKE_CURRENT_SOURCE_DIR}/ui/${name})
+endforeach()
+string(REPLACE ";" "," ui_files_arg "${HANDEYE_UI_FILES}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ui_assets.cc
+  COMMAND ${CMAKE_COMMAND} -DINPUT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/ui -DFILES=${ui_files_arg}
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/ui_assets.cc
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/embed_ui.cmake
+  DEPENDS ${ui_inputs} ${CMAKE_CURRENT_SOURCE_DIR}/ui/embed_ui.cmake
+  COMMENT "Embedding the dashboard (server/ui)"
+  VERBATIM)
+add_library(handeye_ui STATIC ${CMAKE_CURRENT_BINARY_DIR}/ui_assets.cc ui_assets.h)
+target_include_directories(handeye_ui PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(handeye_ui PRIVATE handeye_warnings)
+target_link_libraries(handeye_server PRIVATE handeye_ui)

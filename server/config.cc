@@ -67,6 +67,8 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
       else if (key == "log_level") config->log_level = value.get<std::string>();
       else if (key == "threads") config->threads = value.get<int>();
       else if (key == "solver_threads") config->solver_threads = value.get<int>();
+      else if (key == "solve_settle_ms") config->solve_settle_ms = value.get<int>();
+      else if (key == "solve_max_delay_ms") config->solve_max_delay_ms = value.get<int>();
       else if (key == "body_limit_bytes") config->body_limit_bytes = value.get<std::size_t>();
       else if (key == "read_timeout_s") config->read_timeout_s = value.get<int>();
       else if (key == "write_timeout_s") config->write_timeout_s = value.get<int>();
@@ -125,6 +127,9 @@ std::string ValidateServerConfig(const ServerConfig& config) {
     return "log-format must be text or json, got '" + config.log_format + "'";
   }
   if (config.threads < 1 || config.solver_threads < 1) return "thread counts must be at least 1";
+  if (config.solve_settle_ms < 0 || config.solve_max_delay_ms < 0) {
+    return "solve delays must not be negative";
+  }
   return "";
 }
 
@@ -149,7 +154,8 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
   app.add_option("--db", config.db_path, "SQLite database file (created on first start)")
       ->envname("HANDEYE_DB")->capture_default_str();
   app.add_option("--config", config.config_file, "JSON config file (keys: listen, db, "
-                 "log_format, log_level, threads, solver_threads, body_limit_bytes, "
+                 "log_format, log_level, threads, solver_threads, solve_settle_ms, "
+                 "solve_max_delay_ms, body_limit_bytes, "
                  "read_timeout_s, write_timeout_s, keep_alive_max, durability, insecure, tls_cert, "
                  "tls_key, tokens: [{token, role: read|write|admin, name}])")
       ->envname("HANDEYE_CONFIG");
@@ -162,6 +168,13 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--solver-threads", config.solver_threads, "Background solve workers")
       ->envname("HANDEYE_SOLVER_THREADS")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--solve-settle-ms", config.solve_settle_ms,
+                 "Auto-solve: milliseconds without new poses before a session is solved")
+      ->envname("HANDEYE_SOLVE_SETTLE_MS")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--solve-max-delay-ms", config.solve_max_delay_ms,
+                 "Auto-solve: longest wait in milliseconds while poses keep arriving")
+      ->envname("HANDEYE_SOLVE_MAX_DELAY_MS")->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--body-limit", config.body_limit_bytes, "Largest request body in bytes (413 beyond)")
       ->envname("HANDEYE_BODY_LIMIT")->capture_default_str();
   app.add_option("--read-timeout", config.read_timeout_s, "Seconds to wait for a request")

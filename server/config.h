@@ -26,6 +26,8 @@ struct ServerConfig {
   std::string log_level = "info";   // trace | debug | info | warn | error
   int threads = 8;                  // HTTP worker threads
   int solver_threads = 1;           // background solve workers
+  int solve_settle_ms = 100;        // an auto-solve waits this long after the latest pose...
+  int solve_max_delay_ms = 800;     // ...but no longer than this after the first one waiting
   std::size_t body_limit_bytes = 8u << 20;
   int read_timeout_s = 10;
   int write_timeout_s = 10;

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
+
 #include "server/session_solver.h"
 
 namespace handeye::server {
@@ -11,7 +13,9 @@ using storage::SessionState;
 DaemonContext::DaemonContext(ServerConfig config_in, std::unique_ptr<storage::Store> store_in)
     : config(std::move(config_in)),
       store(std::move(store_in)),
-      scheduler(config.solver_threads, [this](const std::string& id) { BackgroundSolve(id); }) {}
+      scheduler(config.solver_threads, std::chrono::milliseconds(config.solve_settle_ms),
+                std::chrono::milliseconds(config.solve_max_delay_ms),
+                [this](const std::string& id) { BackgroundSolve(id); }) {}
 
 void DaemonContext::OnPairsChanged(const std::string& session_id) {
   auto session = store->GetSession(session_id);

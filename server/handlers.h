@@ -35,6 +35,7 @@ void Readyz(DaemonContext& ctx, const Request& req, Response& res);
 void MetricsText(DaemonContext& ctx, const Request& req, Response& res);
 void OpenApi(DaemonContext& ctx, const Request& req, Response& res);
 void Dashboard(DaemonContext& ctx, const Request& req, Response& res);
+void UiFile(DaemonContext& ctx, const Request& req, Response& res);  // GET /ui/{file}
 
 // Shared by the handlers: the session of the {id} path parameter, or a 404 written.
 std::optional<storage::Session> SessionOr404(DaemonContext& ctx, const Request& req,

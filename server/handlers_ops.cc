@@ -1,6 +1,7 @@
 #include "api/openapi_document.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
+#include "server/ui_assets.h"
 
 namespace handeye::server {
 
@@ -26,14 +27,41 @@ void OpenApi(DaemonContext&, const Request&, Response& res) {
   res.set_content(std::string(OpenApiYaml()), "application/yaml");
 }
 
-void Dashboard(DaemonContext&, const Request&, Response& res) {
+namespace {
+
+// An embedded dashboard file, revalidated by ETag on every use (no-cache): the page is small and
+// a rebuilt daemon must never be paired with a stale cached script.
+void WriteUiAsset(const UiAsset& asset, const Request& req, Response& res) {
+  res.set_header("ETag", std::string(asset.etag));
+  res.set_header("Cache-Control", "no-cache");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  if (req.get_header_value("If-None-Match") == asset.etag) {
+    res.status = 304;
+    return;
+  }
   res.status = 200;
-  res.set_content(
-      "<!doctype html><html><head><meta charset=\"utf-8\"><title>handeye</title></head><body>"
-      "<h1>handeye</h1><p>The dashboard is not built yet. The API is at <a href=\"/v1/sessions\">"
-      "/v1/sessions</a>; its description at <a href=\"/v1/openapi.yaml\">/v1/openapi.yaml</a>."
-      "</p></body></html>",
-      "text/html; charset=utf-8");
+  res.set_content(std::string(asset.bytes), std::string(asset.content_type));
+}
+
+}  // namespace
+
+void Dashboard(DaemonContext&, const Request& req, Response& res) {
+  const UiAsset* page = FindUiAsset("index.html");
+  if (!page) {
+    return WriteProblem(res, 404, "not-found", "Not found", "the dashboard is not built in");
+  }
+  // The page loads nothing from any other origin; say so to the browser too.
+  res.set_header("Content-Security-Policy",
+                 "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'; "
+                 "connect-src 'self'; frame-ancestors 'none'");
+  WriteUiAsset(*page, req, res);
+}
+
+void UiFile(DaemonContext&, const Request& req, Response& res) {
+  const std::string name = req.matches[1];
+  const UiAsset* asset = FindUiAsset(name);
+  if (!asset) return WriteProblem(res, 404, "not-found", "Not found", "no dashboard file " + name);
+  WriteUiAsset(*asset, req, res);
 }
 
 }  // namespace handeye::server

@@ -41,6 +41,34 @@ json BriefSession(DaemonContext& ctx, const std::string& id) {
           {"revision", session->revision}};
 }
 
+void WriteBodyTooLarge(const DaemonContext& ctx, Response& res) {
+  WriteProblem(res, 413, "payload-too-large", "Payload too large",
+               "the request body exceeds the daemon's limit of " +
+                   std::to_string(ctx.config.body_limit_bytes) + " bytes");
+}
+
+// Content-Length beyond the limit (cpp-httplib then skips the body and the reader fails).
+bool DeclaredTooLarge(const DaemonContext& ctx, const Request& req) {
+  const std::string length = req.get_header_value("Content-Length");
+  if (length.empty()) return false;
+  try {
+    return std::stoull(length) > ctx.config.body_limit_bytes;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// After an early answer: reads the body away so that a keep-alive connection stays usable, or
+// closes the connection when the body is too large to bother.
+void DiscardBody(const DaemonContext& ctx, const httplib::ContentReader& content, Response& res) {
+  std::size_t received = 0;
+  const bool read = content([&](const char*, std::size_t length) {
+    received += length;
+    return received <= ctx.config.body_limit_bytes;
+  });
+  if (!read) res.set_header("Connection", "close");
+}
+
 // Stores a validated batch; writes the storage failure and returns nullopt on error.
 std::optional<storage::AppendOutcome> Append(DaemonContext& ctx, const std::string& id,
                                              const std::vector<storage::NewPair>& pairs,
@@ -94,14 +122,15 @@ void PostPosesJson(DaemonContext& ctx, const storage::Session& session, const js
 
 // NDJSON: one pair per line, possibly streamed in chunks. Valid lines are stored as each chunk
 // completes (one transaction per chunk); every line is answered with its index or its errors.
-void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session,
+void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session, const Request& req,
                      const httplib::ContentReader& content, Response& res) {
   const Units units = SessionUnits(session);
   json results = json::array();
   int accepted = 0, duplicates = 0, rejected = 0;
   std::string pending;
   std::int64_t line_number = 0;
-  bool failed = false;
+  std::size_t received = 0;
+  bool failed = false, too_large = false;
 
   auto flush = [&](std::vector<storage::NewPair>& batch, std::vector<std::size_t>& slots) {
     if (batch.empty()) return true;
@@ -151,11 +180,28 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session,
   };
 
   const bool read = content([&](const char* data, std::size_t length) {
+    // cpp-httplib checks the limit against Content-Length only: a chunked stream is counted here.
+    received += length;
+    if (received > ctx.config.body_limit_bytes) {
+      too_large = true;
+      return false;
+    }
     pending.append(data, length);
     if (!take_lines(false)) failed = true;
     return !failed;
   });
   if (failed) return;  // the storage error is written; earlier chunks stay stored
+  if (too_large || DeclaredTooLarge(ctx, req)) {
+    // Lines of earlier chunks are stored: say which, so that the client resends only the rest.
+    WriteBodyTooLarge(ctx, res);
+    json problem = json::parse(res.body);
+    problem["accepted"] = accepted;
+    problem["duplicates"] = duplicates;
+    problem["lines"] = results;
+    res.set_header("Connection", "close");  // the rest of the stream is not read
+    return res.set_content(problem.dump(-1, ' ', false, json::error_handler_t::replace),
+                           kProblemJson);
+  }
   if (!read) return WriteProblem(res, 400, "bad-request", "Bad request", "incomplete body");
   if (!take_lines(true)) return;
   const int status = accepted + duplicates == 0 && rejected > 0 ? 422 : 201;
@@ -171,19 +217,25 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session,
 void PostPoses(DaemonContext& ctx, const Request& req, Response& res,
                const httplib::ContentReader& content) {
   const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
-  if (!session) return;
+  if (!session) return DiscardBody(ctx, content, res);
   const std::string type = MediaType(req);
-  if (type == kNdjson) return PostPosesNdjson(ctx, *session, content, res);
+  if (type == kNdjson) return PostPosesNdjson(ctx, *session, req, content, res);
   if (type != kJson) {
-    return WriteProblem(res, 415, "unsupported-media-type", "Unsupported media type",
-                        "send application/json (one pair or {\"pairs\": [...]}) or "
-                        "application/x-ndjson (one pair per line)");
+    WriteProblem(res, 415, "unsupported-media-type", "Unsupported media type",
+                 "send application/json (one pair or {\"pairs\": [...]}) or "
+                 "application/x-ndjson (one pair per line)");
+    return DiscardBody(ctx, content, res);
   }
   std::string body;
-  content([&](const char* data, std::size_t length) {
+  const bool read = content([&](const char* data, std::size_t length) {
     body.append(data, length);
-    return true;
+    return body.size() <= ctx.config.body_limit_bytes;  // chunked bodies are not checked upstream
   });
+  if (body.size() > ctx.config.body_limit_bytes || DeclaredTooLarge(ctx, req)) {
+    if (body.size() > ctx.config.body_limit_bytes) res.set_header("Connection", "close");
+    return WriteBodyTooLarge(ctx, res);
+  }
+  if (!read) return WriteProblem(res, 400, "bad-request", "Bad request", "incomplete body");
   const json parsed = json::parse(body, nullptr, false);
   if (parsed.is_discarded()) {
     return WriteProblem(res, 400, "bad-json", "Malformed JSON", "the body is not valid JSON");

@@ -62,6 +62,12 @@ void WriteStorageError(httplib::Response& res, const storage::Status& status) {
   WriteProblem(res, 500, "storage-error", "Storage error", status.message());
 }
 
+bool HasBody(const httplib::Request& req) {
+  if (req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos) return true;
+  const std::string length = req.get_header_value("Content-Length");
+  return !length.empty() && length.find_first_not_of('0') != std::string::npos;
+}
+
 std::string MediaType(const httplib::Request& req) {
   std::string type = req.get_header_value("Content-Type");
   type = type.substr(0, type.find(';'));

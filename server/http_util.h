@@ -37,6 +37,10 @@ void WriteStorageError(httplib::Response& res, const storage::Status& status);
 // nullopt on failure.
 std::optional<nlohmann::json> ParseJsonBody(const httplib::Request& req, httplib::Response& res);
 
+// Whether the request carries a body (Content-Length > 0 or chunked). A response written without
+// reading it must close the connection: the unread bytes would be taken for the next request.
+bool HasBody(const httplib::Request& req);
+
 // Media type of the request without parameters, lower case ("application/json").
 std::string MediaType(const httplib::Request& req);
 

@@ -53,12 +53,14 @@ std::vector<Route> RouteTable() {
       {"GET", "/metrics", "/metrics", Role::kRead, MetricsText},
       {"GET", "/v1/openapi.yaml", "/v1/openapi.yaml", Role::kRead, OpenApi},
       {"GET", "/", "/", Role::kRead, Dashboard},
+      {"GET", "/ui/([A-Za-z0-9_-]{1,64}\\.[a-z]{1,8})", "/ui/{file}", Role::kRead, UiFile},
   };
 }
 
-// Paths anyone may read, token or not: probes and the dashboard page (it asks for a token).
+// Paths anyone may read, token or not: probes and the dashboard page and files (it asks for a
+// token itself).
 bool IsPublic(const std::string& label) {
-  return label == "/healthz" || label == "/readyz" || label == "/";
+  return label == "/healthz" || label == "/readyz" || label == "/" || label == "/ui/{file}";
 }
 
 struct CompiledRoute {
@@ -141,14 +143,19 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
         match = &r.route;
       }
     }
+    // Refused here, the body is never read: the connection cannot carry another request.
+    auto refused = [&] {
+      if (HasBody(req)) res.set_header("Connection", "close");
+      return httplib::Server::HandlerResponse::Handled;
+    };
     if (!allowed.empty() && !match) {
       res.set_header("Allow", allowed);
       WriteProblem(res, 405, "method-not-allowed", "Method not allowed",
                    req.method + " is not allowed on " + current_request.label + " (allowed: " +
                        allowed + ")");
-      return httplib::Server::HandlerResponse::Handled;
+      return refused();
     }
-    if (match && Unauthorized(ctx, *match, req, res)) return httplib::Server::HandlerResponse::Handled;
+    if (match && Unauthorized(ctx, *match, req, res)) return refused();
     return httplib::Server::HandlerResponse::Unhandled;
   });
 

@@ -41,6 +41,7 @@ CalibrationOptions OptionsFor(const storage::Session& session,
   options.thresholds.min_rotation_deg = session.spec.auto_solve.min_rotation_deg;
   options.thresholds.min_axis_angle_deg = session.spec.auto_solve.min_axis_angle_deg;
   options.max_all_pairs_motions = kMaxAllPairsMotions;
+  options.refine = settings.refine;
   return options;
 }
 

@@ -1,29 +1,34 @@
 #include "server/solve_scheduler.h"
 
+#include <algorithm>
+
 namespace handeye::server {
 
-SolveScheduler::SolveScheduler(int workers, SolveFn solve) : solve_(std::move(solve)) {
+SolveScheduler::SolveScheduler(int workers, Clock::duration settle, Clock::duration max_delay,
+                               SolveFn solve)
+    : settle_(settle), max_delay_(std::max(max_delay, settle)), solve_(std::move(solve)) {
   for (int k = 0; k < workers; ++k) workers_.emplace_back([this] { WorkerLoop(); });
 }
 
 SolveScheduler::~SolveScheduler() { Stop(); }
 
+SolveScheduler::Clock::time_point SolveScheduler::Due(const Request& request) const {
+  return std::min(request.last + settle_, request.first + max_delay_);
+}
+
 void SolveScheduler::Schedule(const std::string& session_id) {
+  const Clock::time_point now = Clock::now();
   std::lock_guard lock(mutex_);
   if (stopping_) return;
-  if (running_.count(session_id)) {
-    again_.insert(session_id);
-    return;
-  }
-  if (queued_.insert(session_id).second) {
-    queue_.push_back(session_id);
-    wake_.notify_one();
-  }
+  std::map<std::string, Request>& target = running_.count(session_id) ? again_ : waiting_;
+  auto [it, inserted] = target.try_emplace(session_id, Request{now, now});
+  if (!inserted) it->second.last = now;
+  wake_.notify_all();
 }
 
 void SolveScheduler::WaitIdle() {
   std::unique_lock lock(mutex_);
-  idle_.wait(lock, [this] { return queue_.empty() && running_.empty(); });
+  idle_.wait(lock, [this] { return waiting_.empty() && running_.empty(); });
 }
 
 void SolveScheduler::Stop() {
@@ -40,19 +45,32 @@ void SolveScheduler::Stop() {
 void SolveScheduler::WorkerLoop() {
   std::unique_lock lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
-    if (queue_.empty()) return;  // stopping, and the queue is drained
-    std::string id = std::move(queue_.front());
-    queue_.pop_front();
-    queued_.erase(id);
+    if (waiting_.empty()) {
+      if (stopping_) return;  // and nothing waits: running solves belong to other workers
+      wake_.wait(lock);
+      continue;
+    }
+    auto next = std::min_element(waiting_.begin(), waiting_.end(), [this](const auto& a, const auto& b) {
+      return Due(a.second) < Due(b.second);
+    });
+    const Clock::time_point due = Due(next->second);
+    if (!stopping_ && Clock::now() < due) {
+      wake_.wait_until(lock, due);
+      continue;
+    }
+    const std::string id = next->first;
+    waiting_.erase(next);
     running_.insert(id);
     lock.unlock();
     solve_(id);
     lock.lock();
     running_.erase(id);
-    if (again_.erase(id) && !stopping_ && queued_.insert(id).second) queue_.push_back(id);
-    if (queue_.empty() && running_.empty()) idle_.notify_all();
-    if (!queue_.empty()) wake_.notify_one();
+    if (auto again = again_.find(id); again != again_.end()) {
+      waiting_.insert(*again);
+      again_.erase(again);
+      wake_.notify_all();
+    }
+    if (waiting_.empty() && running_.empty()) idle_.notify_all();
   }
 }
 

@@ -1,4 +1,5 @@
 # Pure mathematics: no I/O, no JSON, no HTTP, no SQLite.
+find_package(Ceres REQUIRED)
 add_library(handeye_solver
   geometry.cc
   dual_quaternion.cc
@@ -15,6 +16,8 @@ add_library(handeye_solver
   hand_eye.cc
   calibrate.cc
   pose_forms.cc
+  refine.cc
 )
 target_include_directories(handeye_solver PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(handeye_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP handeye_warnings)
+target_link_libraries(handeye_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP Ceres::ceres
+                      handeye_warnings)

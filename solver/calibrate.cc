@@ -59,6 +59,30 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
       ComputeResiduals(usable, pairs, estimate->X, calibration.Y, options.configuration);
   calibration.estimates[MethodName(options.method)] = {estimate->X,
                                                        calibration.residuals.summary};
+  if (options.refine) {
+    Result<Refinement> refined = Refine(pairs, options.configuration, estimate->X, calibration.Y,
+                                        options.refinement);
+    if (refined) {
+      calibration.estimate.X = refined->X;  // τ stays the closed form's (the L∞ of its step 2)
+      calibration.Y = refined->Y;
+      calibration.residuals =
+          ComputeResiduals(usable, pairs, refined->X, refined->Y, options.configuration);
+      for (std::size_t k = 0; k < calibration.residuals.per_pose.size(); ++k) {
+        calibration.residuals.per_pose[k].outlier = refined->stops[k].outlier;
+      }
+      calibration.estimates["refined"] = {refined->X, calibration.residuals.summary};
+      if (refined->outlier_count > 0) {
+        calibration.diagnostics.warnings.push_back(
+            std::to_string(refined->outlier_count) +
+            " stop(s) flagged as outliers and left out of the refined X");
+      }
+      calibration.refinement = std::move(*refined);
+    } else {
+      calibration.diagnostics.warnings.push_back("refinement failed (" +
+                                                 refined.error().message +
+                                                 "): serving the closed-form estimate");
+    }
+  }
   calibration.duration_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return calibration;

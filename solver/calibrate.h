@@ -3,6 +3,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "solver/degeneracy.h"
 #include "solver/hand_eye.h"
 #include "solver/motions.h"
+#include "solver/refine.h"
 #include "solver/residuals.h"
 #include "solver/status.h"
 
@@ -24,6 +26,11 @@ struct CalibrationOptions {
   // When all-pairs pairing would form more motions than this, consecutive pairs are used instead
   // (with a warning): all pairs grow quadratically with the stops. 0: no limit.
   std::size_t max_all_pairs_motions = 0;
+  // Maximum-likelihood refinement of the closed form over the absolute poses (solver/refine.h):
+  // robust stage, outlier flags, uncertainty. Its X is then the one served; the closed form stays
+  // in `estimates`. When the refinement fails, the closed form is served with a warning.
+  bool refine = true;
+  RefineOptions refinement;
 };
 
 // The pairing Calibrate uses for `stops` stops under `options` (see max_all_pairs_motions).
@@ -44,7 +51,10 @@ struct Calibration {
   Pose Y = Pose::Identity();  // eye-in-hand T_base_target, eye-to-hand T_flange_target
   Residuals residuals;
   Diagnostics diagnostics;
-  std::map<std::string, StageEstimate> estimates;  // keyed by stage name, e.g. "idq"
+  std::map<std::string, StageEstimate> estimates;  // keyed by stage name, e.g. "idq", "refined"
+  // Set when the refinement ran and succeeded: `estimate.X` and `Y` are then the refined ones, the
+  // per-pose outlier flags are the refinement's (and flagged stops are left out of X).
+  std::optional<Refinement> refinement;
   double duration_ms = 0.0;
 };
 

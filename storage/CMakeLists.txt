@@ -4,6 +4,7 @@ find_package(SQLite3 REQUIRED GLOBAL)  # tests and the benchmark use raw sqlite3
 find_package(SQLiteCpp REQUIRED)
 
 add_library(handeye_storage
+  connection.cc
   records.cc
   rows.cc
   schema.cc

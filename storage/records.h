@@ -40,7 +40,7 @@ std::optional<Pairing> ParsePairing(std::string_view name);
 struct SolverSettings {
   std::string method = "idq";             // "idq" | "cdq" | "tsai" | "park"
   std::string translation_norm = "linf";  // "linf" | "l2"
-  bool refine = false;
+  bool refine = true;  // maximum-likelihood refinement after the closed form (issue 5)
   std::string options_json = "{}";  // free-form further options, a JSON object (schema v2)
 };
 

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstring>
 
+#include "storage/connection.h"
 #include "storage/sqlite_error.h"
 
 namespace handeye::storage {
@@ -117,11 +118,11 @@ SolveRecord ReadSolve(const SQLite::Statement& row) {
   return s;
 }
 
-std::optional<std::int64_t> FindSessionSeq(SQLite::Database& db, const std::string& id) {
-  SQLite::Statement query(db, "SELECT seq FROM sessions WHERE id = ?");
-  query.bind(1, id);
-  if (!query.executeStep()) return std::nullopt;
-  return query.getColumn(0).getInt64();
+std::optional<std::int64_t> FindSessionSeq(Connection& db, const std::string& id) {
+  CachedStatement query = db.Prepare("SELECT seq FROM sessions WHERE id = ?");
+  query->bind(1, id);
+  if (!query->executeStep()) return std::nullopt;
+  return query->getColumn(0).getInt64();
 }
 
 std::optional<std::int64_t> ParseCursor(const std::string& cursor, std::int64_t first) {

@@ -9,11 +9,12 @@
 #include "storage/records.h"
 
 namespace SQLite {
-class Database;
 class Statement;
 }  // namespace SQLite
 
 namespace handeye::storage {
+
+class Connection;
 
 // A pose as 16 little-endian doubles, the 4x4 matrix row by row (128 bytes).
 std::string EncodePose(const Pose& T);
@@ -29,7 +30,7 @@ PairRecord ReadPair(const SQLite::Statement& row);
 SolveRecord ReadSolve(const SQLite::Statement& row);
 
 // The integer key of the session with public id `id`, if there is one.
-std::optional<std::int64_t> FindSessionSeq(SQLite::Database& db, const std::string& id);
+std::optional<std::int64_t> FindSessionSeq(Connection& db, const std::string& id);
 
 // Cursors are the last key of the page before, written as decimal; nullopt when malformed. The
 // empty cursor (first page) parses as `first`.

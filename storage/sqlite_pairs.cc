@@ -4,6 +4,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "storage/connection.h"
 #include "storage/rows.h"
 #include "storage/sqlite_store.h"
 #include "storage/sqlite_store_access.h"
@@ -17,30 +18,30 @@ struct SessionCounters {
   std::int64_t solve_count = 0;
 };
 
-std::optional<SessionCounters> FindCounters(SQLite::Database& db, const std::string& id) {
-  SQLite::Statement query(db, "SELECT seq, pair_count, solve_count FROM sessions WHERE id = ?");
-  query.bind(1, id);
-  if (!query.executeStep()) return std::nullopt;
-  return SessionCounters{query.getColumn(0).getInt64(), query.getColumn(1).getInt64(),
-                         query.getColumn(2).getInt64()};
+std::optional<SessionCounters> FindCounters(Connection& db, const std::string& id) {
+  CachedStatement query = db.Prepare("SELECT seq, pair_count, solve_count FROM sessions WHERE id = ?");
+  query->bind(1, id);
+  if (!query->executeStep()) return std::nullopt;
+  return SessionCounters{query->getColumn(0).getInt64(), query->getColumn(1).getInt64(),
+                         query->getColumn(2).getInt64()};
 }
 
 // Marks the session changed: one more revision, updated now. Returns the new revision.
-std::int64_t Touch(SQLite::Database& db, std::int64_t seq) {
-  SQLite::Statement update(db, R"sql(
+std::int64_t Touch(Connection& db, std::int64_t seq) {
+  CachedStatement update = db.Prepare(R"sql(
       UPDATE sessions SET revision = revision + 1, updated_at_ms = ? WHERE seq = ?
       RETURNING revision)sql");
-  update.bind(1, NowMs());
-  update.bind(2, seq);
-  update.executeStep();
-  return update.getColumn(0).getInt64();
+  update->bind(1, NowMs());
+  update->bind(2, seq);
+  update->executeStep();
+  return update->getColumn(0).getInt64();
 }
 
-std::int64_t Revision(SQLite::Database& db, std::int64_t seq) {
-  SQLite::Statement query(db, "SELECT revision FROM sessions WHERE seq = ?");
-  query.bind(1, seq);
-  query.executeStep();
-  return query.getColumn(0).getInt64();
+std::int64_t Revision(Connection& db, std::int64_t seq) {
+  CachedStatement query = db.Prepare("SELECT revision FROM sessions WHERE seq = ?");
+  query->bind(1, seq);
+  query->executeStep();
+  return query->getColumn(0).getInt64();
 }
 
 Status NoSession(const std::string& id) { return Status::NotFound("no session '" + id + "'"); }
@@ -75,56 +76,58 @@ Page<T> CollectPage(SQLite::Statement& query, int limit, T (*read)(const SQLite:
 
 StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_id,
                                                     const std::vector<NewPair>& pairs) {
-  return Write("append pairs", [&](SQLite::Database& db) -> StoreResult<AppendOutcome> {
+  return Write("append pairs", [&](Connection& db) -> StoreResult<AppendOutcome> {
     const std::optional<SessionCounters> session = FindCounters(db, session_id);
     if (!session) return NoSession(session_id);
-    SQLite::Statement lookup(db, "SELECT idx FROM pairs WHERE session_seq = ? AND client_id = ?");
-    SQLite::Statement insert(db, R"sql(
+    CachedStatement lookup =
+        db.Prepare("SELECT idx FROM pairs WHERE session_seq = ? AND client_id = ?");
+    CachedStatement insert = db.Prepare(R"sql(
         INSERT INTO pairs (session_seq, idx, client_id, received, t_base_flange, t_cam_target,
           received_at_ms) VALUES (?, ?, ?, ?, ?, ?, ?))sql");
     const std::int64_t now = NowMs();
+    const auto where = [](std::size_t i) { return "pair " + std::to_string(i) + " of the batch"; };
     std::unordered_map<std::string, std::int64_t> batch_ids;  // client id -> index in this batch
     AppendOutcome outcome;
+    outcome.items.reserve(pairs.size());
     std::int64_t next_index = session->pair_count;
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       const NewPair& pair = pairs[i];
-      const std::string where = "pair " + std::to_string(i) + " of the batch";
       if (pair.client_id) {
         if (auto seen = batch_ids.find(*pair.client_id); seen != batch_ids.end()) {
           outcome.items.push_back({seen->second, true});
           continue;
         }
-        lookup.reset();
-        lookup.bind(1, session->seq);
-        lookup.bind(2, *pair.client_id);
-        if (lookup.executeStep()) {
-          outcome.items.push_back({lookup.getColumn(0).getInt64(), true});
+        lookup->reset();
+        lookup->bind(1, session->seq);
+        lookup->bindNoCopy(2, *pair.client_id);
+        if (lookup->executeStep()) {
+          outcome.items.push_back({lookup->getColumn(0).getInt64(), true});
           continue;
         }
       }
       if (!pair.T_base_flange.matrix().allFinite() || !pair.T_cam_target.matrix().allFinite()) {
-        return Status::Invalid(where + ": pose has a non-finite entry");  // rolls the batch back
+        return Status::Invalid(where(i) + ": pose has a non-finite entry");  // rolls the batch back
       }
       const std::string robot = EncodePose(pair.T_base_flange);
       const std::string camera = EncodePose(pair.T_cam_target);
-      insert.reset();
-      insert.bind(1, session->seq);
-      insert.bind(2, next_index);
+      insert->reset();
+      insert->bind(1, session->seq);
+      insert->bind(2, next_index);
       if (pair.client_id) {
-        insert.bind(3, *pair.client_id);
+        insert->bindNoCopy(3, *pair.client_id);
       } else {
-        insert.bind(3);  // NULL
+        insert->bind(3);  // NULL
       }
-      insert.bindNoCopy(4, pair.received_json);
-      insert.bindNoCopy(5, robot.data(), static_cast<int>(robot.size()));
-      insert.bindNoCopy(6, camera.data(), static_cast<int>(camera.size()));
-      insert.bind(7, now);
+      insert->bindNoCopy(4, pair.received_json);
+      insert->bindNoCopy(5, robot.data(), static_cast<int>(robot.size()));
+      insert->bindNoCopy(6, camera.data(), static_cast<int>(camera.size()));
+      insert->bind(7, now);
       try {
-        insert.exec();
+        insert->exec();
       } catch (const std::exception& e) {  // e.g. received_json is not a JSON object
-        return StatusFromException(e, where);
+        return StatusFromException(e, where(i));
       }
-      if (pair.client_id) batch_ids.emplace(*pair.client_id, next_index);
+      if (pair.client_id && pairs.size() > 1) batch_ids.emplace(*pair.client_id, next_index);
       outcome.items.push_back({next_index, false});
       ++next_index;
       ++outcome.accepted;
@@ -134,11 +137,14 @@ StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_i
       outcome.revision = Revision(db, session->seq);
       return outcome;
     }
-    SQLite::Statement count(db, "UPDATE sessions SET pair_count = ? WHERE seq = ?");
-    count.bind(1, next_index);
-    count.bind(2, session->seq);
-    count.exec();
-    outcome.revision = Touch(db, session->seq);
+    CachedStatement count = db.Prepare(R"sql(
+        UPDATE sessions SET pair_count = ?, revision = revision + 1, updated_at_ms = ?
+        WHERE seq = ? RETURNING revision)sql");
+    count->bind(1, next_index);
+    count->bind(2, NowMs());
+    count->bind(3, session->seq);
+    count->executeStep();
+    outcome.revision = count->getColumn(0).getInt64();
     return outcome;
   });
 }
@@ -147,51 +153,55 @@ StoreResult<Page<PairRecord>> SqliteStore::ListPairs(const std::string& session_
                                                      const std::string& cursor) {
   const std::optional<std::int64_t> after = ParseCursor(cursor, -1);
   if (Status valid = CheckPage(limit, after, cursor); !valid.ok()) return valid;
-  return Read("list pairs", [&](SQLite::Database& db) -> StoreResult<Page<PairRecord>> {
+  return Read("list pairs", [&](Connection& db) -> StoreResult<Page<PairRecord>> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
-    SQLite::Statement query(db, std::string("SELECT ") + kPairColumns +
+    static const std::string kSql = std::string("SELECT ") + kPairColumns +
                                     " FROM pairs WHERE session_seq = ? AND idx > ? "
-                                    "ORDER BY idx LIMIT ?");
-    query.bind(1, *seq);
-    query.bind(2, *after);
-    query.bind(3, limit + 1);
-    return CollectPage(query, limit, &ReadPair, 0);
+                                    "ORDER BY idx LIMIT ?";
+    CachedStatement query = db.Prepare(kSql);
+    query->bind(1, *seq);
+    query->bind(2, *after);
+    query->bind(3, limit + 1);
+    return CollectPage(*query, limit, &ReadPair, 0);
   });
 }
 
 StoreResult<std::vector<PairRecord>> SqliteStore::GetPairs(const std::string& session_id) {
-  return Read("get pairs", [&](SQLite::Database& db) -> StoreResult<std::vector<PairRecord>> {
+  return Read("get pairs", [&](Connection& db) -> StoreResult<std::vector<PairRecord>> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
-    SQLite::Statement query(db, std::string("SELECT ") + kPairColumns +
-                                    " FROM pairs WHERE session_seq = ? ORDER BY idx");
-    query.bind(1, *seq);
+    static const std::string kSql = std::string("SELECT ") + kPairColumns +
+                                    " FROM pairs WHERE session_seq = ? ORDER BY idx";
+    CachedStatement query = db.Prepare(kSql);
+    query->bind(1, *seq);
     std::vector<PairRecord> pairs;
-    while (query.executeStep()) pairs.push_back(ReadPair(query));
+    while (query->executeStep()) pairs.push_back(ReadPair(*query));
     return pairs;
   });
 }
 
 StoreResult<PairRecord> SqliteStore::SetExcluded(const std::string& session_id, std::int64_t index,
                                                  bool excluded) {
-  return Write("set excluded", [&](SQLite::Database& db) -> StoreResult<PairRecord> {
+  return Write("set excluded", [&](Connection& db) -> StoreResult<PairRecord> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
-    SQLite::Statement query(db, std::string("SELECT ") + kPairColumns +
-                                    " FROM pairs WHERE session_seq = ? AND idx = ?");
-    query.bind(1, *seq);
-    query.bind(2, index);
-    if (!query.executeStep()) {
+    static const std::string kSql = std::string("SELECT ") + kPairColumns +
+                                    " FROM pairs WHERE session_seq = ? AND idx = ?";
+    CachedStatement query = db.Prepare(kSql);
+    query->bind(1, *seq);
+    query->bind(2, index);
+    if (!query->executeStep()) {
       return Status::NotFound("session '" + session_id + "' has no pair " + std::to_string(index));
     }
-    PairRecord pair = ReadPair(query);
+    PairRecord pair = ReadPair(*query);
     if (pair.excluded == excluded) return pair;
-    SQLite::Statement update(db, "UPDATE pairs SET excluded = ? WHERE session_seq = ? AND idx = ?");
-    update.bind(1, excluded ? 1 : 0);
-    update.bind(2, *seq);
-    update.bind(3, index);
-    update.exec();
+    CachedStatement update =
+        db.Prepare("UPDATE pairs SET excluded = ? WHERE session_seq = ? AND idx = ?");
+    update->bind(1, excluded ? 1 : 0);
+    update->bind(2, *seq);
+    update->bind(3, index);
+    update->exec();
     Touch(db, *seq);
     pair.excluded = excluded;
     return pair;
@@ -202,32 +212,33 @@ StoreResult<PairRecord> SqliteStore::SetExcluded(const std::string& session_id, 
 
 StoreResult<SolveRecord> SqliteStore::AddSolve(const std::string& session_id,
                                                const NewSolve& solve) {
-  return Write("add solve", [&](SQLite::Database& db) -> StoreResult<SolveRecord> {
+  return Write("add solve", [&](Connection& db) -> StoreResult<SolveRecord> {
     const std::optional<SessionCounters> session = FindCounters(db, session_id);
     if (!session) return NoSession(session_id);
     SolveRecord record{session->solve_count + 1, solve.trigger,          solve.method,
                        solve.options_json,       solve.calibration_json, NowMs()};
-    SQLite::Statement insert(db, R"sql(
+    CachedStatement insert = db.Prepare(R"sql(
         INSERT INTO solves (session_seq, number, solve_trigger, method, options, calibration,
           created_at_ms) VALUES (?, ?, ?, ?, ?, ?, ?))sql");
-    insert.bind(1, session->seq);
-    insert.bind(2, record.number);
-    insert.bind(3, std::string(SolveTriggerName(record.trigger)));
-    insert.bindNoCopy(4, record.method);
-    insert.bindNoCopy(5, record.options_json);
-    insert.bindNoCopy(6, record.calibration_json);
-    insert.bind(7, record.created_at_ms);
-    insert.exec();
-    SQLite::Statement count(db, "UPDATE sessions SET solve_count = ? WHERE seq = ?");
-    count.bind(1, record.number);
-    count.bind(2, session->seq);
-    count.exec();
+    insert->bind(1, session->seq);
+    insert->bind(2, record.number);
+    insert->bind(3, std::string(SolveTriggerName(record.trigger)));
+    insert->bindNoCopy(4, record.method);
+    insert->bindNoCopy(5, record.options_json);
+    insert->bindNoCopy(6, record.calibration_json);
+    insert->bind(7, record.created_at_ms);
+    insert->exec();
+    CachedStatement count = db.Prepare("UPDATE sessions SET solve_count = ? WHERE seq = ?");
+    count->bind(1, record.number);
+    count->bind(2, session->seq);
+    count->exec();
     if (solve.new_state) {
-      SQLite::Statement state(db, "UPDATE sessions SET state = ?, state_reason = ? WHERE seq = ?");
-      state.bind(1, std::string(SessionStateName(*solve.new_state)));
-      state.bind(2, solve.new_state_reason);
-      state.bind(3, session->seq);
-      state.exec();
+      CachedStatement state =
+          db.Prepare("UPDATE sessions SET state = ?, state_reason = ? WHERE seq = ?");
+      state->bind(1, std::string(SessionStateName(*solve.new_state)));
+      state->bind(2, solve.new_state_reason);
+      state->bind(3, session->seq);
+      state->exec();
     }
     Touch(db, session->seq);
     return record;
@@ -235,18 +246,19 @@ StoreResult<SolveRecord> SqliteStore::AddSolve(const std::string& session_id,
 }
 
 StoreResult<SolveRecord> SqliteStore::GetSolve(const std::string& session_id, std::int64_t number) {
-  return Read("get solve", [&](SQLite::Database& db) -> StoreResult<SolveRecord> {
+  return Read("get solve", [&](Connection& db) -> StoreResult<SolveRecord> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
-    SQLite::Statement query(db, std::string("SELECT ") + kSolveColumns +
-                                    " FROM solves WHERE session_seq = ? AND number = ?");
-    query.bind(1, *seq);
-    query.bind(2, number);
-    if (!query.executeStep()) {
+    static const std::string kSql = std::string("SELECT ") + kSolveColumns +
+                                    " FROM solves WHERE session_seq = ? AND number = ?";
+    CachedStatement query = db.Prepare(kSql);
+    query->bind(1, *seq);
+    query->bind(2, number);
+    if (!query->executeStep()) {
       return Status::NotFound("session '" + session_id + "' has no solve " +
                               std::to_string(number));
     }
-    return ReadSolve(query);
+    return ReadSolve(*query);
   });
 }
 
@@ -255,30 +267,32 @@ StoreResult<Page<SolveRecord>> SqliteStore::ListSolves(const std::string& sessio
   const std::optional<std::int64_t> before =
       ParseCursor(cursor, std::numeric_limits<std::int64_t>::max());
   if (Status valid = CheckPage(limit, before, cursor); !valid.ok()) return valid;
-  return Read("list solves", [&](SQLite::Database& db) -> StoreResult<Page<SolveRecord>> {
+  return Read("list solves", [&](Connection& db) -> StoreResult<Page<SolveRecord>> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
-    SQLite::Statement query(db, std::string("SELECT ") + kSolveColumns +
+    static const std::string kSql = std::string("SELECT ") + kSolveColumns +
                                     " FROM solves WHERE session_seq = ? AND number < ? "
-                                    "ORDER BY number DESC LIMIT ?");
-    query.bind(1, *seq);
-    query.bind(2, *before);
-    query.bind(3, limit + 1);
-    return CollectPage(query, limit, &ReadSolve, 0);
+                                    "ORDER BY number DESC LIMIT ?";
+    CachedStatement query = db.Prepare(kSql);
+    query->bind(1, *seq);
+    query->bind(2, *before);
+    query->bind(3, limit + 1);
+    return CollectPage(*query, limit, &ReadSolve, 0);
   });
 }
 
 StoreResult<std::optional<SolveRecord>> SqliteStore::LatestSolve(const std::string& session_id) {
   using Latest = std::optional<SolveRecord>;
-  return Read("latest solve", [&](SQLite::Database& db) -> StoreResult<Latest> {
+  return Read("latest solve", [&](Connection& db) -> StoreResult<Latest> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
-    SQLite::Statement query(db, std::string("SELECT ") + kSolveColumns +
+    static const std::string kSql = std::string("SELECT ") + kSolveColumns +
                                     " FROM solves WHERE session_seq = ? "
-                                    "ORDER BY number DESC LIMIT 1");
-    query.bind(1, *seq);
-    if (!query.executeStep()) return Latest();
-    return Latest(ReadSolve(query));
+                                    "ORDER BY number DESC LIMIT 1";
+    CachedStatement query = db.Prepare(kSql);
+    query->bind(1, *seq);
+    if (!query->executeStep()) return Latest();
+    return Latest(ReadSolve(*query));
   });
 }
 

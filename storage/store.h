@@ -102,8 +102,15 @@ struct StoreOptions {
   // already be the current one.
   bool read_only = false;
   int busy_timeout_ms = 5000;  // how long a connection waits for another process's lock
-  int reader_connections = 4;  // connections serving reads concurrently with the writer
+  // Connections serving reads concurrently with the writer: a read waits while all are busy, so
+  // give at least as many as threads call the store at once (the daemon's HTTP threads).
+  int reader_connections = 8;
   bool quick_check = true;     // run `PRAGMA quick_check` at open; a failure is kCorrupt
+  // Group commit (writes arriving together share one transaction and one fsync): with kFull, when
+  // the last group showed several writers at once, the next group waits up to this long for as
+  // many writes to arrive before it commits, so that writers returning from one commit join the
+  // next instead of making a small group of their own. 0 never waits.
+  int group_commit_wait_us = 500;
   // Upper bound on the database size in pages (PRAGMA max_page_count); 0 keeps SQLite's. Writes
   // that would pass it fail with kFull, like a full disk.
   std::int64_t max_page_count = 0;

@@ -39,3 +39,38 @@ handeye_add_test(storage_crash_test storage_crash_test.cc LIBS handeye_storage)
 add_dependencies(storage_crash_test storage_crash_child)
 handeye_add_test(storage_backup_test storage_backup_test.cc LIBS handeye_backup_command)
 handeye_add_test(openapi_test openapi_test.cc LIBS handeye_openapi)
+handeye_add_test(refine_test refine_test.cc LIBS handeye_api nlohmann_json::nlohmann_json)
+# The daemon: integration tests that start the real handeyed (HANDEYE_BINARY_DIR/server/handeyed).
+# They talk HTTP with cpp-httplib's client (the imported target is per directory, so found here too).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+handeye_add_test(daemon_flow_test daemon_flow_test.cc
+                 LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
+add_dependencies(daemon_flow_test handeyed)
+handeye_add_test(daemon_errors_test daemon_errors_test.cc
+                 LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
+add_dependencies(daemon_errors_test handeyed)
+handeye_add_test(daemon_auth_test daemon_auth_test.cc
+                 LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
+add_dependencies(daemon_auth_test handeyed)
+handeye_add_test(daemon_lifecycle_test daemon_lifecycle_test.cc
+                 LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
+add_dependencies(daemon_lifecycle_test handeyed)
+
+# The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
+# playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm
+# install is missing. Screenshots land in ${PROJECT_BINARY_DIR}/dashboard-screenshots.
+add_test(NAME dashboard_browser_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/run_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(dashboard_browser_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                     RUN_SERIAL TRUE)
+
+# Deployment (deploy/): `cmake --install` into temporary prefixes gives the tree the systemd units
+# name, and deploy/Dockerfile passes hadolint or the built-in lint (no Docker engine runs here).
+add_test(NAME install_layout_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_layout_test.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_COMMAND})
+set_tests_properties(install_layout_test PROPERTIES TIMEOUT 180)
+add_test(NAME dockerfile_lint_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dockerfile_lint_test.sh
+                 ${PROJECT_SOURCE_DIR}/deploy/Dockerfile ${PROJECT_BINARY_DIR})
+set_tests_properties(dockerfile_lint_test PROPERTIES TIMEOUT 180)

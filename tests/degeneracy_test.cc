@@ -27,6 +27,7 @@ void ExpectDegenerate(const std::vector<PosePair>& pairs, Configuration configur
                       const std::string& reason_part) {
   for (Method method : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
     CalibrationOptions options;
+    options.refine = false;  // the closed form itself (refinement is tested in refine_test)
     options.configuration = configuration;
     options.method = method;
     const Result<Calibration> result = Calibrate(pairs, options);
@@ -72,6 +73,7 @@ TEST_P(Degenerate, TwoAxesAreEnoughAndReportConditioning) {
                   : Eigen::AngleAxisd(DegToRad(30.0), axis).toRotationMatrix();
   });
   CalibrationOptions options;
+  options.refine = false;  // the closed form itself (refinement is tested in refine_test)
   options.configuration = GetParam();
   const Result<Calibration> result = Calibrate(pairs, options);
   ASSERT_TRUE(result.ok()) << result.error().ToString();
@@ -106,6 +108,7 @@ TEST(Diagnostics, SmallMotionsAreLeftOutWithAWarning) {
   repeat.index = 6;
   pairs.push_back(repeat);
   CalibrationOptions options;
+  options.refine = false;  // the closed form itself (refinement is tested in refine_test)
   const Result<Calibration> result = Calibrate(pairs, options);
   ASSERT_TRUE(result.ok());
   EXPECT_LT(result->motions_used, result->motion_count);

@@ -33,6 +33,7 @@ const std::vector<Route> kRoutes = {
     {"/metrics", {"get"}},
     {"/v1/openapi.yaml", {"get"}},
     {"/", {"get"}},
+    {"/ui/{file}", {"get"}},
 };
 
 // The YAML block of one path item under `paths:`: its key line and the lines after it indented by

@@ -62,6 +62,7 @@ TEST_P(PublishedX, L2MethodsLandNearThePublishedX) {
                             L2Method{Method::kTsaiLenz, TranslationNorm::kL2},
                             L2Method{Method::kParkMartin, TranslationNorm::kL2}}) {
     CalibrationOptions options;
+    options.refine = false;  // the closed form itself (refinement is tested in refine_test)
     options.configuration = set.configuration;
     options.method = m.method;
     options.translation_norm = m.norm;
@@ -89,6 +90,7 @@ TEST(RealData, IdqLinfIsTheChebyshevOptimumOnRealData) {
   RealSet set;
   if (!LoadRealSet("visp_franka_eye_to_hand", &set)) GTEST_SKIP() << "../shared/data is absent";
   CalibrationOptions options;
+  options.refine = false;  // the closed form itself (refinement is tested in refine_test)
   options.configuration = set.configuration;
   const Result<Calibration> result = Calibrate(set.pairs, options);
   ASSERT_TRUE(result.ok()) << result.error().ToString();
@@ -101,6 +103,7 @@ TEST(RealData, Ur5eBadStopsStandOutInThePerPoseResiduals) {
   RealSet set;
   if (!LoadRealSet("jih189_ur5e_eye_in_hand", &set)) GTEST_SKIP() << "../shared/data is absent";
   CalibrationOptions options;
+  options.refine = false;  // the closed form itself (refinement is tested in refine_test)
   options.method = Method::kParkMartin;
   const Result<Calibration> result = Calibrate(set.pairs, options);
   ASSERT_TRUE(result.ok());

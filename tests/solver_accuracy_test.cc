@@ -58,6 +58,7 @@ TEST_P(NoiseFree, EveryMethodRecoversXAndY) {
     }
     for (const MethodCase& c : kMethods) {
       CalibrationOptions options;
+      options.refine = false;  // the closed form itself (refinement is tested in refine_test)
       options.configuration = configuration;
       options.pairing = pairing;
       options.method = c.method;
@@ -95,6 +96,7 @@ TEST(NoiseFree, RelativeRotationsOf175DegreesAboutVaryingAxes) {
   }
   for (const MethodCase& c : kMethods) {
     CalibrationOptions options;
+    options.refine = false;  // the closed form itself (refinement is tested in refine_test)
     options.pairing = Pairing::kConsecutive;
     options.method = c.method;
     options.translation_norm = c.norm;

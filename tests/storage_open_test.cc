@@ -1,15 +1,19 @@
 // Opening a database: forward migrations from an older schema, the distinct errors for a corrupt,
 // unopenable, read-only or full database, online backup, and many threads writing and reading at
-// once.
+// once (group commit: concurrent writes share a transaction, each still atomic on its own).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
 
 #include <atomic>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
 #include <thread>
 
 #include "storage/schema.h"
+#include "storage/sqlite_store.h"
 #include "storage_test_support.h"
 
 namespace handeye::storage::testing {
@@ -231,6 +235,161 @@ TEST(Concurrency, WritersAndReadersOnManyThreads) {
   ExpectDenseIndices(pairs);
   EXPECT_EQ(stores[0]->ListSessions(1000, "")->items.size(), 1u + kWriters * kBatches / 10);
   ASSERT_OK(stores[0]->Ping());
+}
+
+// Sixteen threads append single pairs at once, so their writes are committed in shared groups: some
+// pairs are retries of the thread's own earlier ones, some ids every thread sends (one of them
+// stores it), and one thread sends a batch whose second pair is malformed JSON, after its first
+// pair was inserted. Every acknowledged pair is stored exactly once, under the index it was given,
+// indices stay dense, and the bad batch is refused alone: nothing of it is stored, and the writes
+// grouped with it are.
+TEST(Concurrency, GroupedSinglePairAppendsStayAtomicAndExactlyOnce) {
+  TempDir dir;
+  std::unique_ptr<Store> store = MustOpen(dir.File("group.db"));
+  ASSERT_NE(store, nullptr);
+  auto* sqlite = dynamic_cast<SqliteStore*>(store.get());
+  ASSERT_NE(sqlite, nullptr);
+  const std::string id = store->CreateSession(SampleSpec("group")).value().id;
+  constexpr int kThreads = 16, kCalls = 30, kShared = 8;
+  std::mutex mutex;
+  std::map<std::string, std::set<std::int64_t>> acknowledged;  // client id -> indices given
+  std::map<std::string, int> stored_by;                         // id -> calls that stored it
+  std::map<std::int64_t, std::pair<std::string, int>> by_index;  // index -> (id, stop) stored
+  int storing_calls = 0;
+  std::atomic<int> failures{0};
+  std::atomic<int> rejected{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < kCalls; ++k) {
+        std::string client_id = "t" + std::to_string(t) + "-" + std::to_string(k);
+        int stop = 1000 * t + k;
+        if (k % 6 == 5) {  // a retry of this thread's call before last
+          client_id = "t" + std::to_string(t) + "-" + std::to_string(k - 2);
+          stop = 1000 * t + k - 2;
+        } else if (k % 4 == 3) {  // an id every thread sends, with the same data
+          const int shared = (k / 4) % kShared;
+          client_id = "shared-" + std::to_string(shared);
+          stop = 500 + shared;
+        }
+        if (t == 7 && k == kCalls / 2) {
+          std::vector<NewPair> bad = {SamplePair(900, "bad-0"), SamplePair(901, "bad-1")};
+          bad[1].received_json = R"({"robot": )";
+          const Status status = store->AppendPairs(id, bad).status();
+          if (status.IsInvalid() && status.message().find("pair 1") != std::string::npos) {
+            ++rejected;
+          } else {
+            ++failures;
+          }
+          NewPair nan = SamplePair(902, "bad-2");
+          nan.T_cam_target.matrix()(2, 2) = std::nan("");
+          if (store->AppendPairs(id, {nan}).status().IsInvalid()) ++rejected;
+        }
+        const StoreResult<AppendOutcome> outcome =
+            store->AppendPairs(id, {SamplePair(stop, client_id)});
+        if (!outcome.ok() || outcome->items.size() != 1) {
+          ++failures;
+          continue;
+        }
+        const AppendOutcome::Item item = outcome->items[0];
+        std::lock_guard<std::mutex> lock(mutex);
+        acknowledged[client_id].insert(item.index);
+        if (!item.duplicate) {
+          ++stored_by[client_id];
+          ++storing_calls;
+          by_index[item.index] = {client_id, stop};
+        }
+        if (outcome->accepted != (item.duplicate ? 0 : 1)) ++failures;
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(rejected, 2);
+
+  const std::vector<PairRecord> pairs = store->GetPairs(id).value();
+  ExpectDenseIndices(pairs);
+  const Session session = store->GetSession(id).value();
+  EXPECT_EQ(static_cast<std::int64_t>(pairs.size()), session.pair_count);
+  EXPECT_EQ(session.revision, 1 + storing_calls);  // one revision per call that stored a pair
+  // Exactly the acknowledged ids are stored, each once, where its acknowledgement said.
+  EXPECT_EQ(pairs.size(), acknowledged.size());
+  EXPECT_EQ(by_index.size(), pairs.size());
+  for (const auto& [client_id, indices] : acknowledged) {
+    EXPECT_EQ(indices.size(), 1u) << client_id << " was given several indices";
+    EXPECT_EQ(stored_by[client_id], 1) << client_id;
+  }
+  for (const PairRecord& pair : pairs) {
+    ASSERT_TRUE(pair.client_id.has_value());
+    const auto [client_id, stop] = by_index.at(pair.index);
+    EXPECT_EQ(*pair.client_id, client_id);
+    EXPECT_EQ(acknowledged.at(client_id), std::set<std::int64_t>{pair.index});
+    const NewPair sent = SamplePair(stop);
+    EXPECT_EQ(pair.received_json, sent.received_json) << client_id;
+    EXPECT_EQ(pair.T_base_flange.matrix(), sent.T_base_flange.matrix()) << client_id;
+    EXPECT_EQ(pair.client_id->rfind("bad-", 0), std::string::npos) << "a refused pair is stored";
+  }
+  int shared_ids = 0;  // sent by every thread, stored by one (checked above)
+  for (const auto& entry : acknowledged) shared_ids += entry.first.rfind("shared-", 0) == 0;
+  EXPECT_EQ(shared_ids, 5);
+  // The refused ids were not kept: they can be stored now.
+  EXPECT_EQ(store->AppendPairs(id, {SamplePair(900, "bad-0")})->accepted, 1);
+
+  const SqliteStore::GroupCommitStats stats = sqlite->group_commit_stats();
+  EXPECT_EQ(stats.writes, 1 + kThreads * kCalls + 2 + 1);
+  EXPECT_LT(stats.groups, stats.writes) << "no two writes ever shared a transaction";
+  std::printf("%lld writes in %lld groups\n", static_cast<long long>(stats.writes),
+              static_cast<long long>(stats.groups));
+}
+
+// Writers on many threads fill a database with a page quota: the batches that are refused as full
+// (inside a group, beside batches that fit) store nothing, every acknowledged one is there whole.
+TEST(Concurrency, GroupedWritesIntoAFullDatabaseKeepEveryAcknowledgedBatchWhole) {
+  TempDir dir;
+  StoreOptions quota;
+  quota.max_page_count = 40;
+  std::unique_ptr<Store> store = MustOpen(dir.File("fullgroup.db"), quota);
+  ASSERT_NE(store, nullptr);
+  const std::string id = store->CreateSession(SampleSpec()).value().id;
+  constexpr int kThreads = 8, kBatchSize = 7;
+  std::mutex mutex;
+  std::set<std::string> acknowledged;  // batch prefixes
+  std::atomic<int> unexpected{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      int refused = 0;
+      for (int b = 0; b < 200 && refused < 3; ++b) {
+        const std::string prefix = "t" + std::to_string(t) + "b" + std::to_string(b) + "-";
+        const Status status = store->AppendPairs(id, SampleBatch(b, kBatchSize, prefix)).status();
+        if (status.ok()) {
+          std::lock_guard<std::mutex> lock(mutex);
+          acknowledged.insert(prefix);
+        } else if (status.IsFull()) {
+          ++refused;
+        } else {
+          ++unexpected;
+          ADD_FAILURE() << status.ToString();
+        }
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_EQ(unexpected, 0);
+  const std::vector<PairRecord> pairs = store->GetPairs(id).value();
+  ExpectDenseIndices(pairs);
+  EXPECT_EQ(static_cast<std::int64_t>(pairs.size()), store->GetSession(id)->pair_count);
+  std::map<std::string, int> stored;  // prefix -> pairs
+  for (const PairRecord& pair : pairs) {
+    const std::string& client_id = pair.client_id.value();
+    ++stored[client_id.substr(0, client_id.find('-') + 1)];
+  }
+  EXPECT_GT(stored.size(), 0u);
+  for (const auto& [prefix, count] : stored) {
+    EXPECT_EQ(count, kBatchSize) << prefix << " is partial";
+    EXPECT_TRUE(acknowledged.count(prefix)) << prefix << " is stored but was refused";
+  }
+  EXPECT_EQ(stored.size(), acknowledged.size());
 }
 
 }  // namespace

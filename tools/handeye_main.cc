@@ -32,7 +32,8 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
   solve->add_option("--pairing", flags.pairing, "Override the document's pairing: all, consecutive")
       ->check(CLI::IsMember({"all", "consecutive"}));
   solve->add_flag("--refine,!--no-refine", options.refine,
-                  "Nonlinear refinement after the closed form (not available yet)");
+                  "Maximum-likelihood refinement after the closed form, with outlier flags and "
+                  "uncertainty (default; --no-refine serves the closed form)");
   solve->add_flag("--normalize", options.normalize_quaternions,
                   "Accept and normalise quaternions whose norm is not 1");
   solve->add_flag("--compact{-1}", options.indent, "Print the document on one line");

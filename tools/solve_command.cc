@@ -43,16 +43,12 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
         << "\n";
     return kExitBadInput;
   }
-  if (options.refine) {
-    err << "handeye solve: warning: refinement is not available yet; serving the closed-form "
-           "estimate\n";
-  }
-
   CalibrationOptions calibration_options;
   calibration_options.configuration = dataset->configuration;
   calibration_options.pairing = options.pairing.value_or(dataset->pairing);
   calibration_options.method = options.method;
   calibration_options.translation_norm = options.translation_norm;
+  calibration_options.refine = options.refine;
   Result<Calibration> calibration = Calibrate(dataset->pairs, calibration_options);
   if (!calibration) {
     const Error& e = calibration.error();

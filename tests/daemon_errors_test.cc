@@ -1,0 +1,214 @@
+// Every error status of the daemon answers a problem+json document (never an HTML page, never a
+// 500 for bad input): 400, 404, 405, 409, 413, 415, 422; and the operational routes.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "daemon_fixture.h"
+#include "solver/simulation.h"
+
+namespace handeye::testing {
+namespace {
+
+class DaemonErrorsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    daemon_ = std::make_unique<Daemon>();
+    // A small body limit so that 413 needs no megabytes.
+    ASSERT_TRUE(daemon_->Start({"--durability", "normal", "--body-limit", "1000"}));
+  }
+  static void TearDownTestSuite() {
+    EXPECT_EQ(daemon_->Stop(SIGTERM), 0) << daemon_->Log();
+    daemon_.reset();
+  }
+  void SetUp() override {
+    ASSERT_TRUE(daemon_ && daemon_->running());
+    session_ = daemon_->CreateSession({{"configuration", "eye_in_hand"}});
+    ASSERT_FALSE(session_.empty());
+  }
+  std::string Path(const std::string& rest = "") const { return "/v1/sessions/" + session_ + rest; }
+
+  static json OnePair() {
+    Rng rng(3);
+    RunScenario scenario;
+    scenario.stops = 1;
+    const SimulatedRun run = SimulateRun(scenario, rng);
+    return PairJson(run.pairs[0], PoseForm::kRotationVector);
+  }
+
+  static std::unique_ptr<Daemon> daemon_;
+  std::string session_;
+};
+std::unique_ptr<Daemon> DaemonErrorsTest::daemon_;
+
+TEST_F(DaemonErrorsTest, MalformedJsonIs400) {
+  EXPECT_TRUE(daemon_->Send("POST", "/v1/sessions", "{\"configuration\": ", "application/json")
+                  .IsProblem(400));
+  EXPECT_TRUE(daemon_->Send("POST", Path("/poses"), "{\"robot\": [1,", "application/json")
+                  .IsProblem(400));
+  EXPECT_TRUE(daemon_->Send("PATCH", Path("/poses/0"), "nope", "application/json").IsProblem(400));
+  EXPECT_TRUE(daemon_->Send("POST", Path("/solve"), "{]", "application/json").IsProblem(400));
+  EXPECT_TRUE(daemon_->Get("/v1/sessions?limit=0").IsProblem(400));
+  EXPECT_TRUE(daemon_->Get("/v1/sessions?limit=abc").IsProblem(400));
+}
+
+TEST_F(DaemonErrorsTest, UnknownThingsAre404) {
+  EXPECT_TRUE(daemon_->Get("/v1/sessions/no-such-session").IsProblem(404));
+  EXPECT_TRUE(daemon_->Get("/v1/sessions/no-such-session/calibration").IsProblem(404));
+  EXPECT_TRUE(daemon_->Get("/v1/sessions/no-such-session/poses").IsProblem(404));
+  EXPECT_TRUE(daemon_->Get("/v1/sessions/no-such-session/solves").IsProblem(404));
+  EXPECT_TRUE(daemon_->Post("/v1/sessions/no-such-session/poses", OnePair()).IsProblem(404));
+  EXPECT_TRUE(daemon_->Post("/v1/sessions/no-such-session/solve", json::object()).IsProblem(404));
+  EXPECT_TRUE(daemon_->Delete("/v1/sessions/no-such-session").IsProblem(404));
+  EXPECT_TRUE(daemon_->Get("/no/such/route").IsProblem(404));
+  EXPECT_TRUE(daemon_->Get("/v1/sessions/bad%20id!").IsProblem(404));
+  EXPECT_TRUE(daemon_->Get(Path("/solves/7")).IsProblem(404));
+}
+
+TEST_F(DaemonErrorsTest, WrongMethodIs405WithAllow) {
+  const HttpReply put = daemon_->Send("PUT", "/v1/sessions", "{}", "application/json");
+  ASSERT_TRUE(put.IsProblem(405));
+  EXPECT_NE(put.Header("Allow").find("POST"), std::string::npos) << put.Header("Allow");
+  EXPECT_NE(put.Header("Allow").find("GET"), std::string::npos);
+  EXPECT_TRUE(daemon_->Delete("/healthz").IsProblem(405));
+  EXPECT_TRUE(daemon_->Send("PATCH", Path(), "{}", "application/json").IsProblem(405));
+  EXPECT_TRUE(daemon_->Get(Path("/solve")).IsProblem(405));
+  EXPECT_TRUE(daemon_->Delete(Path("/poses")).IsProblem(405));
+  // The refused body is never read; the next request still gets its own answer.
+  httplib::Client client = daemon_->Client();
+  client.set_keep_alive(true);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(ToReply(client.Put("/v1/sessions", OnePair().dump(), "application/json")).status, 405);
+    EXPECT_EQ(ToReply(client.Get(Path())).status, 200);
+  }
+}
+
+TEST_F(DaemonErrorsTest, CalibrationBeforeEnoughStopsIs409NotReady) {
+  const HttpReply none = daemon_->Get(Path("/calibration"));
+  ASSERT_TRUE(none.IsProblem(409));
+  const std::string type = none.doc["type"];
+  EXPECT_EQ(type.substr(type.size() - 9), "not-ready") << type;
+  EXPECT_FALSE(none.doc["detail"].get<std::string>().empty());
+
+  ASSERT_EQ(daemon_->Post(Path("/poses"), OnePair()).status, 201);
+  const HttpReply one = daemon_->Get(Path("/calibration"));
+  ASSERT_TRUE(one.IsProblem(409));
+  // A manual solve on too few stops is a 409 too, not a 500.
+  const HttpReply solve = daemon_->Post(Path("/solve"), json::object());
+  EXPECT_TRUE(solve.IsProblem(409)) << solve.body;
+}
+
+TEST_F(DaemonErrorsTest, BodyOverTheLimitIs413) {
+  json pairs = json::array();
+  for (int k = 0; k < 10; ++k) pairs.push_back(OnePair());
+  const std::string body = json{{"pairs", pairs}}.dump();
+  ASSERT_GT(body.size(), 1000u);
+  EXPECT_TRUE(daemon_->Send("POST", Path("/poses"), body, "application/json").IsProblem(413));
+  std::string big_name(2000, 'n');
+  EXPECT_TRUE(daemon_->Post("/v1/sessions", {{"name", big_name}, {"configuration", "eye_in_hand"}})
+                  .IsProblem(413));
+  EXPECT_EQ(daemon_->Get(Path()).doc["pose_count"], 0);
+  // Under the limit the same daemon answers normally.
+  EXPECT_EQ(daemon_->Post(Path("/poses"), OnePair()).status, 201);
+}
+
+TEST_F(DaemonErrorsTest, StreamedNdjsonOverTheLimitIs413) {
+  std::string body;
+  for (int k = 0; k < 10; ++k) body += OnePair().dump() + "\n";
+  httplib::Client client = daemon_->Client();
+  std::size_t sent = 0;
+  const HttpReply reply = ToReply(client.Post(
+      Path("/poses"),
+      [&](std::size_t, httplib::DataSink& sink) {
+        if (sent >= body.size()) {
+          sink.done();
+          return true;
+        }
+        const std::size_t n = std::min<std::size_t>(300, body.size() - sent);
+        sent += n;
+        return sink.write(body.data() + sent - n, n);
+      },
+      "application/x-ndjson"));
+  // Either refused outright or cut off: never a 2xx for a body past the limit, never a 500.
+  EXPECT_TRUE(reply.status == 0 || reply.IsProblem(413)) << reply.status << " " << reply.body;
+}
+
+TEST_F(DaemonErrorsTest, WrongContentTypeIs415) {
+  const std::string pair = OnePair().dump();
+  EXPECT_TRUE(daemon_->Send("POST", Path("/poses"), pair, "text/plain").IsProblem(415));
+  EXPECT_TRUE(daemon_->Send("POST", Path("/poses"), pair, "").IsProblem(415));
+  EXPECT_TRUE(
+      daemon_->Send("POST", "/v1/sessions", "{\"configuration\":\"eye_in_hand\"}", "text/csv")
+          .IsProblem(415));
+  EXPECT_TRUE(daemon_->Send("PATCH", Path("/poses/0"), "{\"excluded\":true}", "text/plain")
+                  .IsProblem(415));
+  // A refused body does not poison the keep-alive connection it came on.
+  httplib::Client client = daemon_->Client();
+  client.set_keep_alive(true);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(ToReply(client.Post(Path("/poses"), pair, "text/plain")).status, 415);
+    EXPECT_EQ(ToReply(client.Get(Path())).status, 200);
+  }
+  // Parameters and case do not matter.
+  EXPECT_EQ(daemon_->Send("POST", Path("/poses"), pair, "Application/JSON; charset=utf-8").status,
+            201);
+}
+
+TEST_F(DaemonErrorsTest, InvalidPairIs422WithThePath) {
+  json pair = OnePair();
+  pair["robot"]["rotation_vector"] = {1.0, "two", 3.0};
+  HttpReply reply = daemon_->Post(Path("/poses"), pair);
+  ASSERT_TRUE(reply.IsProblem(422));
+  EXPECT_EQ(reply.doc["errors"][0]["path"], "/robot/rotation_vector/1") << reply.body;
+  EXPECT_FALSE(reply.doc["errors"][0]["message"].get<std::string>().empty());
+
+  pair = OnePair();
+  pair.erase("camera");
+  reply = daemon_->Post(Path("/poses"), pair);
+  ASSERT_TRUE(reply.IsProblem(422));
+  EXPECT_EQ(reply.doc["errors"][0]["path"], "/camera") << reply.body;
+
+  json batch = {{"pairs", {OnePair(), OnePair()}}};
+  batch["pairs"][1]["camera"]["translation"] = {0.0, 0.0};
+  reply = daemon_->Post(Path("/poses"), batch);
+  ASSERT_TRUE(reply.IsProblem(422));
+  EXPECT_EQ(reply.doc["errors"][0]["path"], "/pairs/1/camera/translation") << reply.body;
+
+  reply = daemon_->Post("/v1/sessions", {{"configuration", "eye_on_head"}});
+  ASSERT_TRUE(reply.IsProblem(422));
+  EXPECT_EQ(reply.doc["errors"][0]["path"], "/configuration");
+  reply = daemon_->Post("/v1/sessions", {{"configuration", "eye_in_hand"}, {"colour", "red"}});
+  ASSERT_TRUE(reply.IsProblem(422));
+  EXPECT_EQ(reply.doc["errors"][0]["path"], "/colour");
+  reply = daemon_->Post("/v1/sessions", json::array());
+  EXPECT_TRUE(reply.IsProblem(422));
+  EXPECT_EQ(daemon_->Get(Path()).doc["pose_count"], 0);
+}
+
+TEST_F(DaemonErrorsTest, OperationalRoutes) {
+  const HttpReply health = daemon_->Get("/healthz");
+  EXPECT_EQ(health.status, 200);
+  EXPECT_EQ(health.doc["status"], "ok");
+  EXPECT_EQ(daemon_->Get("/readyz").status, 200);
+
+  const HttpReply openapi = daemon_->Get("/v1/openapi.yaml");
+  ASSERT_EQ(openapi.status, 200);
+  EXPECT_NE(openapi.body.find("openapi: 3.1"), std::string::npos) << openapi.body.substr(0, 200);
+  EXPECT_NE(openapi.body.find("/v1/sessions/{id}/calibration"), std::string::npos);
+
+  daemon_->Get("/no/such/route");
+  daemon_->Get(Path());
+  const HttpReply metrics = daemon_->Get("/metrics");
+  ASSERT_EQ(metrics.status, 200);
+  EXPECT_EQ(metrics.Header("Content-Type").rfind("text/plain", 0), 0u);
+  EXPECT_NE(metrics.body.find("handeye_http_requests_total"), std::string::npos) << metrics.body;
+  EXPECT_NE(metrics.body.find("/v1/sessions/{id}"), std::string::npos);
+  EXPECT_NE(metrics.body.find("status=\"404\""), std::string::npos) << metrics.body;
+
+  const HttpReply page = daemon_->Get("/");
+  EXPECT_EQ(page.status, 200);
+  EXPECT_EQ(page.Header("Content-Type").rfind("text/html", 0), 0u);
+}
+
+}  // namespace
+}  // namespace handeye::testing

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (AddressSanitizer + UndefinedBehaviorSanitizer) and runs
+# each for FUZZ_SECONDS (default 60) from its corpus in tests/fuzz/corpus. A crash fails the run
+# and leaves the reproducer (crash-*) in the build folder.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+BUILD_DIR=${BUILD_DIR:-build-fuzz}
+SECONDS_PER_TARGET=${FUZZ_SECONDS:-60}
+CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DHANDEYE_FUZZ=ON -DHANDEYE_SANITIZE=address,undefined -DHANDEYE_WERROR=ON \
+  -DHANDEYE_BUILD_TESTS=OFF -DHANDEYE_BUILD_BENCH=OFF >/dev/null
+cmake --build "$BUILD_DIR" -j"$(nproc)" --target dataset_fuzzer pose_fuzzer router_fuzzer
+for target in dataset pose router; do
+  corpus=$(mktemp -d)  # new inputs go here; the committed seeds stay as they are
+  echo "== fuzzing ${target}_fuzzer for ${SECONDS_PER_TARGET} s"
+  (cd "$BUILD_DIR" && ASAN_OPTIONS=detect_leaks=0 "./tests/fuzz/${target}_fuzzer" \
+    -max_total_time="$SECONDS_PER_TARGET" -max_len=8192 -timeout=10 -print_final_stats=1 \
+    "$corpus" "$OLDPWD/tests/fuzz/corpus/$target" 2>&1 | grep -E "^(#[0-9]+ +DONE|Done|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)" || true)
+  if ls "$BUILD_DIR"/crash-* >/dev/null 2>&1; then
+    echo "fuzzing found a crash: $(ls "$BUILD_DIR"/crash-*)"
+    exit 1
+  fi
+  rm -rf "$corpus"
+done
+echo "fuzzing: 3 targets, ${SECONDS_PER_TARGET} s each, no crash"
