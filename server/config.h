@@ -24,7 +24,7 @@ struct ServerConfig {
   std::string db_path = "./handeye.db";
   std::string log_format = "text";  // text | json
   std::string log_level = "info";   // trace | debug | info | warn | error
-  int threads = 8;                  // HTTP worker threads
+  int threads = 16;                 // HTTP worker threads (cpp-httplib holds one per keep-alive connection)
   int solver_threads = 1;           // background solve workers
   int solve_settle_ms = 100;        // an auto-solve waits this long after the latest pose...
   int solve_max_delay_ms = 800;     // ...but no longer than this after the first one waiting

@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   handeye::storage::StoreOptions store_options;
   store_options.durability = config->durability == "normal" ? handeye::storage::Durability::kNormal
                                                             : handeye::storage::Durability::kFull;
+  store_options.reader_connections = config->threads;  // one per HTTP worker: reads never queue
   const std::filesystem::path db_dir = std::filesystem::path(config->db_path).parent_path();
   if (!db_dir.empty()) {
     std::error_code ignored;

@@ -3,8 +3,10 @@
 // page), the access log line and the request metrics.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
-#include <regex>
+#include <string_view>
 
 #include "server/daemon.h"
 #include "server/handlers.h"
@@ -24,8 +26,9 @@ constexpr const char* kNumber = "([0-9]{1,18})";
 
 struct Route {
   const char* method;
-  std::string pattern;  // a regex on the path
-  const char* label;    // for logs and metrics: the pattern as a reader would write it
+  std::string pattern;  // the regex cpp-httplib routes by
+  const char* label;    // the same path as a template: matched by the pre-routing checks, and the
+                        // label of logs and metrics
   Role role;            // the least role a token needs
   PlainHandler handler = nullptr;
   ReaderHandler reader_handler = nullptr;  // for bodies read as they stream in
@@ -63,10 +66,45 @@ bool IsPublic(const std::string& label) {
   return label == "/healthz" || label == "/readyz" || label == "/" || label == "/ui/{file}";
 }
 
-struct CompiledRoute {
-  Route route;
-  std::regex regex;
-};
+// One path segment against one segment of a route label: a literal, or a parameter with the
+// same character rules as the route's regex ({id}: [A-Za-z0-9_-]{1,64}; {index}, {n}: 1 to 18
+// digits; {file}: name.ext). Hand-written so the per-request check costs no regex.
+bool SegmentMatches(std::string_view segment, std::string_view pattern) {
+  auto all_of = [&](auto ok, std::string_view text) {
+    for (char ch : text) {
+      if (!ok(static_cast<unsigned char>(ch))) return false;
+    }
+    return true;
+  };
+  auto id_char = [](unsigned char ch) { return std::isalnum(ch) || ch == '_' || ch == '-'; };
+  if (pattern == "{id}") return !segment.empty() && segment.size() <= 64 && all_of(id_char, segment);
+  if (pattern == "{index}" || pattern == "{n}") {
+    return !segment.empty() && segment.size() <= 18 &&
+           all_of([](unsigned char ch) { return std::isdigit(ch) != 0; }, segment);
+  }
+  if (pattern == "{file}") {
+    const auto dot = segment.rfind('.');
+    if (dot == std::string_view::npos || dot == 0 || dot > 64) return false;
+    const std::string_view ext = segment.substr(dot + 1);
+    return all_of(id_char, segment.substr(0, dot)) && !ext.empty() && ext.size() <= 8 &&
+           all_of([](unsigned char ch) { return std::islower(ch) != 0; }, ext);
+  }
+  return segment == pattern;
+}
+
+bool PathMatchesLabel(std::string_view path, std::string_view label) {
+  for (;;) {
+    if (path.empty() || label.empty()) return path.empty() && label.empty();
+    if (path[0] != '/' || label[0] != '/') return false;
+    path.remove_prefix(1);
+    label.remove_prefix(1);
+    const std::size_t p = std::min(path.find('/'), path.size());
+    const std::size_t l = std::min(label.find('/'), label.size());
+    if (!SegmentMatches(path.substr(0, p), label.substr(0, l))) return false;
+    path.remove_prefix(p);
+    label.remove_prefix(l);
+  }
+}
 
 // What the pre-routing step learned about a request, for the logger that runs after it (same
 // thread: cpp-httplib handles a request on one worker).
@@ -109,10 +147,8 @@ bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& r
 }  // namespace
 
 void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
-  auto routes = std::make_shared<std::vector<CompiledRoute>>();
-  for (Route& route : RouteTable()) {
-    std::regex regex(route.pattern);
-    routes->push_back({route, regex});
+  auto routes = std::make_shared<std::vector<Route>>(RouteTable());
+  for (const Route& route : *routes) {
     DaemonContext* c = &ctx;
     const std::string method = route.method;
     if (route.reader_handler) {
@@ -135,12 +171,12 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
     current_request = {Clock::now(), "unmatched"};
     std::string allowed;
     const Route* match = nullptr;
-    for (const CompiledRoute& r : *routes) {
-      if (!std::regex_match(req.path, r.regex)) continue;
-      current_request.label = r.route.label;
-      allowed += (allowed.empty() ? "" : ", ") + std::string(r.route.method);
-      if (req.method == r.route.method || (req.method == "HEAD" && std::string(r.route.method) == "GET")) {
-        match = &r.route;
+    for (const Route& r : *routes) {
+      if (!PathMatchesLabel(req.path, r.label)) continue;
+      current_request.label = r.label;
+      allowed += (allowed.empty() ? "" : ", ") + std::string(r.method);
+      if (req.method == r.method || (req.method == "HEAD" && std::string(r.method) == "GET")) {
+        match = &r;
       }
     }
     // Refused here, the body is never read: the connection cannot carry another request.

@@ -210,9 +210,7 @@ TEST(DaemonLifecycleTest, DegenerateMotionsDoNotSolve) {
 
 TEST(DaemonLifecycleTest, BurstOf200PosesGivesAtMostFiveSolves) {
   Daemon daemon;
-  // A burst, not a slow stream: without an fsync per pose the 200 posts take well under a second
-  // even on a shared CI disk (with one, they can take seconds and then solve every 800 ms).
-  ASSERT_TRUE(daemon.Start({"--durability", "normal"}));
+  ASSERT_TRUE(daemon.Start());  // durable: an fsync per pose, as in production
   const SimulatedRun run = Simulate(200, 505);
   const std::string id = daemon.CreateSession(
       {{"configuration", "eye_in_hand"}, {"solver", {{"translation_norm", "l2"}}}});
