@@ -42,14 +42,7 @@ struct Scenario {
 };
 
 RunScenario Noisy(Configuration configuration, int stops) {
-  RunScenario s;
-  s.configuration = configuration;
-  s.stops = stops;
-  s.camera_rotation_noise_deg = 0.1;
-  s.camera_translation_noise_m = 0.5e-3;
-  s.robot_rotation_noise_deg = 0.02;
-  s.robot_translation_noise_m = 0.2e-3;
-  return s;
+  return RealisticCellScenario(configuration, stops);
 }
 
 std::vector<Scenario> Scenarios() {

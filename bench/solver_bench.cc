@@ -30,16 +30,8 @@ namespace {
 
 constexpr int kStopCounts[] = {10, 30, 100, 300};
 
-// Camera noise 0.1° / 0.5 mm, robot noise 0.02° / 0.2 mm per axis (algorithms.md section 7).
 RunScenario NoisyScenario(int stops) {
-  RunScenario scenario;
-  scenario.configuration = Configuration::kEyeInHand;
-  scenario.stops = stops;
-  scenario.camera_rotation_noise_deg = 0.1;
-  scenario.camera_translation_noise_m = 0.5e-3;
-  scenario.robot_rotation_noise_deg = 0.02;
-  scenario.robot_translation_noise_m = 0.2e-3;
-  return scenario;
+  return RealisticCellScenario(Configuration::kEyeInHand, stops);
 }
 
 // One fixed seeded run per stop count, so every method sees the same data.

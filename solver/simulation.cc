@@ -61,6 +61,17 @@ SimulatedRun SimulateRun(const RunScenario& scenario, Rng& rng) {
   return run;
 }
 
+RunScenario RealisticCellScenario(Configuration configuration, int stops) {
+  RunScenario scenario;
+  scenario.configuration = configuration;
+  scenario.stops = stops;
+  scenario.camera_rotation_noise_deg = 0.1;
+  scenario.camera_translation_noise_m = 0.5e-3;
+  scenario.robot_rotation_noise_deg = 0.02;
+  scenario.robot_translation_noise_m = 0.2e-3;
+  return scenario;
+}
+
 PaperMotions SimulatePaperMotions(int motion_count, double noise_level_d, Rng& rng) {
   PaperMotions out;
   out.X = RandomPose(rng, kPi, 0.1);

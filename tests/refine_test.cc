@@ -28,14 +28,7 @@ Vector6d ErrorCoordinates(const Pose& estimate, const Pose& truth) {
 }
 
 RunScenario Realistic(Configuration configuration, int stops = 15) {
-  RunScenario s;
-  s.configuration = configuration;
-  s.stops = stops;
-  s.camera_rotation_noise_deg = 0.1;
-  s.camera_translation_noise_m = 0.5e-3;
-  s.robot_rotation_noise_deg = 0.02;
-  s.robot_translation_noise_m = 0.2e-3;
-  return s;
+  return RealisticCellScenario(configuration, stops);
 }
 
 NoiseModel NoiseOf(const RunScenario& s) {
