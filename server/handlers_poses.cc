@@ -251,8 +251,7 @@ void ListPoses(DaemonContext& ctx, const Request& req, Response& res) {
   if (!page) return WriteStorageError(res, page.status());
   json pairs = json::array();
   for (const storage::PairRecord& pair : page->items) pairs.push_back(PairToJson(pair));
-  WriteJson(res, 200, {{"pairs", pairs},
-                       {"next_cursor", page->next_cursor ? json(*page->next_cursor) : json(nullptr)}});
+  WritePage(res, "pairs", std::move(pairs), page->next_cursor);
 }
 
 void PatchPose(DaemonContext& ctx, const Request& req, Response& res) {

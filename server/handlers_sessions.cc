@@ -52,9 +52,7 @@ void ListSessions(DaemonContext& ctx, const Request& req, Response& res) {
     if (!doc) return;
     sessions.push_back(*doc);
   }
-  WriteJson(res, 200,
-            {{"sessions", sessions},
-             {"next_cursor", page->next_cursor ? json(*page->next_cursor) : json(nullptr)}});
+  WritePage(res, "sessions", std::move(sessions), page->next_cursor);
 }
 
 void GetSession(DaemonContext& ctx, const Request& req, Response& res) {

@@ -64,8 +64,7 @@ void ListSolves(DaemonContext& ctx, const Request& req, Response& res) {
   if (!page) return WriteStorageError(res, page.status());
   json solves = json::array();
   for (const storage::SolveRecord& solve : page->items) solves.push_back(SolveSummaryJson(solve));
-  WriteJson(res, 200, {{"solves", solves},
-                       {"next_cursor", page->next_cursor ? json(*page->next_cursor) : json(nullptr)}});
+  WritePage(res, "solves", std::move(solves), page->next_cursor);
 }
 
 void GetSolve(DaemonContext& ctx, const Request& req, Response& res) {

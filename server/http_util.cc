@@ -120,6 +120,12 @@ bool ReadPageParams(const httplib::Request& req, httplib::Response& res, int* li
   return true;
 }
 
+void WritePage(httplib::Response& res, const char* key, json items,
+               const std::optional<std::string>& next_cursor) {
+  WriteJson(res, 200, {{key, std::move(items)},
+                       {"next_cursor", next_cursor ? json(*next_cursor) : json(nullptr)}});
+}
+
 std::string FormatTime(std::int64_t unix_ms) {
   const std::time_t seconds = static_cast<std::time_t>(unix_ms / 1000);
   std::tm utc{};

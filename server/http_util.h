@@ -48,6 +48,10 @@ std::string MediaType(const httplib::Request& req);
 bool ReadPageParams(const httplib::Request& req, httplib::Response& res, int* limit,
                     std::string* cursor);
 
+// 200 with one page of a list: {"<key>": items, "next_cursor": cursor or null}.
+void WritePage(httplib::Response& res, const char* key, nlohmann::json items,
+               const std::optional<std::string>& next_cursor);
+
 // RFC 3339 UTC with milliseconds, e.g. "2026-12-13T04:05:06.789Z".
 std::string FormatTime(std::int64_t unix_ms);
 
