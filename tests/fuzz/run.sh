@@ -16,8 +16,9 @@ for target in dataset pose router; do
   (cd "$BUILD_DIR" && ASAN_OPTIONS=detect_leaks=0 "./tests/fuzz/${target}_fuzzer" \
     -max_total_time="$SECONDS_PER_TARGET" -max_len=8192 -timeout=10 -print_final_stats=1 \
     "$corpus" "$OLDPWD/tests/fuzz/corpus/$target" 2>&1 | grep -E "^(#[0-9]+ +DONE|Done|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)" || true)
-  if ls "$BUILD_DIR"/crash-* >/dev/null 2>&1; then
-    echo "fuzzing found a crash: $(ls "$BUILD_DIR"/crash-*)"
+  failures=$(compgen -G "$BUILD_DIR/crash-*"; compgen -G "$BUILD_DIR/timeout-*"; compgen -G "$BUILD_DIR/oom-*") || true
+  if [ -n "$failures" ]; then
+    echo "fuzzing found a failure: $failures"
     exit 1
   fi
   rm -rf "$corpus"
