@@ -30,6 +30,8 @@
 #ifdef HANDEYE_HAVE_OPENCV
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+
+#include "bench/opencv_pose.h"
 #endif
 
 namespace handeye {
@@ -102,18 +104,6 @@ Solver OurMethod(Method method, TranslationNorm norm, bool refine, RefineForm fo
 }
 
 #ifdef HANDEYE_HAVE_OPENCV
-cv::Mat RotationMat(const Pose& T) {
-  cv::Mat R(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R.at<double>(r, c) = T.linear()(r, c);
-  return R;
-}
-cv::Mat TranslationMat(const Pose& T) {
-  cv::Mat t(3, 1, CV_64F);
-  for (int r = 0; r < 3; ++r) t.at<double>(r, 0) = T.translation()(r);
-  return t;
-}
-
 // Eye-in-hand: gripper2base = G, target2cam = C, result cam2gripper = X. Eye-to-hand: OpenCV's
 // documented trick, base2gripper = inv(G) in place of gripper2base, result cam2base = X.
 Solver OpenCvMethod(cv::HandEyeCalibrationMethod method) {

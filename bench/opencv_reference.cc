@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/opencv_pose.h"
 #include "solver/geometry.h"
 #include "solver/motions.h"
 #include "solver/simulation.h"
@@ -63,20 +64,6 @@ constexpr std::pair<const char*, cv::HandEyeCalibrationMethod> kMethods[] = {
     {"ANDREFF", cv::CALIB_HAND_EYE_ANDREFF},
     {"DANIILIDIS", cv::CALIB_HAND_EYE_DANIILIDIS},
 };
-
-cv::Mat RotationMat(const Pose& T) {
-  cv::Mat R(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) R.at<double>(r, c) = T.linear()(r, c);
-  }
-  return R;
-}
-
-cv::Mat TranslationMat(const Pose& T) {
-  cv::Mat t(3, 1, CV_64F);
-  for (int r = 0; r < 3; ++r) t.at<double>(r, 0) = T.translation()(r);
-  return t;
-}
 
 // A 4x4 row-major matrix as a JSON array of 16 numbers, full double precision.
 std::string MatrixJson(const Eigen::Matrix4d& M) {

@@ -43,18 +43,15 @@ handeye_add_test(refine_test refine_test.cc LIBS handeye_api nlohmann_json::nloh
 # The daemon: integration tests that start the real handeyed (HANDEYE_BINARY_DIR/server/handeyed).
 # They talk HTTP with cpp-httplib's client (the imported target is per directory, so found here too).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-handeye_add_test(daemon_flow_test daemon_flow_test.cc
-                 LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
-add_dependencies(daemon_flow_test handeyed)
-handeye_add_test(daemon_errors_test daemon_errors_test.cc
-                 LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
-add_dependencies(daemon_errors_test handeyed)
-handeye_add_test(daemon_auth_test daemon_auth_test.cc
-                 LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
-add_dependencies(daemon_auth_test handeyed)
-handeye_add_test(daemon_lifecycle_test daemon_lifecycle_test.cc
-                 LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
-add_dependencies(daemon_lifecycle_test handeyed)
+function(handeye_add_daemon_test name)
+  handeye_add_test(${name} ${name}.cc
+                   LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
+  add_dependencies(${name} handeyed)
+endfunction()
+handeye_add_daemon_test(daemon_flow_test)
+handeye_add_daemon_test(daemon_errors_test)
+handeye_add_daemon_test(daemon_auth_test)
+handeye_add_daemon_test(daemon_lifecycle_test)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm
