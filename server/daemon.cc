@@ -3,11 +3,13 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <nlohmann/json.hpp>
 
 #include "server/session_solver.h"
 
 namespace handeye::server {
 
+using nlohmann::json;
 using storage::SessionState;
 
 DaemonContext::DaemonContext(ServerConfig config_in, std::unique_ptr<storage::Store> store_in)
@@ -16,6 +18,11 @@ DaemonContext::DaemonContext(ServerConfig config_in, std::unique_ptr<storage::St
       scheduler(config.solver_threads, std::chrono::milliseconds(config.solve_settle_ms),
                 std::chrono::milliseconds(config.solve_max_delay_ms),
                 [this](const std::string& id) { BackgroundSolve(id); }) {}
+
+DaemonContext::~DaemonContext() {
+  stopping_ = true;
+  if (catch_up_.joinable()) catch_up_.join();
+}
 
 void DaemonContext::OnPairsChanged(const std::string& session_id) {
   auto session = store->GetSession(session_id);
@@ -62,8 +69,23 @@ void DaemonContext::BackgroundSolve(const std::string& session_id) {
                storage::SessionStateName(outcome->state), outcome->seconds * 1e3);
 }
 
-void DaemonContext::ResumeInterruptedSolves() {
+bool DaemonContext::SolvedOnAllIncludedPairs(const storage::Session& session) {
+  if (session.state != SessionState::kSolved) return false;
+  auto latest = store->LatestSolve(session.id);
+  auto status = status_cache.Get(*store, session);
+  if (!latest || !*latest || !status) return false;
+  const json calibration = json::parse((*latest)->calibration_json, nullptr, false);
+  const std::int64_t used = calibration.is_object() ? calibration.value("pose_count", -1) : -1;
+  return used == status->pose_count - status->excluded_count;
+}
+
+void DaemonContext::StartCatchUpAfterRestart() {
+  catch_up_ = std::thread([this] { CatchUpAfterRestart(); });
+}
+
+void DaemonContext::CatchUpAfterRestart() {
   std::string cursor;
+  int scheduled = 0;
   for (;;) {
     auto page = store->ListSessions(storage::kMaxPageSize, cursor);
     if (!page) {
@@ -71,15 +93,21 @@ void DaemonContext::ResumeInterruptedSolves() {
       return;
     }
     for (const storage::Session& session : page->items) {
-      if (session.state != SessionState::kSolving) continue;
-      spdlog::warn("session {} was left solving by a restart: solving again", session.id);
-      store->UpdateSessionState(session.id, SessionState::kReady, "interrupted by a restart",
-                                std::nullopt);
+      if (stopping_) return;
+      if (session.state == SessionState::kSolving) {
+        spdlog::warn("session {} was left solving by a restart: solving again", session.id);
+        store->UpdateSessionState(session.id, SessionState::kReady, "interrupted by a restart",
+                                  std::nullopt);
+      } else if (SolvedOnAllIncludedPairs(session)) {
+        continue;
+      }
       scheduler.Schedule(session.id);
+      ++scheduled;
     }
-    if (!page->next_cursor) return;
+    if (!page->next_cursor) break;
     cursor = *page->next_cursor;
   }
+  if (scheduled > 0) spdlog::info("start: {} sessions to evaluate again", scheduled);
 }
 
 }  // namespace handeye::server

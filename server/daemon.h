@@ -4,7 +4,9 @@
 
 #include "server/httplib_include.h"
 
+#include <atomic>
 #include <memory>
+#include <thread>
 
 #include "server/config.h"
 #include "server/metrics.h"
@@ -16,20 +18,31 @@ namespace handeye::server {
 
 struct DaemonContext {
   DaemonContext(ServerConfig config, std::unique_ptr<storage::Store> store);
+  ~DaemonContext();
+  DaemonContext(const DaemonContext&) = delete;
+  DaemonContext& operator=(const DaemonContext&) = delete;
 
   ServerConfig config;
   std::unique_ptr<storage::Store> store;
   Metrics metrics;
   SessionStatusCache status_cache;
-  SolveScheduler scheduler;  // last: its workers use the members above
+  SolveScheduler scheduler;  // after the members its workers use
 
   // After pairs were stored: moves a collecting session to ready when it becomes so, and schedules
   // a background solve when auto-solve is on and the session is ready.
   void OnPairsChanged(const std::string& session_id);
-  // At start: sessions left in `solving` by a crash are solved again.
-  void ResumeInterruptedSolves();
+  // At start: a crash may have come between storing pairs and solving them (a session left
+  // `solving`, pairs stored after its last solve or readiness check). Every session that is not
+  // solved on all its included pairs is evaluated again, found by a thread of its own so that
+  // the daemon listens at once whatever the size of the database.
+  void StartCatchUpAfterRestart();
 
  private:
+  void CatchUpAfterRestart();
+  bool SolvedOnAllIncludedPairs(const storage::Session& session);
+
+  std::atomic<bool> stopping_{false};
+  std::thread catch_up_;
   void BackgroundSolve(const std::string& session_id);
 };
 
