@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   handeye::server::DaemonContext context(*config, std::move(*store));
-  context.ResumeInterruptedSolves();
+  context.StartCatchUpAfterRestart();
 
   std::unique_ptr<httplib::Server> server = MakeServer(*config);
   if (!server) {
