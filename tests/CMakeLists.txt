@@ -53,6 +53,7 @@ handeye_add_daemon_test(daemon_errors_test)
 handeye_add_daemon_test(daemon_auth_test)
 handeye_add_daemon_test(daemon_lifecycle_test)
 handeye_add_daemon_test(daemon_fault_test)
+handeye_add_daemon_test(daemon_disk_full_test)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm
