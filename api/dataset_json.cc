@@ -4,6 +4,8 @@
 #include <exception>
 #include <map>
 
+#include "api/json_text.h"
+
 namespace handeye {
 namespace {
 
@@ -18,13 +20,6 @@ Result<T> ParseStringField(const json& j, const std::string& path, const char* k
   Result<T> value = parse(j[key].get<std::string>());
   if (!value) return Error::InvalidInput(field, value.error().message);
   return value;
-}
-
-// nlohmann's what() starts with "[json.exception.parse_error.101] "; users need only the rest.
-std::string StripExceptionTag(const std::string& what) {
-  const std::size_t end = what.find("] ");
-  return what.rfind("[json.exception.", 0) == 0 && end != std::string::npos ? what.substr(end + 2)
-                                                                            : what;
 }
 
 Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& options) {
@@ -178,17 +173,9 @@ Result<Dataset> ParseDataset(const nlohmann::json& doc, const PoseParseOptions& 
 }
 
 Result<Dataset> ParseDatasetText(std::string_view text, const PoseParseOptions& options) {
-  json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    // e.what() already says "parse error at line L, column C: ..."; lead with the byte offset.
-    return Error::InvalidInput(
-        "", "invalid JSON at byte " + std::to_string(e.byte) + ": " + StripExceptionTag(e.what()));
-  } catch (const std::exception& e) {  // e.g. out_of_range 406: a number like 1e400 overflows
-    return Error::InvalidInput("", "invalid JSON: " + StripExceptionTag(e.what()));
-  }
-  return ParseDataset(doc, options);
+  Result<json> doc = ParseJsonText(text);
+  if (!doc) return doc.error();
+  return ParseDataset(*doc, options);
 }
 
 }  // namespace handeye

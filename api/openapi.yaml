@@ -62,7 +62,16 @@ info:
     - Auto-solve: once a session is ready (enough usable motions about at least two distinct axes),
       every accepted batch schedules a background solve; bursts are coalesced into one solve, and
       ingestion never waits for a solve.
-    - Request bodies are limited to 8 MiB by default (`--body-limit`); larger bodies get `413`.
+    - Request bodies are limited to 8 MiB by default (`--body-limit`); larger bodies get `413`
+      (at once when `Content-Length` declares more). A body whose length is ambiguous is refused
+      before it is read and the connection closed: `Transfer-Encoding` together with
+      `Content-Length`, or a `Content-Length` that is not one decimal number, gets `400`; a coding
+      other than `chunked` gets `501`; more than 100 header fields get `431`; a body on a `GET`
+      gets `400`. A request with neither header has no body.
+    - Malformed JSON gets `400` whose `detail` says why and at which byte ("invalid JSON at byte 31:
+      number out of range: '1e400'"); documents nested deeper than 64 levels are refused so.
+      Translations beyond 10 km (1e4 m, after unit conversion) are rejected with `422` at the
+      component's path. Client bytes a `detail` echoes that are not UTF-8 are written `\xFF`.
     - A method a path does not support gets `405` with an `Allow` header; every `GET` also answers
       `HEAD`. Every error, including `404` for an unknown path, is a problem document whose `type`
       is `https://handeye.dev/problems/<slug>`; match on the slug.
@@ -231,12 +240,13 @@ paths:
         - `application/json`, **one pair** object: stored, or rejected with `422`.
         - `application/json`, **`{"pairs": [...]}`**: atomic, all pairs stored or none; one invalid
           pair rejects the whole batch with `422` (every error names its JSON path, e.g.
-          `/pairs/3/robot/matrix/1/2`) and nothing is stored.
+          `/pairs/3/robot/matrix/1/2`; the first 100 are listed) and nothing is stored.
         - `application/x-ndjson`, **one pair per line**, which may be streamed with chunked transfer
           encoding: each valid line is stored (one transaction per received chunk, durable before the
           next is read), an invalid line is reported and skipped. The response lists one result per
           non-blank line (`{"line", "index"}`, with `"duplicate": true` for a duplicate, or
-          `{"line", "errors"}`); lines are numbered from 1 counting blank ones, which are skipped;
+          `{"line", "errors"}`; only the first 100 rejected lines are listed, `rejected_unlisted`
+          counts the others); lines are numbered from 1 counting blank ones, which are skipped;
           error paths are relative to the line's pair (`/robot/quaternion`). The status is `201` when
           at least one line was stored or acknowledged, `422` (with the same body) when every line
           was rejected. A storage error mid-stream answers with its problem; lines of earlier chunks
@@ -787,8 +797,10 @@ components:
           $ref: '#/components/headers/CacheControl'
     BadRequest:
       description: >-
-        The request is malformed (`bad-json`: the body is not JSON; `bad-request`: a query parameter
-        is out of range, a cursor is not one the daemon issued, or the body ended early).
+        The request is malformed (`bad-json`: the body is not JSON, or nests deeper than 64
+        levels, `detail` says why and at which byte; `bad-request`: a query parameter is out of
+        range, a cursor is not one the daemon issued, the body ended early, or its framing is
+        ambiguous).
       content:
         application/problem+json:
           schema:
@@ -902,7 +914,8 @@ components:
             `https://handeye.dev/problems/<slug>`; clients should match on the slug: `bad-json`,
             `bad-request`, `unauthorized`, `forbidden`, `not-found`, `method-not-allowed`,
             `not-ready`, `payload-too-large`, `unsupported-media-type`, `invalid-input`,
-            `storage-full`, `storage-unavailable`, `read-only`, `solve-failed`, ...
+            `storage-full`, `storage-unavailable`, `read-only`, `solve-failed`,
+            `header-fields-too-large`, `uri-too-long`, `not-implemented`, ...
           examples: [https://handeye.dev/problems/not-ready]
         title:
           type: string
@@ -1218,7 +1231,7 @@ components:
               type: array
               description: >-
                 Why the line was rejected; paths are relative to the line's pair (`""` with
-                "malformed JSON" when the line is not JSON).
+                "invalid JSON at byte N: ..." when the line is not JSON).
               items: {$ref: '#/components/schemas/FieldError'}
     NdjsonIngestResult:
       type: object
@@ -1237,6 +1250,12 @@ components:
           type: integer
           minimum: 0
           description: Invalid lines, not stored.
+        rejected_unlisted:
+          type: integer
+          minimum: 1
+          description: >-
+            Present when more than 100 lines were rejected: those beyond the first 100, which
+            `lines` leaves out.
         lines:
           type: array
           description: One result per non-blank line, in order.

@@ -26,6 +26,34 @@ std::string Num(double v) {
   return s.str();
 }
 
+// The largest translation component accepted, in metres after unit conversion. Robot cells span
+// metres to tens of metres; 1e4 m (10 km) leaves room for any of them in any frame, while a value
+// beyond it is garbage or a unit mix-up, and one like 1e308 would overflow the solver's squares
+// and products to infinity.
+constexpr double kMaxTranslationMetres = 1e4;
+
+// The pose (R, t_m), t_m in metres, or an error at component_path(i) for the first translation
+// component beyond kMaxTranslationMetres.
+template <typename ComponentPath>
+Result<Pose> PoseWithinReach(const Eigen::Matrix3d& R, const Eigen::Vector3d& t_m,
+                             ComponentPath component_path) {
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(t_m(i)) > kMaxTranslationMetres) {
+      return Error::InvalidInput(component_path(i),
+                                 "translation " + Num(t_m(i)) + " m is beyond the " +
+                                     Num(kMaxTranslationMetres) +
+                                     " m any robot cell spans (a wrong length unit?)");
+    }
+  }
+  return MakePose(R, t_m);
+}
+
+// A rotation vector's matrix is NaN when its norm overflows (components near 1e308).
+std::optional<Error> CheckFinite(const Eigen::Matrix3d& R, const std::string& path) {
+  if (R.allFinite()) return std::nullopt;
+  return Error::InvalidInput(path, "rotation too large to evaluate (its angle overflows)");
+}
+
 // The first key of `j` (an object) not in `allowed`, as an error at its own path.
 template <std::size_t N>
 std::optional<Error> CheckFields(const json& j, const std::string& path,
@@ -159,7 +187,9 @@ Result<Pose> ParseMatrix(const json& j, const std::string& path, LengthUnit leng
     return Error::InvalidInput(path, "matrix is not a rigid transform: " + why +
                                          " (matrices are checked, never re-orthonormalised)");
   }
-  return MakePose(R, M.topRightCorner<3, 1>() * MetresPer(length_unit));
+  return PoseWithinReach(R, M.topRightCorner<3, 1>() * MetresPer(length_unit), [&](int r) {
+    return JsonPointerChild(JsonPointerChild(path, static_cast<std::size_t>(r)), 3);
+  });
 }
 
 // {"format", "values"}: the vendor fixes the units, so nothing else may be given.
@@ -181,13 +211,20 @@ Result<Pose> ParseVendorPose(const json& j, const std::string& path,
   if (!format) return Error::InvalidInput(format_path, format.error().message);
   auto values = ReadNumbers(j["values"], values_path, VendorValueCount(*format));
   if (!values) return values.error();
+  // Every vendor format starts with x, y, z.
+  auto value_path = [&](int i) {
+    return JsonPointerChild(values_path, static_cast<std::size_t>(i));
+  };
   if (*format == VendorFormat::kAbb) {
     const std::vector<double>& v = *values;
     auto q = UnitQuaternion(QuatWxyz(v[3], v[4], v[5], v[6]), values_path, options);
     if (!q) return q.error();
-    return MakePose(RotationFromQuat(*q), Eigen::Vector3d(v[0], v[1], v[2]) * 1e-3);
+    return PoseWithinReach(RotationFromQuat(*q), Eigen::Vector3d(v[0], v[1], v[2]) * 1e-3,
+                           value_path);
   }
-  return PoseFromVendorValues(*format, *values);
+  const Pose T = PoseFromVendorValues(*format, *values);
+  if (auto e = CheckFinite(T.linear(), values_path)) return *e;
+  return PoseWithinReach(T.linear(), T.translation(), value_path);
 }
 
 Result<Pose> ParsePoseUnchecked(const json& j, const Units& defaults, const std::string& path,
@@ -259,11 +296,14 @@ Result<Pose> ParsePoseUnchecked(const json& j, const Units& defaults, const std:
     auto v = ReadVector3(r, rotation_path);
     if (!v) return v.error();
     R = RotationFromRotationVector(*v * RadiansPer(units.angle));
+    if (auto e = CheckFinite(*R, rotation_path)) return *e;
   } else {  // euler
     R = ParseEuler(r, rotation_path, units.angle);
   }
   if (!R) return R.error();
-  return MakePose(*R, *t * MetresPer(units.length));
+  return PoseWithinReach(*R, *t * MetresPer(units.length), [&](int i) {
+    return JsonPointerChild(translation_path, static_cast<std::size_t>(i));
+  });
 }
 
 }  // namespace

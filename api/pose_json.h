@@ -29,7 +29,9 @@ struct PoseParseOptions {
 // override them. The angle unit applies to rotation_vector and euler angles, the length unit to
 // translation and the matrix's last column; vendor formats ("format"/"values") fix their own units
 // and reject both keys. `path` is the JSON pointer of `j` itself ("" for a document root).
-// Returns T with its translation in metres.
+// A translation component beyond 1e4 m after unit conversion is rejected at its own path (no robot
+// cell is 10 km across; such a value is garbage or a unit mix-up). Returns T with its translation
+// in metres.
 Result<Pose> ParsePose(const nlohmann::json& j, const Units& defaults, const std::string& path,
                        const PoseParseOptions& options = {});
 

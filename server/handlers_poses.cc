@@ -1,4 +1,7 @@
+#include <cstring>
+
 #include "api/dataset_json.h"
+#include "api/json_text.h"
 #include "api/pose_json.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
@@ -9,6 +12,11 @@ namespace handeye::server {
 namespace {
 
 using nlohmann::json;
+
+// Invalid pairs (or NDJSON lines) listed with their errors in one response; the rest are counted.
+// A body of 8 MiB holds 4 million invalid pairs like `1,`: listing them all would answer with
+// hundreds of megabytes, built in gigabytes of memory.
+constexpr std::size_t kMaxListedRejections = 100;
 
 Units SessionUnits(const storage::Session& session) {
   Units units;
@@ -41,32 +49,18 @@ json BriefSession(DaemonContext& ctx, const std::string& id) {
           {"revision", session->revision}};
 }
 
-void WriteBodyTooLarge(const DaemonContext& ctx, Response& res) {
-  WriteProblem(res, 413, "payload-too-large", "Payload too large",
-               "the request body exceeds the daemon's limit of " +
-                   std::to_string(ctx.config.body_limit_bytes) + " bytes");
-}
-
-// Content-Length beyond the limit (cpp-httplib then skips the body and the reader fails).
-bool DeclaredTooLarge(const DaemonContext& ctx, const Request& req) {
-  const std::string length = req.get_header_value("Content-Length");
-  if (length.empty()) return false;
-  try {
-    return std::stoull(length) > ctx.config.body_limit_bytes;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 // After an early answer: reads the body away so that a keep-alive connection stays usable, or
-// closes the connection when the body is too large to bother.
-void DiscardBody(const DaemonContext& ctx, const httplib::ContentReader& content, Response& res) {
+// closes the connection when the body is too large to bother. (A declared Content-Length beyond
+// the limit never gets here: the pre-routing step refuses it.)
+void DiscardBody(const DaemonContext& ctx, const Request& req,
+                 const httplib::ContentReader& content, Response& res) {
+  if (!HasBody(req)) return;
   std::size_t received = 0;
   const bool read = content([&](const char*, std::size_t length) {
     received += length;
     return received <= ctx.config.body_limit_bytes;
   });
-  if (!read) res.set_header("Connection", "close");
+  if (!read) CloseAfterResponse(res);
 }
 
 // Stores a validated batch; writes the storage failure and returns nullopt on error.
@@ -96,11 +90,12 @@ void PostPosesJson(DaemonContext& ctx, const storage::Session& session, const js
   }
   std::vector<storage::NewPair> pairs;
   json errors = json::array();
+  std::size_t invalid = 0;
   auto add = [&](const json& pair, const std::string& path) {
     Result<storage::NewPair> parsed = ToNewPair(pair, units, path);
     if (parsed) {
       pairs.push_back(std::move(*parsed));
-    } else {
+    } else if (++invalid <= kMaxListedRejections) {
       errors.push_back({{"path", parsed.error().path}, {"message", parsed.error().message}});
     }
   };
@@ -108,6 +103,12 @@ void PostPosesJson(DaemonContext& ctx, const storage::Session& session, const js
     for (std::size_t k = 0; k < body["pairs"].size(); ++k) add(body["pairs"][k], "/pairs/" + std::to_string(k));
   } else {
     add(body, "");
+  }
+  if (invalid > kMaxListedRejections) {  // atomic: nothing stored
+    return WriteProblem(res, 422, "invalid-input", "Invalid input",
+                        std::to_string(invalid) + " invalid pairs; the first " +
+                            std::to_string(kMaxListedRejections) + " are listed",
+                        errors);
   }
   if (!errors.empty()) return WriteValidationErrors(res, errors);  // atomic: nothing stored
   const std::optional<storage::AppendOutcome> outcome = Append(ctx, session.id, pairs, res);
@@ -127,6 +128,7 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session, const 
   const Units units = SessionUnits(session);
   json results = json::array();
   int accepted = 0, duplicates = 0, rejected = 0;
+  std::size_t unlisted = 0;  // rejected lines beyond kMaxListedRejections
   std::string pending;
   std::int64_t line_number = 0;
   std::size_t received = 0;
@@ -161,17 +163,19 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session, const 
       ++line_number;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines
-      const json pair = json::parse(line, nullptr, false);
-      Result<storage::NewPair> parsed =
-          pair.is_discarded() ? Result<storage::NewPair>(Error::InvalidInput("", "malformed JSON"))
-                              : ToNewPair(pair, units, "");
-      results.push_back({{"line", line_number}});
+      const Result<json> pair = ParseJsonText(line);
+      Result<storage::NewPair> parsed = pair ? ToNewPair(*pair, units, "") : pair.error();
       if (!parsed) {
-        ++rejected;
-        results.back()["errors"] =
-            json::array({{{"path", parsed.error().path}, {"message", parsed.error().message}}});
+        if (static_cast<std::size_t>(++rejected) > kMaxListedRejections) {
+          ++unlisted;
+          continue;
+        }
+        results.push_back({{"line", line_number},
+                           {"errors", json::array({{{"path", parsed.error().path},
+                                                    {"message", parsed.error().message}}})}});
         continue;
       }
+      results.push_back({{"line", line_number}});
       batch.push_back(std::move(*parsed));
       slots.push_back(results.size() - 1);
     }
@@ -179,7 +183,8 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session, const 
     return flush(batch, slots);
   };
 
-  const bool read = content([&](const char* data, std::size_t length) {
+  // No Content-Length and no chunked coding: no body (cpp-httplib would wait for the close).
+  const bool read = !HasBody(req) || content([&](const char* data, std::size_t length) {
     // cpp-httplib checks the limit against Content-Length only: a chunked stream is counted here.
     received += length;
     if (received > ctx.config.body_limit_bytes) {
@@ -187,29 +192,37 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session, const 
       return false;
     }
     pending.append(data, length);
-    if (!take_lines(false)) failed = true;
+    // Without a newline the chunk completes no line; searching would rescan all of `pending`
+    // (quadratic in a long line).
+    if (std::memchr(data, '\n', length) != nullptr && !take_lines(false)) failed = true;
     return !failed;
   });
   if (failed) return;  // the storage error is written; earlier chunks stay stored
-  if (too_large || DeclaredTooLarge(ctx, req)) {
+  if (too_large) {
     // Lines of earlier chunks are stored: say which, so that the client resends only the rest.
-    WriteBodyTooLarge(ctx, res);
+    WriteBodyTooLarge(res, ctx.config.body_limit_bytes);
     json problem = json::parse(res.body);
     problem["accepted"] = accepted;
     problem["duplicates"] = duplicates;
     problem["lines"] = results;
-    res.set_header("Connection", "close");  // the rest of the stream is not read
-    return res.set_content(problem.dump(-1, ' ', false, json::error_handler_t::replace),
-                           kProblemJson);
+    if (unlisted > 0) problem["rejected_unlisted"] = unlisted;
+    res.set_content(problem.dump(-1, ' ', false, json::error_handler_t::replace), kProblemJson);
+    return CloseAfterResponse(res);  // the rest of the stream is not read
   }
-  if (!read) return WriteProblem(res, 400, "bad-request", "Bad request", "incomplete body");
+  if (!read) {
+    WriteProblem(res, 400, "bad-request", "Bad request",
+                 "the body ended early or its chunked framing is malformed");
+    return CloseAfterResponse(res);
+  }
   if (!take_lines(true)) return;
   const int status = accepted + duplicates == 0 && rejected > 0 ? 422 : 201;
-  WriteJson(res, status, {{"accepted", accepted},
-                          {"duplicates", duplicates},
-                          {"rejected", rejected},
-                          {"lines", results},
-                          {"session", BriefSession(ctx, session.id)}});
+  json outcome = {{"accepted", accepted},
+                  {"duplicates", duplicates},
+                  {"rejected", rejected},
+                  {"lines", results},
+                  {"session", BriefSession(ctx, session.id)}};
+  if (unlisted > 0) outcome["rejected_unlisted"] = unlisted;
+  WriteJson(res, status, outcome);
 }
 
 }  // namespace
@@ -217,30 +230,19 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session, const 
 void PostPoses(DaemonContext& ctx, const Request& req, Response& res,
                const httplib::ContentReader& content) {
   const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
-  if (!session) return DiscardBody(ctx, content, res);
+  if (!session) return DiscardBody(ctx, req, content, res);
   const std::string type = MediaType(req);
   if (type == kNdjson) return PostPosesNdjson(ctx, *session, req, content, res);
   if (type != kJson) {
     WriteProblem(res, 415, "unsupported-media-type", "Unsupported media type",
                  "send application/json (one pair or {\"pairs\": [...]}) or "
                  "application/x-ndjson (one pair per line)");
-    return DiscardBody(ctx, content, res);
+    return DiscardBody(ctx, req, content, res);
   }
   std::string body;
-  const bool read = content([&](const char* data, std::size_t length) {
-    body.append(data, length);
-    return body.size() <= ctx.config.body_limit_bytes;  // chunked bodies are not checked upstream
-  });
-  if (body.size() > ctx.config.body_limit_bytes || DeclaredTooLarge(ctx, req)) {
-    if (body.size() > ctx.config.body_limit_bytes) res.set_header("Connection", "close");
-    return WriteBodyTooLarge(ctx, res);
-  }
-  if (!read) return WriteProblem(res, 400, "bad-request", "Bad request", "incomplete body");
-  const json parsed = json::parse(body, nullptr, false);
-  if (parsed.is_discarded()) {
-    return WriteProblem(res, 400, "bad-json", "Malformed JSON", "the body is not valid JSON");
-  }
-  PostPosesJson(ctx, *session, parsed, res);
+  if (!ReadBody(req, content, ctx.config.body_limit_bytes, res, &body)) return;
+  const std::optional<json> parsed = ParseJsonOr400(body, res);
+  if (parsed) PostPosesJson(ctx, *session, *parsed, res);
 }
 
 void ListPoses(DaemonContext& ctx, const Request& req, Response& res) {

@@ -3,10 +3,29 @@
 #include <algorithm>
 #include <cctype>
 #include <ctime>
+#include <memory>
+
+#include "api/json_text.h"
 
 namespace handeye::server {
 
 using nlohmann::json;
+
+namespace {
+
+// Every string member of each error object, escaped (see WriteProblem).
+json EscapedErrors(const json& errors) {
+  json out = errors;
+  for (json& error : out) {
+    if (!error.is_object()) continue;
+    for (auto& [key, value] : error.items()) {
+      if (value.is_string()) value = EscapeInvalidUtf8(value.get<std::string>());
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 void WriteJson(httplib::Response& res, int status, const json& body) {
   res.status = status;
@@ -19,8 +38,8 @@ void WriteProblem(httplib::Response& res, int status, const std::string& slug,
   json body = {{"type", "https://handeye.dev/problems/" + slug},
                {"title", title},
                {"status", status},
-               {"detail", detail}};
-  if (!errors.empty()) body["errors"] = errors;
+               {"detail", EscapeInvalidUtf8(detail)}};
+  if (!errors.empty()) body["errors"] = EscapedErrors(errors);
   res.status = status;
   res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), kProblemJson);
 }
@@ -86,14 +105,56 @@ std::optional<json> ParseJsonBody(const httplib::Request& req, httplib::Response
                      std::string(type.empty() ? "" : " (got " + type + ")"));
     return std::nullopt;
   }
-  try {
-    return json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    WriteProblem(res, 400, "bad-json", "Malformed JSON", e.what());
-  } catch (const json::exception& e) {
-    WriteProblem(res, 400, "bad-json", "Malformed JSON", e.what());
-  }
+  return ParseJsonOr400(req.body, res);
+}
+
+std::optional<json> ParseJsonOr400(std::string_view text, httplib::Response& res) {
+  Result<json> parsed = ParseJsonText(text);
+  if (parsed) return std::move(*parsed);
+  WriteProblem(res, 400, "bad-json", "Malformed JSON", parsed.error().message);
   return std::nullopt;
+}
+
+bool ReadBody(const httplib::Request& req, const httplib::ContentReader& content,
+              std::size_t limit, httplib::Response& res, std::string* body) {
+  body->clear();
+  if (!HasBody(req)) return true;
+  bool too_large = false;
+  const bool read = content([&](const char* data, std::size_t length) {
+    too_large = body->size() + length > limit;
+    if (!too_large) body->append(data, length);
+    return !too_large;
+  });
+  if (read && !too_large) return true;
+  if (too_large) {
+    WriteBodyTooLarge(res, limit);
+  } else {
+    WriteProblem(res, 400, "bad-request", "Bad request",
+                 "the body ended early or its chunked framing is malformed");
+  }
+  CloseAfterResponse(res);
+  return false;
+}
+
+void WriteBodyTooLarge(httplib::Response& res, std::size_t limit) {
+  WriteProblem(res, 413, "payload-too-large", "Payload too large",
+               "the request body exceeds the daemon's limit of " + std::to_string(limit) +
+                   " bytes");
+}
+
+void CloseAfterResponse(httplib::Response& res) {
+  auto body = std::make_shared<std::string>(std::move(res.body));
+  res.body.clear();
+  if (body->empty()) *body = " ";  // a provider of no bytes is never called
+  const std::string type = res.get_header_value("Content-Type");
+  res.headers.erase("Content-Type");  // set_content_provider adds it again
+  res.set_header("Connection", "close");
+  res.set_content_provider(
+      body->size(), type,
+      [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+        sink.write(body->data() + offset, length);
+        return false;  // all is written: failing now makes cpp-httplib close the connection
+      });
 }
 
 bool ReadPageParams(const httplib::Request& req, httplib::Response& res, int* limit,

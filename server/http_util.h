@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "solver/status.h"
 #include "storage/status.h"
@@ -21,6 +22,8 @@ inline constexpr const char* kNdjson = "application/x-ndjson";
 void WriteJson(httplib::Response& res, int status, const nlohmann::json& body);
 
 // A problem document: `type` is "https://handeye.dev/problems/<slug>", `errors` the field errors.
+// Client bytes that `detail` or the errors echo (a path, a header, a JSON token) are escaped where
+// they are not UTF-8 (EscapeInvalidUtf8: "\xFF"), so the document is always valid JSON in UTF-8.
 void WriteProblem(httplib::Response& res, int status, const std::string& slug,
                   const std::string& title, const std::string& detail,
                   const nlohmann::json& errors = nlohmann::json::array());
@@ -33,9 +36,32 @@ void WriteValidationErrors(httplib::Response& res, const nlohmann::json& errors)
 // and I/O 503, corrupt 500, invalid 400.
 void WriteStorageError(httplib::Response& res, const storage::Status& status);
 
+// `text` as JSON (api/json_text.h), or 400 bad-json written, its detail the reason and the byte
+// position, and nullopt.
+std::optional<nlohmann::json> ParseJsonOr400(std::string_view text, httplib::Response& res);
+
 // The request body as JSON. Writes 415 (content type not JSON) or 400 (syntax) and returns
 // nullopt on failure.
 std::optional<nlohmann::json> ParseJsonBody(const httplib::Request& req, httplib::Response& res);
+
+// Reads the whole request body into *body through `content`, at most `limit` bytes (chunked
+// bodies too: cpp-httplib bounds only a declared Content-Length). A request with neither
+// Content-Length nor chunked coding has no body (RFC 9112 section 6.3) and is not read: cpp-httplib
+// would wait for the client to close the connection. On failure writes 413 (beyond the limit) or
+// 400 (the body ended early, or its chunked framing is broken), makes the connection close and
+// returns false.
+bool ReadBody(const httplib::Request& req, const httplib::ContentReader& content,
+              std::size_t limit, httplib::Response& res, std::string* body);
+
+// 413 with the limit in the detail. The caller closes the connection when the body is unread.
+void WriteBodyTooLarge(httplib::Response& res, std::size_t limit);
+
+// Makes the connection close once the response written so far is sent. Every answer that leaves
+// (some of) the request body unread needs it: the unread bytes must never be parsed as the next
+// request (request smuggling). cpp-httplib 0.11 ignores a handler's "Connection: close", so the
+// body is sent by a content provider that fails once it has written everything, the one signal
+// that makes cpp-httplib drop the connection. Call it last: it takes the body over.
+void CloseAfterResponse(httplib::Response& res);
 
 // Whether the request carries a body (Content-Length > 0 or chunked). A response written without
 // reading it must close the connection: the unread bytes would be taken for the next request.

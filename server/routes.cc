@@ -1,11 +1,14 @@
-// Every route of the daemon in one table, and the concerns that cut across them: bearer-token
-// roles, 405 for a known path with the wrong method, problem+json for every error (never an HTML
-// page), the access log line and the request metrics.
+// Every route of the daemon in one table, and the concerns that cut across them: the framing of
+// request bodies (refused before anything reads them when they cannot be delimited safely; read
+// within the body limit), bearer-token roles, 405 for a known path with the wrong method,
+// problem+json for every error (never an HTML page), the access log line and the request metrics.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <chrono>
+#include <cstdint>
 #include <string_view>
 
 #include "server/daemon.h"
@@ -23,6 +26,8 @@ using ReaderHandler = void (*)(DaemonContext&, const Request&, Response&,
 
 constexpr const char* kId = "([A-Za-z0-9_-]{1,64})";
 constexpr const char* kNumber = "([0-9]{1,18})";
+// More header fields than any client sends (curl sends 3, a browser about 15).
+constexpr std::size_t kMaxHeaderFields = 100;
 
 struct Route {
   const char* method;
@@ -144,6 +149,59 @@ bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& r
   return true;
 }
 
+bool IsDecimal(std::string_view text) {
+  return !text.empty() && std::all_of(text.begin(), text.end(), [](unsigned char ch) {
+    return std::isdigit(ch) != 0;
+  });
+}
+
+bool EqualsIgnoringCase(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+// A request whose body cannot be delimited safely is answered before anything reads it, and its
+// connection closed (RFC 9112 section 6): a Transfer-Encoding other than chunked, Transfer-Encoding
+// together with Content-Length, a Content-Length that is not one decimal number (the forms of
+// request smuggling: a proxy and the daemon would disagree on where the next request starts);
+// more header fields than any client sends; a declared body beyond the limit (413 at once, where
+// cpp-httplib would first read, say, 10 GB and throw them away). True when refused.
+bool RefusedFraming(const DaemonContext& ctx, const Request& req, Response& res) {
+  const std::size_t codings = req.get_header_value_count("Transfer-Encoding");
+  const std::size_t lengths = req.get_header_value_count("Content-Length");
+  const std::string coding = req.get_header_value("Transfer-Encoding");
+  const std::string length = req.get_header_value("Content-Length");
+  std::uint64_t declared = 0;  // stays 0 unless `length` starts with digits
+  if (std::from_chars(length.data(), length.data() + length.size(), declared).ec ==
+      std::errc::result_out_of_range) {
+    declared = UINT64_MAX;
+  }
+  if (req.headers.size() > kMaxHeaderFields) {
+    WriteProblem(res, 431, "header-fields-too-large", "Request header fields too large",
+                 std::to_string(req.headers.size()) + " header fields; at most " +
+                     std::to_string(kMaxHeaderFields) + " are accepted");
+  } else if (codings > 0 && lengths > 0) {
+    WriteProblem(res, 400, "bad-request", "Bad request",
+                 "Transfer-Encoding and Content-Length together: the body length is ambiguous");
+  } else if (codings > 1 || (codings == 1 && !EqualsIgnoringCase(coding, "chunked"))) {
+    WriteProblem(res, 501, "not-implemented", "Not implemented",
+                 "Transfer-Encoding '" + coding + "' is not supported: send the body with " +
+                     "Content-Length, or as a single chunked coding");
+  } else if (lengths > 1 || (lengths == 1 && !IsDecimal(length))) {
+    WriteProblem(res, 400, "bad-request", "Bad request",
+                 "Content-Length must be one decimal number, got '" + length + "'" +
+                     (lengths > 1 ? " and " + std::to_string(lengths - 1) + " more" : ""));
+  } else if (declared > ctx.config.body_limit_bytes) {
+    WriteBodyTooLarge(res, ctx.config.body_limit_bytes);
+  } else {
+    return false;
+  }
+  CloseAfterResponse(res);
+  return true;
+}
+
 }  // namespace
 
 void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
@@ -151,17 +209,29 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
   for (const Route& route : *routes) {
     DaemonContext* c = &ctx;
     const std::string method = route.method;
-    if (route.reader_handler) {
-      ReaderHandler h = route.reader_handler;
-      auto call = [c, h](const Request& req, Response& res, const httplib::ContentReader& reader) {
-        h(*c, req, res, reader);
-      };
-      if (method == "POST") server.Post(route.pattern, call);
+    if (method == "GET") {
+      PlainHandler h = route.handler;
+      server.Get(route.pattern, [c, h](const Request& req, Response& res) { h(*c, req, res); });
       continue;
     }
-    PlainHandler h = route.handler;
-    auto call = [c, h](const Request& req, Response& res) { h(*c, req, res); };
-    if (method == "GET") server.Get(route.pattern, call);
+    // Every method that may carry a body is routed with a content reader, so that the daemon
+    // reads the body, not cpp-httplib: it would read a chunked body whole, whatever its size, and
+    // wait for the connection to close when a POST declares no length. A plain handler gets the
+    // body read within the limit, in a copy of the request.
+    httplib::Server::HandlerWithContentReader call;
+    if (route.reader_handler) {
+      ReaderHandler h = route.reader_handler;
+      call = [c, h](const Request& req, Response& res, const httplib::ContentReader& reader) {
+        h(*c, req, res, reader);
+      };
+    } else {
+      PlainHandler h = route.handler;
+      call = [c, h](const Request& req, Response& res, const httplib::ContentReader& reader) {
+        Request with_body = req;
+        if (!ReadBody(req, reader, c->config.body_limit_bytes, res, &with_body.body)) return;
+        h(*c, with_body, res);
+      };
+    }
     if (method == "POST") server.Post(route.pattern, call);
     if (method == "PATCH") server.Patch(route.pattern, call);
     if (method == "DELETE") server.Delete(route.pattern, call);
@@ -169,6 +239,7 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
 
   server.set_pre_routing_handler([routes, &ctx](const Request& req, Response& res) {
     current_request = {Clock::now(), "unmatched"};
+    if (RefusedFraming(ctx, req, res)) return httplib::Server::HandlerResponse::Handled;
     std::string allowed;
     const Route* match = nullptr;
     for (const Route& r : *routes) {
@@ -181,7 +252,7 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
     }
     // Refused here, the body is never read: the connection cannot carry another request.
     auto refused = [&] {
-      if (HasBody(req)) res.set_header("Connection", "close");
+      if (HasBody(req)) CloseAfterResponse(res);
       return httplib::Server::HandlerResponse::Handled;
     };
     if (!allowed.empty() && !match) {
@@ -191,15 +262,27 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
                        allowed + ")");
       return refused();
     }
-    if (match && Unauthorized(ctx, *match, req, res)) return refused();
+    if (!match) {  // answered here: cpp-httplib would read the body first, a chunked one whole
+      WriteProblem(res, 404, "not-found", "Not found", "no route for " + req.path);
+      return refused();
+    }
+    if (HasBody(req) && std::string_view(match->method) == "GET") {  // HEAD too
+      WriteProblem(res, 400, "bad-request", "Bad request",
+                   req.method + " " + match->label + " takes no body");
+      return refused();
+    }
+    if (Unauthorized(ctx, *match, req, res)) return refused();
     return httplib::Server::HandlerResponse::Unhandled;
   });
 
-  // Errors produced by cpp-httplib itself (404, 413, 400 on a bad request line) get a problem
-  // body too; handlers' own problem bodies are left as they are.
+  // Errors produced by cpp-httplib itself (404, 413, 400 on a bad request line, 414) get a problem
+  // body too; handlers' own problem bodies (in res.body, or sent by CloseAfterResponse's content
+  // provider) are left as they are.
   server.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req,
                                                                      Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    if (!res.body.empty() || res.content_provider_) {
+      return httplib::Server::HandlerResponse::Unhandled;
+    }
     switch (res.status) {
       case 404:
         WriteProblem(res, 404, "not-found", "Not found", "no route for " + req.path);
@@ -208,10 +291,22 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
         WriteProblem(res, 413, "payload-too-large", "Payload too large",
                      "the request body exceeds the daemon's limit");
         break;
+      case 400:  // cpp-httplib could not parse the request line or a header
+        WriteProblem(res, 400, "bad-request", "Bad request",
+                     "the request line or a header is malformed, or a header line is longer "
+                     "than 8192 bytes");
+        break;
+      case 414:
+        WriteProblem(res, 414, "uri-too-long", "URI too long",
+                     "the request line is longer than 8192 bytes");
+        break;
       default:
         WriteProblem(res, res.status, "http-error", "HTTP error",
                      "the request could not be served (status " + std::to_string(res.status) + ")");
     }
+    // After a request cpp-httplib could not parse, the rest of it (headers, a body) must not be
+    // taken for the next request.
+    if (res.status == 400 || res.status == 414) CloseAfterResponse(res);
     return httplib::Server::HandlerResponse::Handled;
   }));
 
