@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 add_library(handeye_server
   config.cc
   daemon.cc
+  deadline_server.cc
   handlers_ops.cc
   handlers_poses.cc
   handlers_sessions.cc

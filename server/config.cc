@@ -71,6 +71,8 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
       else if (key == "solve_max_delay_ms") config->solve_max_delay_ms = value.get<int>();
       else if (key == "body_limit_bytes") config->body_limit_bytes = value.get<std::size_t>();
       else if (key == "read_timeout_s") config->read_timeout_s = value.get<int>();
+      else if (key == "header_timeout_s") config->header_timeout_s = value.get<int>();
+      else if (key == "request_timeout_s") config->request_timeout_s = value.get<int>();
       else if (key == "write_timeout_s") config->write_timeout_s = value.get<int>();
       else if (key == "keep_alive_max") config->keep_alive_max = value.get<int>();
       else if (key == "durability") config->durability = value.get<std::string>();
@@ -130,6 +132,9 @@ std::string ValidateServerConfig(const ServerConfig& config) {
   if (config.solve_settle_ms < 0 || config.solve_max_delay_ms < 0) {
     return "solve delays must not be negative";
   }
+  if (config.header_timeout_s < 1 || config.request_timeout_s < 1) {
+    return "header and request timeouts must be at least 1 s";
+  }
   return "";
 }
 
@@ -156,7 +161,8 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
   app.add_option("--config", config.config_file, "JSON config file (keys: listen, db, "
                  "log_format, log_level, threads, solver_threads, solve_settle_ms, "
                  "solve_max_delay_ms, body_limit_bytes, "
-                 "read_timeout_s, write_timeout_s, keep_alive_max, durability, insecure, tls_cert, "
+                 "read_timeout_s, header_timeout_s, request_timeout_s, write_timeout_s, "
+                 "keep_alive_max, durability, insecure, tls_cert, "
                  "tls_key, tokens: [{token, role: read|write|admin, name}])")
       ->envname("HANDEYE_CONFIG");
   app.add_option("--log-format", config.log_format, "text or json (one JSON object per line)")
@@ -179,6 +185,14 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
       ->envname("HANDEYE_BODY_LIMIT")->capture_default_str();
   app.add_option("--read-timeout", config.read_timeout_s, "Seconds to wait for a request")
       ->envname("HANDEYE_READ_TIMEOUT")->capture_default_str();
+  app.add_option("--header-timeout", config.header_timeout_s,
+                 "Seconds from a request's first byte until its headers must be complete (408 "
+                 "beyond; plain HTTP only)")
+      ->envname("HANDEYE_HEADER_TIMEOUT")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--request-timeout", config.request_timeout_s,
+                 "Seconds from a request's first byte until all of it, body included, must have "
+                 "arrived (408 beyond; plain HTTP only)")
+      ->envname("HANDEYE_REQUEST_TIMEOUT")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--write-timeout", config.write_timeout_s, "Seconds to write a response")
       ->envname("HANDEYE_WRITE_TIMEOUT")->capture_default_str();
   app.add_option("--durability", config.durability,

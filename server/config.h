@@ -24,12 +24,14 @@ struct ServerConfig {
   std::string db_path = "./handeye.db";
   std::string log_format = "text";  // text | json
   std::string log_level = "info";   // trace | debug | info | warn | error
-  int threads = 16;                 // HTTP worker threads (cpp-httplib holds one per keep-alive connection)
+  int threads = 64;                 // HTTP worker threads (cpp-httplib holds one per keep-alive connection)
   int solver_threads = 1;           // background solve workers
   int solve_settle_ms = 100;        // an auto-solve waits this long after the latest pose...
   int solve_max_delay_ms = 800;     // ...but no longer than this after the first one waiting
   std::size_t body_limit_bytes = 8u << 20;
-  int read_timeout_s = 10;
+  int read_timeout_s = 10;          // per wait for request bytes (cpp-httplib's read timeout)
+  int header_timeout_s = 10;        // request line and headers, from their first byte (408 after)
+  int request_timeout_s = 60;       // the whole request, body included (408 after)
   int write_timeout_s = 10;
   int keep_alive_max = 1000;        // requests per keep-alive connection
   std::string durability = "full";  // full | normal (SQLite synchronous)

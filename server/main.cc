@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +14,7 @@
 
 #include "server/config.h"
 #include "server/daemon.h"
+#include "server/deadline_server.h"
 
 namespace {
 
@@ -32,8 +34,15 @@ void SetUpLogging(const ServerConfig& config) {
   spdlog::set_default_logger(logger);
 }
 
+// Plain HTTP bounds the time a client may take to send a request (DeadlineServer); SSLServer
+// has its own socket loop, so with TLS only cpp-httplib's per-recv read timeout applies.
 std::unique_ptr<httplib::Server> MakeServer(const ServerConfig& config) {
-  if (config.tls_cert.empty()) return std::make_unique<httplib::Server>();
+  if (config.tls_cert.empty()) {
+    const handeye::server::RequestDeadlines deadlines{
+        std::chrono::seconds(config.header_timeout_s),
+        std::chrono::seconds(config.request_timeout_s)};
+    return std::make_unique<handeye::server::DeadlineServer>(deadlines);
+  }
   auto server = std::make_unique<httplib::SSLServer>(config.tls_cert.c_str(), config.tls_key.c_str());
   if (!server->is_valid()) return nullptr;
   return server;
@@ -75,7 +84,8 @@ int main(int argc, char** argv) {
   handeye::storage::StoreOptions store_options;
   store_options.durability = config->durability == "normal" ? handeye::storage::Durability::kNormal
                                                             : handeye::storage::Durability::kFull;
-  store_options.reader_connections = config->threads;  // one per HTTP worker: reads never queue
+  // Reads are short, so 16 connections (each with its page cache) serve many more HTTP workers.
+  store_options.reader_connections = std::min(config->threads, 16);
   const std::filesystem::path db_dir = std::filesystem::path(config->db_path).parent_path();
   if (!db_dir.empty()) {
     std::error_code ignored;

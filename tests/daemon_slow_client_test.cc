@@ -1,0 +1,348 @@
+// Slow clients against the real daemon (server/deadline_server.h): a request trickled in one byte
+// a second is answered 408 problem+json at --header-timeout / --request-timeout and its
+// connection closed, so slow clients on every worker delay a normal client only until then; an
+// idle keep-alive connection is closed silently; keep-alive and pipelining still work; SIGTERM
+// does not wait for a slow client. Raw sockets play the slow clients.
+#include <gtest/gtest.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "daemon_fixture.h"
+
+namespace handeye::testing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const std::string kHealthzRequest = "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// What a raw client saw of the daemon.
+struct Exchange {
+  std::string received;
+  bool closed = false;            // the daemon closed (or reset) the connection
+  double seconds_to_answer = -1;  // from the start to the daemon's first byte; -1: none came
+  double seconds_to_close = -1;   // from the start to the close; -1: still open
+  std::size_t bytes_sent = 0;
+};
+
+// The complete responses at the start of `text` (bodies delimited by Content-Length).
+std::vector<HttpReply> ParseResponses(const std::string& text) {
+  std::vector<HttpReply> replies;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t header_end = text.find("\r\n\r\n", at);
+    if (header_end == std::string::npos) break;
+    HttpReply reply;
+    std::istringstream head(text.substr(at, header_end - at));
+    std::string line;
+    std::string version;
+    std::getline(head, line);
+    std::istringstream(line) >> version >> reply.status;
+    while (std::getline(head, line)) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      const std::size_t colon = line.find(':');
+      if (colon == std::string::npos) continue;
+      const std::size_t value_start = line.find_first_not_of(' ', colon + 1);
+      reply.headers.emplace(line.substr(0, colon),
+                            value_start == std::string::npos ? "" : line.substr(value_start));
+    }
+    const std::string length_header = reply.Header("Content-Length");
+    const std::size_t length = length_header.empty() ? 0 : std::stoul(length_header);
+    const std::size_t body_start = header_end + 4;
+    if (text.size() < body_start + length) break;
+    reply.body = text.substr(body_start, length);
+    reply.doc = json::parse(reply.body, nullptr, false);
+    replies.push_back(reply);
+    at = body_start + length;
+  }
+  return replies;
+}
+
+// A TCP connection to the daemon on 127.0.0.1, for clients that misbehave on purpose.
+class RawClient {
+ public:
+  explicit RawClient(int port) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    if (fd_ >= 0 && connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+      close(fd_);
+      fd_ = -1;
+    }
+    int yes = 1;  // one byte per segment, at once
+    if (fd_ >= 0) setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
+  }
+  ~RawClient() {
+    if (fd_ >= 0) close(fd_);
+  }
+  RawClient(const RawClient&) = delete;
+  RawClient& operator=(const RawClient&) = delete;
+
+  bool connected() const { return fd_ >= 0; }
+
+  bool Send(const std::string& bytes) {
+    return send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) ==
+           static_cast<ssize_t>(bytes.size());
+  }
+
+  // Sends `bytes` one at a time, `gap` apart, reading all the while, until the daemon closes
+  // the connection, `responses` complete responses have arrived, or `timeout` has passed.
+  Exchange Trickle(const std::string& bytes, std::chrono::milliseconds gap,
+                   std::chrono::milliseconds timeout, std::size_t responses = SIZE_MAX) {
+    Exchange exchange;
+    const auto start = Clock::now();
+    const auto give_up = start + timeout;
+    auto next_send = start;
+    while (!exchange.closed && Clock::now() < give_up &&
+           (responses == SIZE_MAX || ParseResponses(exchange.received).size() < responses)) {
+      if (exchange.bytes_sent < bytes.size() && Clock::now() >= next_send) {
+        if (send(fd_, &bytes[exchange.bytes_sent], 1, MSG_NOSIGNAL) == 1) ++exchange.bytes_sent;
+        next_send += gap;
+      }
+      ReceiveOnce(exchange.bytes_sent < bytes.size() ? std::min(next_send, give_up) : give_up,
+                  start, &exchange);
+    }
+    return exchange;
+  }
+
+  // Reads until the daemon closes the connection or `timeout` passes.
+  Exchange ReadUntilClosed(std::chrono::milliseconds timeout) {
+    return Trickle("", std::chrono::milliseconds(0), timeout);
+  }
+
+  // Reads until `count` complete responses have arrived (or a close, or `timeout`).
+  std::vector<HttpReply> ReadResponses(std::size_t count, std::chrono::milliseconds timeout) {
+    return ParseResponses(Trickle("", std::chrono::milliseconds(0), timeout, count).received);
+  }
+
+ private:
+  // One wait (until `until` at most) for bytes or the close, recorded in `exchange`.
+  void ReceiveOnce(Clock::time_point until, Clock::time_point start, Exchange* exchange) {
+    const auto wait = std::max<Clock::duration>(until - Clock::now(), Clock::duration::zero());
+    pollfd ready{fd_, POLLIN, 0};
+    const auto wait_ms = std::chrono::ceil<std::chrono::milliseconds>(wait).count();
+    if (poll(&ready, 1, static_cast<int>(wait_ms)) <= 0) return;
+    char buffer[4096];
+    const ssize_t received = recv(fd_, buffer, sizeof buffer, 0);
+    if (received > 0) {
+      if (exchange->received.empty()) exchange->seconds_to_answer = SecondsSince(start);
+      exchange->received.append(buffer, static_cast<std::size_t>(received));
+    } else if (received == 0 || errno != EINTR) {
+      exchange->closed = true;
+      exchange->seconds_to_close = SecondsSince(start);
+    }
+  }
+
+  int fd_;
+};
+
+// The one response of a slow client cut at a deadline: a 408 problem document, then the close.
+::testing::AssertionResult IsRequestTimeout(const Exchange& exchange,
+                                            const std::string& detail_part) {
+  const std::vector<HttpReply> replies = ParseResponses(exchange.received);
+  if (replies.size() != 1) {
+    return ::testing::AssertionFailure()
+           << replies.size() << " responses in '" << exchange.received << "'";
+  }
+  const HttpReply& reply = replies[0];
+  if (auto problem = reply.IsProblem(408); !problem) return problem;
+  if (reply.doc.value("type", "") != "https://handeye.dev/problems/request-timeout" ||
+      reply.doc.value("detail", "").find(detail_part) == std::string::npos) {
+    return ::testing::AssertionFailure() << "unexpected problem: " << reply.body;
+  }
+  if (reply.Header("Connection") != "close") {
+    return ::testing::AssertionFailure() << "Connection: '" << reply.Header("Connection") << "'";
+  }
+  if (!exchange.closed) return ::testing::AssertionFailure() << "the connection stayed open";
+  return ::testing::AssertionSuccess();
+}
+
+void Report(const char* name, double seconds) {
+  std::printf("  %s: %.2f s\n", name, seconds);
+  ::testing::Test::RecordProperty(name, std::to_string(seconds));
+}
+
+TEST(DaemonSlowClientTest, HeadersTrickledInGet408AtTheHeaderTimeout) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start({"--header-timeout", "2"}));
+  RawClient slow(daemon.port());
+  ASSERT_TRUE(slow.connected());
+
+  const Exchange exchange = slow.Trickle(kHealthzRequest, std::chrono::seconds(1), 8s);
+
+  EXPECT_TRUE(IsRequestTimeout(exchange, "the request headers did not arrive within 2 s"));
+  EXPECT_LT(exchange.bytes_sent, kHealthzRequest.size());
+  EXPECT_GE(exchange.seconds_to_answer, 1.9);
+  EXPECT_LE(exchange.seconds_to_answer, 4.0);
+  EXPECT_LE(exchange.seconds_to_close - exchange.seconds_to_answer, 0.5);
+  Report("seconds_to_408_headers", exchange.seconds_to_answer);
+  EXPECT_NE(daemon.Log().find("slow client 127.0.0.1:"), std::string::npos) << daemon.Log();
+}
+
+TEST(DaemonSlowClientTest, BodyTrickledInGets408AtTheRequestTimeout) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start({"--request-timeout", "3"}));
+  RawClient slow(daemon.port());
+  ASSERT_TRUE(slow.connected());
+  ASSERT_TRUE(
+      slow.Send("POST /v1/sessions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                "Content-Length: 100\r\n\r\n"));
+
+  const Exchange exchange = slow.Trickle(std::string(100, ' '), std::chrono::seconds(1), 8s);
+
+  EXPECT_TRUE(IsRequestTimeout(exchange, "the request did not arrive completely within 3 s"));
+  EXPECT_LT(exchange.bytes_sent, 100u);
+  EXPECT_GE(exchange.seconds_to_answer, 2.9);  // from the headers, sent just before
+  EXPECT_LE(exchange.seconds_to_answer, 5.0);
+  Report("seconds_to_408_body", exchange.seconds_to_answer);
+}
+
+TEST(DaemonSlowClientTest, SlowClientsOnEveryWorkerAreCutAndAQueuedClientIsServed) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start({"--threads", "2", "--header-timeout", "2"}));
+  std::vector<Exchange> slow_exchanges(2);
+  std::vector<std::thread> slow_clients;
+  for (Exchange& exchange : slow_exchanges) {
+    slow_clients.emplace_back([&daemon, &exchange] {
+      RawClient slow(daemon.port());
+      exchange = slow.Trickle(kHealthzRequest, std::chrono::seconds(1), 8s);
+    });
+  }
+  std::this_thread::sleep_for(300ms);  // both workers now hold a slow client
+
+  const auto start = Clock::now();
+  const HttpReply queued = daemon.Get("/healthz");
+  const double seconds_queued = SecondsSince(start);
+  for (std::thread& client : slow_clients) client.join();
+
+  EXPECT_EQ(queued.status, 200) << queued.body;
+  EXPECT_GE(seconds_queued, 1.0) << "the slow clients did not occupy both workers";
+  EXPECT_LE(seconds_queued, 4.0);
+  Report("seconds_queued_behind_2_slow_clients", seconds_queued);
+  for (const Exchange& exchange : slow_exchanges) {
+    EXPECT_TRUE(IsRequestTimeout(exchange, "headers did not arrive"));
+  }
+  EXPECT_EQ(daemon.Get("/healthz").status, 200);
+}
+
+TEST(DaemonSlowClientTest, OneSlowClientDoesNotDelayOthersWithDefaultTimeouts) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start());
+  Exchange slow_exchange;
+  std::thread slow_client([&] {
+    RawClient slow(daemon.port());
+    slow_exchange = slow.Trickle(kHealthzRequest, std::chrono::seconds(1), 2500ms);
+  });
+  std::this_thread::sleep_for(300ms);
+
+  double slowest = 0;
+  for (int k = 0; k < 5; ++k) {
+    const auto start = Clock::now();
+    EXPECT_EQ(daemon.Get("/healthz").status, 200);
+    slowest = std::max(slowest, SecondsSince(start));
+  }
+  slow_client.join();
+
+  EXPECT_LE(slowest, 1.0);
+  Report("slowest_normal_request_beside_a_slow_client", slowest);
+  EXPECT_EQ(slow_exchange.received, "") << "answered before the 10 s header timeout";
+  EXPECT_FALSE(slow_exchange.closed);
+}
+
+TEST(DaemonSlowClientTest, IdleConnectionIsClosedAfterTheKeepAliveTimeoutWithoutA408) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start({"--header-timeout", "1"}));
+  RawClient idle(daemon.port());
+  ASSERT_TRUE(idle.connected());
+
+  const Exchange exchange = idle.ReadUntilClosed(10s);
+
+  EXPECT_TRUE(exchange.closed);
+  EXPECT_EQ(exchange.received, "") << "an idle connection has no request to answer";
+  EXPECT_GE(exchange.seconds_to_close, 4.5);  // handeyed's keep-alive timeout is 5 s
+  EXPECT_LE(exchange.seconds_to_close, 7.0);
+  Report("seconds_until_idle_connection_closed", exchange.seconds_to_close);
+}
+
+TEST(DaemonSlowClientTest, KeepAliveAndPipelinedRequestsShareOneConnection) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start({"--header-timeout", "2"}));
+  RawClient client(daemon.port());
+  ASSERT_TRUE(client.connected());
+  for (int k = 0; k < 3; ++k) {  // one after the other, waiting between them
+    ASSERT_TRUE(client.Send(kHealthzRequest));
+    const std::vector<HttpReply> replies = client.ReadResponses(1, 5s);
+    ASSERT_EQ(replies.size(), 1u) << "request " << k;
+    EXPECT_EQ(replies[0].status, 200);
+    EXPECT_NE(replies[0].Header("Connection"), "close");
+    std::this_thread::sleep_for(k == 1 ? 2500ms : 100ms);  // longer than the header timeout
+  }
+  ASSERT_TRUE(client.Send(kHealthzRequest + kHealthzRequest + kHealthzRequest));  // pipelined
+  const std::vector<HttpReply> pipelined = client.ReadResponses(3, 5s);
+  ASSERT_EQ(pipelined.size(), 3u);
+  for (const HttpReply& reply : pipelined) EXPECT_EQ(reply.status, 200) << reply.body;
+}
+
+TEST(DaemonSlowClientTest, SigtermWithASlowClientConnectedExitsPromptly) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start());
+  Exchange slow_exchange;
+  std::thread slow_client([&] {
+    RawClient slow(daemon.port());
+    slow_exchange = slow.Trickle(kHealthzRequest, std::chrono::seconds(1), 8s);
+  });
+  std::this_thread::sleep_for(1500ms);
+
+  const auto start = Clock::now();
+  const int exit_status = daemon.Stop(SIGTERM);
+  const double seconds_to_exit = SecondsSince(start);
+  slow_client.join();
+
+  EXPECT_EQ(exit_status, 0) << daemon.Log();
+  EXPECT_LE(seconds_to_exit, 3.0) << "the stop waited for the slow client";
+  Report("seconds_from_sigterm_to_exit", seconds_to_exit);
+  EXPECT_TRUE(slow_exchange.closed);
+  EXPECT_EQ(slow_exchange.received.find(" 408 "), std::string::npos) << "a stop is no timeout";
+}
+
+// Both settings reach the daemon from flags, environment and config file; zero is refused.
+TEST(DaemonSlowClientTest, TimeoutSettingsMustBePositive) {
+  Daemon daemon;
+  const std::string zero_in_file = daemon.WriteFile("zero.json", R"({"request_timeout_s": 0})");
+  const std::string valid_file =
+      daemon.WriteFile("valid.json", R"({"header_timeout_s": 3, "request_timeout_s": 30})");
+  struct Case {
+    std::vector<std::string> args;
+    const char* header_timeout_env;  // HANDEYE_HEADER_TIMEOUT, or nullptr for none
+    int expected_exit;
+  };
+  const std::vector<Case> cases = {
+      {{"--header-timeout", "0"}, nullptr, 2},          {{"--request-timeout", "-1"}, nullptr, 2},
+      {{"--config", zero_in_file}, nullptr, 2},         {{}, "0", 2},
+      {{"--config", valid_file, "--help"}, nullptr, 0},
+  };
+  for (const Case& c : cases) {
+    if (c.header_timeout_env) setenv("HANDEYE_HEADER_TIMEOUT", c.header_timeout_env, 1);
+    const pid_t pid = SpawnDaemon(c.args, daemon.dir() + "/refused.log");
+    unsetenv("HANDEYE_HEADER_TIMEOUT");
+    EXPECT_EQ(WaitForExit(pid, 5s), c.expected_exit)
+        << (c.args.empty() ? "HANDEYE_HEADER_TIMEOUT" : c.args[0]) << "\n"
+        << ReadWholeFile(daemon.dir() + "/refused.log");
+  }
+}
+
+}  // namespace
+}  // namespace handeye::testing
