@@ -6,11 +6,32 @@ namespace handeye::server {
 
 storage::StoreResult<SessionStatus> SessionStatusCache::Get(storage::Store& store,
                                                             const storage::Session& session) {
-  {
-    std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
+  for (;;) {
     auto it = entries_.find(session.id);
     if (it != entries_.end() && it->second.revision == session.revision) return it->second.status;
+    auto running = computing_.find(session.id);
+    if (running == computing_.end() || running->second != session.revision) break;
+    computed_.wait(lock);
   }
+  computing_[session.id] = session.revision;
+  lock.unlock();
+  auto status = Compute(store, session);
+  lock.lock();
+  if (auto running = computing_.find(session.id);
+      running != computing_.end() && running->second == session.revision) {
+    computing_.erase(running);
+  }
+  if (status) {
+    Entry& entry = entries_[session.id];
+    if (session.revision >= entry.revision) entry = {session.revision, *status};
+  }
+  computed_.notify_all();
+  return status;
+}
+
+storage::StoreResult<SessionStatus> SessionStatusCache::Compute(storage::Store& store,
+                                                                const storage::Session& session) {
   auto pairs = store.GetPairs(session.id);
   if (!pairs) return pairs.status();
   const SolverInput input = ToSolverInput(*pairs);
@@ -21,10 +42,6 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Get(storage::Store& stor
   auto latest = store.LatestSolve(session.id);
   if (!latest) return latest.status();
   status.latest_solve = *latest ? SolveSummaryJson(**latest) : nlohmann::json(nullptr);
-
-  std::lock_guard lock(mutex_);
-  Entry& entry = entries_[session.id];
-  if (session.revision >= entry.revision) entry = {session.revision, status};
   return status;
 }
 

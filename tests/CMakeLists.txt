@@ -1,17 +1,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# handeye_add_test(name source... [LIBS lib...]): one GoogleTest binary registered with CTest.
+# handeye_add_test(name source... [LIBS lib...] [CONCURRENCY]): one GoogleTest binary registered
+# with CTest. CONCURRENCY labels its tests `concurrency` and adds the binary to the target
+# concurrency_tests: CI builds that target and runs those tests under ThreadSanitizer.
+add_custom_target(concurrency_tests)
 function(handeye_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "CONCURRENCY" "" "LIBS" ${ARGN})
+  set(properties)
+  if(ARG_CONCURRENCY)
+    set(properties PROPERTIES LABELS concurrency)
+  endif()
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  if(ARG_CONCURRENCY)
+    add_dependencies(concurrency_tests ${name})
+  endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} handeye_test_support GTest::gtest_main
                         handeye_warnings)
   target_compile_definitions(${name} PRIVATE
     HANDEYE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     HANDEYE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     HANDEYE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 ${properties})
 endfunction()
 
 add_library(handeye_test_support INTERFACE)
@@ -30,7 +40,8 @@ handeye_add_test(real_data_test real_data_test.cc LIBS nlohmann_json::nlohmann_j
 handeye_add_test(solve_command_test solve_command_test.cc LIBS handeye_cli)
 handeye_add_test(opencv_crosscheck_test opencv_crosscheck_test.cc LIBS nlohmann_json::nlohmann_json)
 handeye_add_test(storage_test storage_test.cc LIBS handeye_storage)
-handeye_add_test(storage_open_test storage_open_test.cc LIBS handeye_storage SQLite::SQLite3)
+handeye_add_test(storage_open_test storage_open_test.cc LIBS handeye_storage SQLite::SQLite3
+                 CONCURRENCY)
 # The crash test kills storage_crash_child again and again (HANDEYE_BINARY_DIR/tests/...).
 add_executable(storage_crash_child storage_crash_child.cc)
 target_link_libraries(storage_crash_child PRIVATE handeye_storage handeye_test_support
@@ -44,16 +55,19 @@ handeye_add_test(refine_test refine_test.cc LIBS handeye_api nlohmann_json::nloh
 # They talk HTTP with cpp-httplib's client (the imported target is per directory, so found here too).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 function(handeye_add_daemon_test name)
-  handeye_add_test(${name} ${name}.cc
+  handeye_add_test(${name} ${name}.cc ${ARGN}
                    LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json handeye_solver)
   add_dependencies(${name} handeyed)
 endfunction()
 handeye_add_daemon_test(daemon_flow_test)
 handeye_add_daemon_test(daemon_errors_test)
 handeye_add_daemon_test(daemon_auth_test)
-handeye_add_daemon_test(daemon_lifecycle_test)
-handeye_add_daemon_test(daemon_fault_test)
+handeye_add_daemon_test(daemon_lifecycle_test CONCURRENCY)
+handeye_add_daemon_test(daemon_load_test CONCURRENCY)
+handeye_add_daemon_test(daemon_fault_test CONCURRENCY)
 handeye_add_daemon_test(daemon_disk_full_test)
+handeye_add_daemon_test(daemon_slow_client_test CONCURRENCY)
+handeye_add_daemon_test(daemon_hostile_test)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm
