@@ -15,3 +15,5 @@ if [ -n "${HANDEYE_SANITIZE:-}" ]; then
 fi
 ./deploy/build.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j"$(nproc)" "$@"
+# The figures the reliability tests print (rounds, pairs, latency percentiles), from CTest's log.
+grep -h '^figure: ' "${BUILD_DIR:-build}/Testing/Temporary/LastTest.log" 2>/dev/null | awk '!seen[$0]++' || true

@@ -108,7 +108,7 @@ TEST(DaemonDiskFullTest, FullFileSystemGives507AndLosesNothing) {
   ASSERT_TRUE(refused.IsProblem(507)) << "after " << batches << " batches";
   EXPECT_NE(refused.doc["detail"].get<std::string>().find("full"), std::string::npos)
       << refused.body;
-  std::printf("507 after %d more batches of 50 pairs (ballast %zu KiB)\n", batches,
+  std::printf("figure: full disk: 507 after %d more batches of 50 pairs (ballast %zu KiB)\n", batches,
               ballast / 1024);
 
   // Still full: still 507 for a write, reads and health answer, nothing is lost.

@@ -219,7 +219,7 @@ TEST(DaemonFaultTest, SigkillAtRandomMomentsDuringStreamingLosesNothing) {
                 settle_s);
   }
   EXPECT_GT(total_acknowledged, kRounds * 20) << "the kills came too early to test anything";
-  std::printf("%d rounds: %d pairs acknowledged, %d stored (%d in flight at the kill)\n", kRounds,
+  std::printf("figure: SIGKILL faults: %d rounds: %d pairs acknowledged, %d stored (%d in flight at the kill)\n", kRounds,
               total_acknowledged, total_stored, in_flight_stored);
   RecordProperty("rounds", kRounds);
   RecordProperty("pairs_acknowledged", total_acknowledged);

@@ -838,5 +838,28 @@ TEST_F(DaemonHostileTest, BodyWithoutALengthIsEmptyNotAWait) {
   }
 }
 
+TEST(DaemonHostileLogTest, JsonLogLinesStayJsonWhateverThePathHolds) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start({"--log-format", "json"}));
+  // A quote, a backslash, invalid UTF-8 and a tab, all of which the access line repeats.
+  const RawReply reply = RawExchange(
+      daemon.port(), "GET /v1/sessions/a%22b%5Cc%FF%09d HTTP/1.1\r\nHost: x\r\n\r\n",
+      /*until_close=*/false);
+  EXPECT_EQ(reply.status, 404) << reply.body;
+  ASSERT_EQ(daemon.Stop(SIGTERM), 0);
+  std::istringstream log(daemon.Log());
+  int lines = 0;
+  bool access_line_seen = false;
+  for (std::string line; std::getline(log, line); ++lines) {
+    const json entry = json::parse(line, nullptr, false);
+    ASSERT_TRUE(entry.is_object() && entry["message"].is_string()) << "not JSON: " << line;
+    if (entry["message"].get<std::string>().find("/v1/sessions/a") != std::string::npos) {
+      access_line_seen = true;
+    }
+  }
+  EXPECT_GT(lines, 2);
+  EXPECT_TRUE(access_line_seen) << daemon.Log();
+}
+
 }  // namespace
 }  // namespace handeye::testing

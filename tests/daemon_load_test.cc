@@ -28,9 +28,8 @@ constexpr int kPairsPerWriter = 500;
 constexpr int kPairsPerSession = kWritersPerSession * kPairsPerWriter;  // 2000
 constexpr int kPollers = 8;
 // cpp-httplib holds one worker per keep-alive connection: with fewer workers than clients, a
-// client beyond them waits until another closes (with the default 16, writes here waited up to
-// 7-17 s).
-constexpr int kHttpThreads = kWriters + kPollers + 4;
+// client beyond them waits until another closes (with 16 workers, the old default, writes here
+// waited up to 7-17 s). The default of 64 serves the 24 clients; the test runs with it.
 // The whole test, start to last check. Measured on two cores shared with other builds: Release
 // 9-25 s, AddressSanitizer+UBSan 33-47 s, ThreadSanitizer about 140 s (GCC defines
 // __SANITIZE_THREAD__ under -fsanitize=thread).
@@ -218,7 +217,7 @@ std::vector<std::string> ReportClients(const char* name, const std::vector<Clien
   const double p50 = Percentile(all, 50), p95 = Percentile(all, 95), p99 = Percentile(all, 99);
   const double max = all.empty() ? 0.0 : all.back();
   std::printf(
-      "%-7s %6zu requests, latency ms p50 %.2f p95 %.2f p99 %.2f max %.2f, %zu unexpected\n", name,
+      "figure: load %-7s %6zu requests, latency ms p50 %.2f p95 %.2f p99 %.2f max %.2f, %zu unexpected\n", name,
       all.size(), p50, p95, p99, max, unexpected.size());
   const std::string prefix = name;
   ::testing::Test::RecordProperty(prefix + "_requests", static_cast<int>(all.size()));
@@ -394,8 +393,8 @@ TEST(DaemonLoadTest, SixteenWritersAndEightPollersLoseNothing) {
   const auto start = std::chrono::steady_clock::now();
   const auto deadline = start + kDeadline;
   Daemon daemon;
-  // Durable (an fsync per acknowledged pair), as in production.
-  ASSERT_TRUE(daemon.Start({"--threads", std::to_string(kHttpThreads)}));
+  // The default configuration: durable (an fsync per acknowledged pair), 64 HTTP workers.
+  ASSERT_TRUE(daemon.Start());
   std::vector<LoadSession> sessions;
   ASSERT_TRUE(CreateSessions(daemon, sessions));
 
@@ -404,7 +403,7 @@ TEST(DaemonLoadTest, SixteenWritersAndEightPollersLoseNothing) {
   for (const WriterLog& log : logs.writers)
     pairs_posted += static_cast<int>(log.acknowledged.size());
   EXPECT_EQ(pairs_posted, kWriters * kPairsPerWriter);
-  std::printf("%d pairs by %d writers (with %d pollers) in %.2f s: %.0f pairs/s\n", pairs_posted,
+  std::printf("figure: load: %d pairs by %d writers (with %d pollers) in %.2f s: %.0f pairs/s\n", pairs_posted,
               kWriters, kPollers, logs.seconds, pairs_posted / logs.seconds);
   ::testing::Test::RecordProperty("pairs_posted", pairs_posted);
   ::testing::Test::RecordProperty("load_seconds", Fixed(logs.seconds, 3));
@@ -421,7 +420,7 @@ TEST(DaemonLoadTest, SixteenWritersAndEightPollersLoseNothing) {
   }
   const double wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("%d background solves (%.0f ms in all, the longest %.0f ms); %.2f s for the test\n",
+  std::printf("figure: load: %d background solves (%.0f ms in all, the longest %.0f ms); %.2f s for the test\n",
               solves.count, solves.total_ms, solves.max_ms, wall_seconds);
   ::testing::Test::RecordProperty("solves", solves.count);
   ::testing::Test::RecordProperty("solve_ms_total", Fixed(solves.total_ms, 1));

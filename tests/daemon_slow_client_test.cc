@@ -171,7 +171,7 @@ class RawClient {
 }
 
 void Report(const char* name, double seconds) {
-  std::printf("  %s: %.2f s\n", name, seconds);
+  std::printf("figure: slow client: %s: %.2f s\n", name, seconds);
   ::testing::Test::RecordProperty(name, std::to_string(seconds));
 }
 
