@@ -27,6 +27,8 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::microseconds;
 using std::chrono::milliseconds;
 
+thread_local bool current_request_timed_out = false;
+
 // The longest a wait for client bytes runs before it looks at Stopping() again.
 constexpr milliseconds kPollStep{100};
 
@@ -98,6 +100,7 @@ class DeadlineStream final : public httplib::Stream {
 
   // Starts the deadlines of a request whose first byte has arrived.
   void BeginRequest() {
+    current_request_timed_out = false;
     request_start_ = Clock::now();
     header_complete_ = false;
     last_four_bytes_ = 0;
@@ -215,6 +218,7 @@ class DeadlineStream final : public httplib::Stream {
     spdlog::warn("slow client {}:{}: {}; answering 408 and closing the connection", ip, port,
                  detail);
     SendAll(response.data(), response.size());
+    current_request_timed_out = true;
     shutdown(sock_, SHUT_WR);  // the client sees the end of the response at once
     failed_ = true;
     return -1;
@@ -246,6 +250,8 @@ class DeadlineStream final : public httplib::Stream {
 };
 
 }  // namespace
+
+bool CurrentRequestTimedOut() { return current_request_timed_out; }
 
 bool DeadlineServer::process_and_close_socket(socket_t sock) {
   const DeadlineStream::Timeouts timeouts{

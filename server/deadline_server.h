@@ -31,6 +31,10 @@ struct RequestDeadlines {
   std::chrono::seconds request_timeout{60};  // first byte to the last byte of the body
 };
 
+// True on an HTTP worker whose current request was cut by a deadline (answered 408 by the
+// stream): cpp-httplib itself only saw a failed read and reports its own 400 to the logger.
+bool CurrentRequestTimedOut();
+
 class DeadlineServer : public httplib::Server {
  public:
   explicit DeadlineServer(RequestDeadlines deadlines) : deadlines_(deadlines) {}

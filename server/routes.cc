@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "server/daemon.h"
+#include "server/deadline_server.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
 
@@ -323,10 +324,18 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
   });
 
   server.set_logger([&ctx](const Request& req, const Response& res) {
-    const double seconds =
-        std::chrono::duration<double>(Clock::now() - current_request.start).count();
-    ctx.metrics.RecordRequest(req.method, current_request.label, res.status, seconds);
-    spdlog::info("{} {} {} {:.3f} ms", req.method, req.path, res.status, seconds * 1e3);
+    const int status = CurrentRequestTimedOut() ? 408 : res.status;
+    if (current_request.start == Clock::time_point{}) {
+      // Refused before routing (unparsable, or cut by a deadline): no start time to measure from.
+      ctx.metrics.RecordRequest(req.method, current_request.label, status, 0.0);
+      spdlog::info("{} {} {} (not routed)", req.method, req.path, status);
+    } else {
+      const double seconds =
+          std::chrono::duration<double>(Clock::now() - current_request.start).count();
+      ctx.metrics.RecordRequest(req.method, current_request.label, status, seconds);
+      spdlog::info("{} {} {} {:.3f} ms", req.method, req.path, status, seconds * 1e3);
+    }
+    current_request = RequestScope{};  // the next request on this worker starts afresh
   });
 }
 
