@@ -208,8 +208,14 @@ TEST(DaemonSlowClientTest, BodyTrickledInGets408AtTheRequestTimeout) {
   EXPECT_GE(exchange.seconds_to_answer, 2.9);  // from the headers, sent just before
   EXPECT_LE(exchange.seconds_to_answer, 5.0);
   Report("seconds_to_408_body", exchange.seconds_to_answer);
-  // The access line and the metrics say what the client got, not cpp-httplib's own 400.
-  const HttpReply metrics = daemon.Get("/metrics");
+  // The access line and the metrics say what the client got, not cpp-httplib's own 400. They are
+  // written after the 408 went out, so give the worker a moment.
+  HttpReply metrics;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    metrics = daemon.Get("/metrics");
+    if (metrics.body.find("status=\"408\"") != std::string::npos) break;
+    std::this_thread::sleep_for(20ms);
+  }
   EXPECT_NE(metrics.body.find("status=\"408\""), std::string::npos) << metrics.body;
   ASSERT_EQ(daemon.Stop(SIGTERM), 0);
   EXPECT_NE(daemon.Log().find("POST /v1/sessions 408"), std::string::npos) << daemon.Log();
