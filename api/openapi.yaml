@@ -67,7 +67,10 @@ info:
       before it is read and the connection closed: `Transfer-Encoding` together with
       `Content-Length`, or a `Content-Length` that is not one decimal number, gets `400`; a coding
       other than `chunked` gets `501`; more than 100 header fields get `431`; a body on a `GET`
-      gets `400`. A request with neither header has no body.
+      gets `400`. A request with neither header has no body. Over plain HTTP a request must arrive
+      in bounded time, counted from its first byte: its headers within `--header-timeout` (10 s),
+      all of it within `--request-timeout` (60 s); a slower client gets `408` (problem
+      `request-timeout`) and the connection is closed.
     - Malformed JSON gets `400` whose `detail` says why and at which byte ("invalid JSON at byte 31:
       number out of range: '1e400'"); documents nested deeper than 64 levels are refused so.
       Translations beyond 10 km (1e4 m, after unit conversion) are rejected with `422` at the
