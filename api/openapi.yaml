@@ -55,7 +55,8 @@ info:
       keeps working while rows are added.
     - `GET /v1/sessions/{id}` carries an `ETag` (the session's `revision`, which grows on every change
       to the session, its pairs or its solves); `If-None-Match` with the current tag answers `304`
-      with no body, so dashboards can poll cheaply.
+      with no body, so dashboards can poll cheaply. `GET /v1/sessions` does the same for a page of
+      the list (its tag changes when a listed session changes, appears or goes).
     - Posting a pair whose `id` the session already holds acknowledges it as a duplicate and does not
       store it twice, so a controller may retry after a timeout without doubling a stop. `201` means
       the pairs are durable: they survive a crash of the daemon the instant after.

@@ -1,4 +1,8 @@
 #include "server/handlers.h"
+
+#include <cstdint>
+#include <cstdio>
+
 #include "server/http_util.h"
 #include "server/session_json.h"
 
@@ -40,12 +44,44 @@ void CreateSession(DaemonContext& ctx, const Request& req, Response& res) {
   WriteJson(res, 201, *doc);
 }
 
+namespace {
+
+// A page's strong ETag: a session's document changes only with its revision, so the ids and
+// revisions on the page and where it continues fix the body (FNV-1a, stable across restarts).
+std::string PageEtag(const storage::Page<storage::Session>& page) {
+  std::uint64_t hash = 14695981039346656037ull;
+  const auto mix = [&hash](const std::string& text) {
+    for (const unsigned char c : text + '\0') {
+      hash ^= c;
+      hash *= 1099511628211ull;
+    }
+  };
+  for (const storage::Session& session : page.items) {
+    mix(session.id);
+    mix(std::to_string(session.revision));
+  }
+  mix(page.next_cursor.value_or(""));
+  char text[24];
+  std::snprintf(text, sizeof text, "\"%016llx\"", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+}  // namespace
+
 void ListSessions(DaemonContext& ctx, const Request& req, Response& res) {
   int limit = 0;
   std::string cursor;
   if (!ReadPageParams(req, res, &limit, &cursor)) return;
   auto page = ctx.store->ListSessions(limit, cursor);
   if (!page) return WriteStorageError(res, page.status());
+  // Dashboards poll the list: an unchanged page costs one small read and no body.
+  const std::string etag = PageEtag(*page);
+  res.set_header("ETag", etag);
+  res.set_header("Cache-Control", "no-cache");
+  if (req.get_header_value("If-None-Match") == etag) {
+    res.status = 304;
+    return;
+  }
   json sessions = json::array();
   for (const storage::Session& session : page->items) {
     const std::optional<json> doc = SessionDocument(ctx, session, res);

@@ -295,6 +295,37 @@ TEST_F(DaemonFlowTest, UnchangedSessionAnswers304) {
   EXPECT_EQ(changed.doc["pose_count"], 1);
 }
 
+// A daemon of its own: the suite's shared one may still be solving earlier tests' sessions.
+TEST(DaemonListTest, UnchangedSessionListAnswers304) {
+  Daemon own;
+  ASSERT_TRUE(own.Start({"--durability", "normal"}));
+  const Daemon* daemon = &own;
+  const SimulatedRun run = Simulate(Configuration::kEyeInHand, 2, 52);
+  const std::string id = daemon->CreateSession(
+      {{"configuration", "eye_in_hand"}, {"auto_solve", {{"enabled", false}}}});
+  const HttpReply first = daemon->Get("/v1/sessions");
+  const std::string etag = first.Header("ETag");
+  ASSERT_FALSE(etag.empty());
+  const HttpReply again = daemon->Get("/v1/sessions", {{"If-None-Match", etag}});
+  EXPECT_EQ(again.status, 304);
+  EXPECT_TRUE(again.body.empty());
+  // Another page of the same list is another body, with another tag.
+  EXPECT_NE(daemon->Get("/v1/sessions?limit=1").Header("ETag"), "");
+  // A change to any listed session, a new session and a deleted one each change the tag.
+  ASSERT_EQ(daemon->Post("/v1/sessions/" + id + "/poses", PairJson(run.pairs[0])).status, 201);
+  const HttpReply changed = daemon->Get("/v1/sessions", {{"If-None-Match", etag}});
+  EXPECT_EQ(changed.status, 200);
+  const std::string after_pair = changed.Header("ETag");
+  EXPECT_NE(after_pair, etag);
+  const std::string other = daemon->CreateSession({{"configuration", "eye_to_hand"}});
+  const std::string after_create = daemon->Get("/v1/sessions").Header("ETag");
+  EXPECT_NE(after_create, after_pair);
+  ASSERT_EQ(daemon->Delete("/v1/sessions/" + other).status, 204);
+  const HttpReply after_delete = daemon->Get("/v1/sessions", {{"If-None-Match", after_create}});
+  EXPECT_EQ(after_delete.status, 200);
+  EXPECT_EQ(after_delete.Header("ETag"), after_pair);  // the same sessions at the same revisions
+}
+
 TEST_F(DaemonFlowTest, PatchExclusionResolves) {
   const SimulatedRun run = Simulate(Configuration::kEyeInHand, 6, 61);
   const std::string id = NewSession(Configuration::kEyeInHand);

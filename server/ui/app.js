@@ -10,7 +10,7 @@ const POLL_MS = 2000;
 
 const state = {
   sessions: [],
-  listText: "",
+  listEtag: null,  // the session list's ETag: an unchanged list answers 304
   sort: { key: "updated_at", dir: -1 },
   filter: "",
   selectedId: null,
@@ -40,7 +40,7 @@ onConnectionChange((conn, detail) => {
     banner.hidden = true;
     // Coming back (after the daemon or a token was away): reload everything.
     state.etag = null;
-    state.listText = "";
+    state.listEtag = null;
   } else if (conn === "disconnected") {
     showBanner("bad", "The daemon is not answering. Retrying every 2 s; what you see is the last state received.");
   } else if (conn === "unauthorized") {
@@ -65,14 +65,14 @@ function setUpToken() {
     e.preventDefault();
     setToken(input.value.trim());
     state.etag = null;
-    state.listText = "";
+    state.listEtag = null;
     poll();
   });
   $("#token-clear").addEventListener("click", () => {
     input.value = "";
     setToken("");
     state.etag = null;
-    state.listText = "";
+    state.listEtag = null;
     poll();
   });
 }
@@ -139,10 +139,10 @@ function setUpList() {
 }
 
 async function pollList() {
-  const { text, body } = await get("/v1/sessions?limit=1000");
-  if (text === state.listText) return;  // nothing changed: no work
-  state.listText = text;
-  state.sessions = body.sessions;
+  const res = await get("/v1/sessions?limit=1000", { etag: state.listEtag });
+  if (res.status === 304) return;  // nothing changed: no work
+  state.listEtag = res.etag;
+  state.sessions = res.body.sessions;
   renderList();
 }
 
