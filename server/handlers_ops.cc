@@ -32,13 +32,8 @@ namespace {
 // An embedded dashboard file, revalidated by ETag on every use (no-cache): the page is small and
 // a rebuilt daemon must never be paired with a stale cached script.
 void WriteUiAsset(const UiAsset& asset, const Request& req, Response& res) {
-  res.set_header("ETag", std::string(asset.etag));
-  res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Content-Type-Options", "nosniff");
-  if (req.get_header_value("If-None-Match") == asset.etag) {
-    res.status = 304;
-    return;
-  }
+  if (AnswerNotModified(req, res, std::string(asset.etag))) return;
   res.status = 200;
   res.set_content(std::string(asset.bytes), std::string(asset.content_type));
 }

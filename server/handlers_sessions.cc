@@ -75,13 +75,7 @@ void ListSessions(DaemonContext& ctx, const Request& req, Response& res) {
   auto page = ctx.store->ListSessions(limit, cursor);
   if (!page) return WriteStorageError(res, page.status());
   // Dashboards poll the list: an unchanged page costs one small read and no body.
-  const std::string etag = PageEtag(*page);
-  res.set_header("ETag", etag);
-  res.set_header("Cache-Control", "no-cache");
-  if (req.get_header_value("If-None-Match") == etag) {
-    res.status = 304;
-    return;
-  }
+  if (AnswerNotModified(req, res, PageEtag(*page))) return;
   json sessions = json::array();
   for (const storage::Session& session : page->items) {
     const std::optional<json> doc = SessionDocument(ctx, session, res);
@@ -95,13 +89,7 @@ void GetSession(DaemonContext& ctx, const Request& req, Response& res) {
   const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
   if (!session) return;
   // Strong ETag from the revision: unchanged sessions cost one small read and no body.
-  const std::string etag = "\"" + std::to_string(session->revision) + "\"";
-  res.set_header("ETag", etag);
-  res.set_header("Cache-Control", "no-cache");
-  if (req.get_header_value("If-None-Match") == etag) {
-    res.status = 304;
-    return;
-  }
+  if (AnswerNotModified(req, res, "\"" + std::to_string(session->revision) + "\"")) return;
   const std::optional<json> doc = SessionDocument(ctx, *session, res);
   if (doc) WriteJson(res, 200, *doc);
 }

@@ -197,4 +197,13 @@ std::string FormatTime(std::int64_t unix_ms) {
   return buffer;
 }
 
+bool AnswerNotModified(const httplib::Request& req, httplib::Response& res,
+                       const std::string& etag) {
+  res.set_header("ETag", etag);
+  res.set_header("Cache-Control", "no-cache");
+  if (req.get_header_value("If-None-Match") != etag) return false;
+  res.status = 304;
+  return true;
+}
+
 }  // namespace handeye::server

@@ -71,6 +71,11 @@ bool HasBody(const httplib::Request& req);
 std::string MediaType(const httplib::Request& req);
 
 // ?limit= (default 100, 1..1000) and ?cursor=. Writes 400 and returns false on a bad limit.
+// Revalidation by ETag: sets `etag` and Cache-Control: no-cache, and answers 304 (no body) and
+// true when the request's If-None-Match is that tag.
+bool AnswerNotModified(const httplib::Request& req, httplib::Response& res,
+                       const std::string& etag);
+
 bool ReadPageParams(const httplib::Request& req, httplib::Response& res, int* limit,
                     std::string* cursor);
 
