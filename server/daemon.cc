@@ -3,13 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <nlohmann/json.hpp>
 
 #include "server/session_solver.h"
 
 namespace handeye::server {
 
-using nlohmann::json;
 using storage::SessionState;
 
 DaemonContext::DaemonContext(ServerConfig config_in, std::unique_ptr<storage::Store> store_in)
@@ -71,11 +69,9 @@ void DaemonContext::BackgroundSolve(const std::string& session_id) {
 
 bool DaemonContext::SolvedOnAllIncludedPairs(const storage::Session& session) {
   if (session.state != SessionState::kSolved) return false;
-  auto latest = store->LatestSolve(session.id);
   auto status = status_cache.Get(*store, session);
-  if (!latest || !*latest || !status) return false;
-  const json calibration = json::parse((*latest)->calibration_json, nullptr, false);
-  const std::int64_t used = calibration.is_object() ? calibration.value("pose_count", -1) : -1;
+  if (!status || !status->latest_solve.is_object()) return false;
+  const std::int64_t used = status->latest_solve.value("pose_count", std::int64_t{-1});
   return used == status->pose_count - status->excluded_count;
 }
 
