@@ -81,15 +81,15 @@ Result<Method> ParseMethod(std::string_view name) {
   for (Method m : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
     if (name == MethodName(m)) return m;
   }
-  return Error::InvalidInput("", "unknown method '" + std::string(name) +
-                                     "' (expected idq, cdq, tsai or park)");
+  return Error::InvalidInput(
+      "", "unknown method '" + std::string(name) + "' (expected idq, cdq, tsai or park)");
 }
 
 Result<TranslationNorm> ParseTranslationNorm(std::string_view name) {
   if (name == "linf") return TranslationNorm::kLinf;
   if (name == "l2") return TranslationNorm::kL2;
-  return Error::InvalidInput("", "unknown translation norm '" + std::string(name) +
-                                     "' (expected linf or l2)");
+  return Error::InvalidInput(
+      "", "unknown translation norm '" + std::string(name) + "' (expected linf or l2)");
 }
 
 json ResidualSummaryToJson(const ResidualSummary& summary, LengthUnit unit) {

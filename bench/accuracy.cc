@@ -12,7 +12,8 @@
 // - realistic: eye-in-hand, 15 stops, camera 0.1° / 0.5 mm, robot 0.02° / 0.2 mm.
 // - corrupted: the same with 20 % of the stops' camera poses off by 5° / 20 mm (ratio to the clean
 //              bound).
-// - eth-180:   eye-to-hand, realistic noise, flange tilts up to 150° (relative rotations near 180°).
+// - eth-180:   eye-to-hand, realistic noise, flange tilts up to 150° (relative rotations near
+// 180°).
 // - N stops:   realistic noise, eye-in-hand, 3, 5, 30 and 100 stops.
 #include <algorithm>
 #include <chrono>
@@ -62,8 +63,8 @@ std::vector<Scenario> Scenarios() {
   wide.max_tilt_deg = 150.0;
   out.push_back({"eye-to-hand near 180 deg", wide, 0});
   for (int stops : {3, 5, 30, 100}) {
-    out.push_back({"EiH " + std::to_string(stops) + " stops",
-                   Noisy(Configuration::kEyeInHand, stops), 0});
+    out.push_back(
+        {"EiH " + std::to_string(stops) + " stops", Noisy(Configuration::kEyeInHand, stops), 0});
   }
   return out;
 }
@@ -110,8 +111,9 @@ Solver OpenCvMethod(cv::HandEyeCalibrationMethod method) {
   return [=](const std::vector<PosePair>& pairs, Configuration configuration, Pose* X) {
     std::vector<cv::Mat> Rg, tg, Rc, tc;
     for (const PosePair& pair : pairs) {
-      const Pose G = configuration == Configuration::kEyeInHand ? pair.T_base_flange
-                                                                : Pose(pair.T_base_flange.inverse());
+      const Pose G = configuration == Configuration::kEyeInHand
+                         ? pair.T_base_flange
+                         : Pose(pair.T_base_flange.inverse());
       Rg.push_back(RotationMat(G));
       tg.push_back(TranslationMat(G));
       Rc.push_back(RotationMat(pair.T_cam_target));
@@ -153,8 +155,8 @@ int main(int argc, char** argv) {
       {"CDQ", OurMethod(Method::kCdq, TranslationNorm::kL2, false, {}, &noise)},
       {"Tsai-Lenz", OurMethod(Method::kTsaiLenz, TranslationNorm::kL2, false, {}, &noise)},
       {"Park-Martin", OurMethod(Method::kParkMartin, TranslationNorm::kL2, false, {}, &noise)},
-      {"refined (EIV)",
-       OurMethod(Method::kIdq, TranslationNorm::kLinf, true, RefineForm::kErrorsInVariables, &noise)},
+      {"refined (EIV)", OurMethod(Method::kIdq, TranslationNorm::kLinf, true,
+                                  RefineForm::kErrorsInVariables, &noise)},
       {"refined (weighted)",
        OurMethod(Method::kIdq, TranslationNorm::kLinf, true, RefineForm::kWeightedPoses, &noise)},
   };
@@ -184,9 +186,9 @@ int main(int argc, char** argv) {
         Pose X;
         const auto start = std::chrono::steady_clock::now();
         const bool ok = methods[m].solve(run.pairs, scenario.run.configuration, &X);
-        acc[m].ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                               start)
-                         .count();
+        acc[m].ms +=
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
         if (!ok) {
           ++acc[m].failures;
           continue;
@@ -196,7 +198,8 @@ int main(int argc, char** argv) {
         ++acc[m].n;
       }
     }
-    const double crb_rot = std::sqrt(crb_rot2 / n_trials), crb_trans = std::sqrt(crb_trans2 / n_trials);
+    const double crb_rot = std::sqrt(crb_rot2 / n_trials),
+                 crb_trans = std::sqrt(crb_trans2 / n_trials);
     std::printf("\n## %s: %d trials, CRB %.4f deg / %.3f mm (RMS)\n\n", scenario.name.c_str(),
                 n_trials, RadToDeg(crb_rot), 1e3 * crb_trans);
     std::printf("| method | rotation / CRB | translation / CRB | time (ms) |\n");

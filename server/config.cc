@@ -21,7 +21,8 @@ bool ParseListen(const std::string& listen, ServerConfig* config, std::string* e
     return false;
   }
   std::string host = listen.substr(0, colon);
-  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
   int port = 0;
   try {
     std::size_t used = 0;
@@ -62,23 +63,40 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
       if (key == "listen") {
         std::string error;
         if (!ParseListen(value.get<std::string>(), config, &error)) throw std::runtime_error(error);
-      } else if (key == "db") config->db_path = value.get<std::string>();
-      else if (key == "log_format") config->log_format = value.get<std::string>();
-      else if (key == "log_level") config->log_level = value.get<std::string>();
-      else if (key == "threads") config->threads = value.get<int>();
-      else if (key == "solver_threads") config->solver_threads = value.get<int>();
-      else if (key == "solve_settle_ms") config->solve_settle_ms = value.get<int>();
-      else if (key == "solve_max_delay_ms") config->solve_max_delay_ms = value.get<int>();
-      else if (key == "body_limit_bytes") config->body_limit_bytes = value.get<std::size_t>();
-      else if (key == "read_timeout_s") config->read_timeout_s = value.get<int>();
-      else if (key == "header_timeout_s") config->header_timeout_s = value.get<int>();
-      else if (key == "request_timeout_s") config->request_timeout_s = value.get<int>();
-      else if (key == "write_timeout_s") config->write_timeout_s = value.get<int>();
-      else if (key == "keep_alive_max") config->keep_alive_max = value.get<int>();
-      else if (key == "durability") config->durability = value.get<std::string>();
-      else if (key == "insecure") config->insecure = value.get<bool>();
-      else if (key == "tls_cert") config->tls_cert = value.get<std::string>();
-      else if (key == "tls_key") config->tls_key = value.get<std::string>();
+      } else if (key == "db")
+        config->db_path = value.get<std::string>();
+      else if (key == "log_format")
+        config->log_format = value.get<std::string>();
+      else if (key == "log_level")
+        config->log_level = value.get<std::string>();
+      else if (key == "threads")
+        config->threads = value.get<int>();
+      else if (key == "solver_threads")
+        config->solver_threads = value.get<int>();
+      else if (key == "solve_settle_ms")
+        config->solve_settle_ms = value.get<int>();
+      else if (key == "solve_max_delay_ms")
+        config->solve_max_delay_ms = value.get<int>();
+      else if (key == "body_limit_bytes")
+        config->body_limit_bytes = value.get<std::size_t>();
+      else if (key == "read_timeout_s")
+        config->read_timeout_s = value.get<int>();
+      else if (key == "header_timeout_s")
+        config->header_timeout_s = value.get<int>();
+      else if (key == "request_timeout_s")
+        config->request_timeout_s = value.get<int>();
+      else if (key == "write_timeout_s")
+        config->write_timeout_s = value.get<int>();
+      else if (key == "keep_alive_max")
+        config->keep_alive_max = value.get<int>();
+      else if (key == "durability")
+        config->durability = value.get<std::string>();
+      else if (key == "insecure")
+        config->insecure = value.get<bool>();
+      else if (key == "tls_cert")
+        config->tls_cert = value.get<std::string>();
+      else if (key == "tls_key")
+        config->tls_key = value.get<std::string>();
       else if (key == "tokens") {
         config->tokens.clear();
         for (const json& t : value) {
@@ -150,15 +168,19 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
     return std::nullopt;
   }
 
-  CLI::App app{"handeyed: the hand-eye calibration daemon (HTTP API, SQLite sessions, background "
-               "solving). Precedence: flags, then HANDEYE_* environment variables, then the JSON "
-               "config file, then defaults."};
+  CLI::App app{
+      "handeyed: the hand-eye calibration daemon (HTTP API, SQLite sessions, background "
+      "solving). Precedence: flags, then HANDEYE_* environment variables, then the JSON "
+      "config file, then defaults."};
   std::string listen = config.host + ":" + std::to_string(config.port);
-  app.add_option("--listen", listen, "HOST:PORT to listen on")->envname("HANDEYE_LISTEN")
+  app.add_option("--listen", listen, "HOST:PORT to listen on")
+      ->envname("HANDEYE_LISTEN")
       ->capture_default_str();
   app.add_option("--db", config.db_path, "SQLite database file (created on first start)")
-      ->envname("HANDEYE_DB")->capture_default_str();
-  app.add_option("--config", config.config_file, "JSON config file (keys: listen, db, "
+      ->envname("HANDEYE_DB")
+      ->capture_default_str();
+  app.add_option("--config", config.config_file,
+                 "JSON config file (keys: listen, db, "
                  "log_format, log_level, threads, solver_threads, solve_settle_ms, "
                  "solve_max_delay_ms, body_limit_bytes, "
                  "read_timeout_s, header_timeout_s, request_timeout_s, write_timeout_s, "
@@ -166,39 +188,58 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
                  "tls_key, tokens: [{token, role: read|write|admin, name}])")
       ->envname("HANDEYE_CONFIG");
   app.add_option("--log-format", config.log_format, "text or json (one JSON object per line)")
-      ->envname("HANDEYE_LOG_FORMAT")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
+      ->envname("HANDEYE_LOG_FORMAT")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
   app.add_option("--log-level", config.log_level, "trace, debug, info, warn, error")
       ->envname("HANDEYE_LOG_LEVEL")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))->capture_default_str();
-  app.add_option("--threads", config.threads, "HTTP worker threads")->envname("HANDEYE_THREADS")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->capture_default_str();
+  app.add_option("--threads", config.threads, "HTTP worker threads")
+      ->envname("HANDEYE_THREADS")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--solver-threads", config.solver_threads, "Background solve workers")
-      ->envname("HANDEYE_SOLVER_THREADS")->check(CLI::PositiveNumber)->capture_default_str();
+      ->envname("HANDEYE_SOLVER_THREADS")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--solve-settle-ms", config.solve_settle_ms,
                  "Auto-solve: milliseconds without new poses before a session is solved")
-      ->envname("HANDEYE_SOLVE_SETTLE_MS")->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->envname("HANDEYE_SOLVE_SETTLE_MS")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--solve-max-delay-ms", config.solve_max_delay_ms,
                  "Auto-solve: longest wait in milliseconds while poses keep arriving")
-      ->envname("HANDEYE_SOLVE_MAX_DELAY_MS")->check(CLI::NonNegativeNumber)
+      ->envname("HANDEYE_SOLVE_MAX_DELAY_MS")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--body-limit", config.body_limit_bytes, "Largest request body in bytes (413 beyond)")
-      ->envname("HANDEYE_BODY_LIMIT")->capture_default_str();
+  app.add_option("--body-limit", config.body_limit_bytes,
+                 "Largest request body in bytes (413 beyond)")
+      ->envname("HANDEYE_BODY_LIMIT")
+      ->capture_default_str();
   app.add_option("--read-timeout", config.read_timeout_s, "Seconds to wait for a request")
-      ->envname("HANDEYE_READ_TIMEOUT")->capture_default_str();
+      ->envname("HANDEYE_READ_TIMEOUT")
+      ->capture_default_str();
   app.add_option("--header-timeout", config.header_timeout_s,
                  "Seconds from a request's first byte until its headers must be complete (408 "
                  "beyond; plain HTTP only)")
-      ->envname("HANDEYE_HEADER_TIMEOUT")->check(CLI::PositiveNumber)->capture_default_str();
+      ->envname("HANDEYE_HEADER_TIMEOUT")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--request-timeout", config.request_timeout_s,
                  "Seconds from a request's first byte until all of it, body included, must have "
                  "arrived (408 beyond; plain HTTP only)")
-      ->envname("HANDEYE_REQUEST_TIMEOUT")->check(CLI::PositiveNumber)->capture_default_str();
+      ->envname("HANDEYE_REQUEST_TIMEOUT")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--write-timeout", config.write_timeout_s, "Seconds to write a response")
-      ->envname("HANDEYE_WRITE_TIMEOUT")->capture_default_str();
+      ->envname("HANDEYE_WRITE_TIMEOUT")
+      ->capture_default_str();
   app.add_option("--durability", config.durability,
                  "full: every acknowledged pose survives a power cut; normal: survives a crash of "
                  "the daemon, not of the machine (faster)")
-      ->envname("HANDEYE_DURABILITY")->check(CLI::IsMember({"full", "normal"}))
+      ->envname("HANDEYE_DURABILITY")
+      ->check(CLI::IsMember({"full", "normal"}))
       ->capture_default_str();
   app.add_flag("--insecure", config.insecure,
                "Allow listening on a non-loopback address without API tokens")

@@ -2,13 +2,12 @@
 // server/routes.cc, one readable list).
 #pragma once
 
-#include "server/httplib_include.h"
-
 #include <atomic>
 #include <memory>
 #include <thread>
 
 #include "server/config.h"
+#include "server/httplib_include.h"
 #include "server/metrics.h"
 #include "server/solve_scheduler.h"
 #include "server/status_cache.h"

@@ -2,9 +2,8 @@
 // document. Registered in server/routes.cc.
 #pragma once
 
-#include "server/httplib_include.h"
-
 #include "server/daemon.h"
+#include "server/httplib_include.h"
 
 namespace handeye::server {
 
@@ -38,8 +37,7 @@ void Dashboard(DaemonContext& ctx, const Request& req, Response& res);
 void UiFile(DaemonContext& ctx, const Request& req, Response& res);  // GET /ui/{file}
 
 // Shared by the handlers: the session of the {id} path parameter, or a 404 written.
-std::optional<storage::Session> SessionOr404(DaemonContext& ctx, const Request& req,
-                                             Response& res);
+std::optional<storage::Session> SessionOr404(DaemonContext& ctx, const Request& req, Response& res);
 // The session document with its live status, or the failure written.
 std::optional<nlohmann::json> SessionDocument(DaemonContext& ctx, const storage::Session& session,
                                               Response& res);

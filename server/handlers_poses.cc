@@ -100,7 +100,8 @@ void PostPosesJson(DaemonContext& ctx, const storage::Session& session, const js
     }
   };
   if (batch) {
-    for (std::size_t k = 0; k < body["pairs"].size(); ++k) add(body["pairs"][k], "/pairs/" + std::to_string(k));
+    for (std::size_t k = 0; k < body["pairs"].size(); ++k)
+      add(body["pairs"][k], "/pairs/" + std::to_string(k));
   } else {
     add(body, "");
   }
@@ -115,10 +116,11 @@ void PostPosesJson(DaemonContext& ctx, const storage::Session& session, const js
   if (!outcome) return;
   json indices = json::array();
   for (const auto& item : outcome->items) indices.push_back(item.index);
-  WriteJson(res, 201, {{"accepted", outcome->accepted},
-                       {"duplicates", outcome->duplicates},
-                       {"indices", indices},
-                       {"session", BriefSession(ctx, session.id)}});
+  WriteJson(res, 201,
+            {{"accepted", outcome->accepted},
+             {"duplicates", outcome->duplicates},
+             {"indices", indices},
+             {"session", BriefSession(ctx, session.id)}});
 }
 
 // NDJSON: one pair per line, possibly streamed in chunks. Valid lines are stored as each chunk
@@ -262,7 +264,8 @@ void PatchPose(DaemonContext& ctx, const Request& req, Response& res) {
   if (!body->is_object() || !body->contains("excluded") || !(*body)["excluded"].is_boolean() ||
       body->size() != 1) {
     return WriteValidationErrors(
-        res, json::array({{{"path", "/excluded"}, {"message", "required: true or false, and only it"}}}));
+        res, json::array(
+                 {{{"path", "/excluded"}, {"message", "required: true or false, and only it"}}}));
   }
   std::int64_t index = 0;
   try {

@@ -1,8 +1,7 @@
-#include "server/handlers.h"
-
 #include <cstdint>
 #include <cstdio>
 
+#include "server/handlers.h"
 #include "server/http_util.h"
 #include "server/session_json.h"
 

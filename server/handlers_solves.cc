@@ -31,7 +31,8 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   ctx.metrics.RecordSolve("manual", std::string(storage::SessionStateName(outcome->state)),
                           outcome->seconds);
   if (outcome->state != storage::SessionState::kSolved) {
-    if (outcome->state == storage::SessionState::kDegenerate) return WriteNotReady(res, outcome->reason);
+    if (outcome->state == storage::SessionState::kDegenerate)
+      return WriteNotReady(res, outcome->reason);
     return WriteProblem(res, 500, "solve-failed", "Solve failed", outcome->reason);
   }
   WriteJson(res, 200, outcome->calibration);
@@ -46,9 +47,8 @@ void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
     auto status = ctx.status_cache.Get(*ctx.store, *session);
     if (!status) return WriteStorageError(res, status.status());
     const std::string reason = !session->state_reason.empty() ? session->state_reason
-                               : status->diagnostics.ready
-                                   ? "ready: the solve is queued or running"
-                                   : status->diagnostics.reason;
+                               : status->diagnostics.ready ? "ready: the solve is queued or running"
+                                                           : status->diagnostics.reason;
     return WriteNotReady(res, reason);
   }
   res.set_header("ETag", "\"" + std::to_string(session->revision) + "\"");

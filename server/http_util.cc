@@ -45,9 +45,9 @@ void WriteProblem(httplib::Response& res, int status, const std::string& slug,
 }
 
 void WriteValidationErrors(httplib::Response& res, const json& errors) {
-  const std::string detail = errors.size() == 1
-                                 ? errors[0].value("path", "") + ": " + errors[0].value("message", "")
-                                 : std::to_string(errors.size()) + " invalid fields";
+  const std::string detail =
+      errors.size() == 1 ? errors[0].value("path", "") + ": " + errors[0].value("message", "")
+                         : std::to_string(errors.size()) + " invalid fields";
   WriteProblem(res, 422, "invalid-input", "Invalid input", detail, errors);
 }
 
@@ -65,9 +65,9 @@ void WriteStorageError(httplib::Response& res, const storage::Status& status) {
     case StorageError::kDuplicate:
       return WriteProblem(res, 409, "duplicate", "Duplicate", status.message());
     case StorageError::kFull:
-      return WriteProblem(res, 507, "storage-full", "Insufficient storage",
-                          "the database is full; nothing of this request was stored: " +
-                              status.message());
+      return WriteProblem(
+          res, 507, "storage-full", "Insufficient storage",
+          "the database is full; nothing of this request was stored: " + status.message());
     case StorageError::kReadOnly:
       return WriteProblem(res, 503, "read-only", "Storage is read-only", status.message());
     case StorageError::kIo:
@@ -90,8 +90,9 @@ bool HasBody(const httplib::Request& req) {
 std::string MediaType(const httplib::Request& req) {
   std::string type = req.get_header_value("Content-Type");
   type = type.substr(0, type.find(';'));
-  type.erase(std::remove_if(type.begin(), type.end(), [](unsigned char c) { return std::isspace(c); }),
-             type.end());
+  type.erase(
+      std::remove_if(type.begin(), type.end(), [](unsigned char c) { return std::isspace(c); }),
+      type.end());
   std::transform(type.begin(), type.end(), type.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return type;
@@ -115,8 +116,8 @@ std::optional<json> ParseJsonOr400(std::string_view text, httplib::Response& res
   return std::nullopt;
 }
 
-bool ReadBody(const httplib::Request& req, const httplib::ContentReader& content,
-              std::size_t limit, httplib::Response& res, std::string* body) {
+bool ReadBody(const httplib::Request& req, const httplib::ContentReader& content, std::size_t limit,
+              httplib::Response& res, std::string* body) {
   body->clear();
   if (!HasBody(req)) return true;
   bool too_large = false;
@@ -137,9 +138,9 @@ bool ReadBody(const httplib::Request& req, const httplib::ContentReader& content
 }
 
 void WriteBodyTooLarge(httplib::Response& res, std::size_t limit) {
-  WriteProblem(res, 413, "payload-too-large", "Payload too large",
-               "the request body exceeds the daemon's limit of " + std::to_string(limit) +
-                   " bytes");
+  WriteProblem(
+      res, 413, "payload-too-large", "Payload too large",
+      "the request body exceeds the daemon's limit of " + std::to_string(limit) + " bytes");
 }
 
 void CloseAfterResponse(httplib::Response& res) {
@@ -150,8 +151,7 @@ void CloseAfterResponse(httplib::Response& res) {
   res.headers.erase("Content-Type");  // set_content_provider adds it again
   res.set_header("Connection", "close");
   res.set_content_provider(
-      body->size(), type,
-      [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+      body->size(), type, [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
         sink.write(body->data() + offset, length);
         return false;  // all is written: failing now makes cpp-httplib close the connection
       });
@@ -183,8 +183,9 @@ bool ReadPageParams(const httplib::Request& req, httplib::Response& res, int* li
 
 void WritePage(httplib::Response& res, const char* key, json items,
                const std::optional<std::string>& next_cursor) {
-  WriteJson(res, 200, {{key, std::move(items)},
-                       {"next_cursor", next_cursor ? json(*next_cursor) : json(nullptr)}});
+  WriteJson(
+      res, 200,
+      {{key, std::move(items)}, {"next_cursor", next_cursor ? json(*next_cursor) : json(nullptr)}});
 }
 
 std::string FormatTime(std::int64_t unix_ms) {

@@ -2,14 +2,13 @@
 // error categories to HTTP statuses, body parsing with content-type checks, pagination, times.
 #pragma once
 
-#include "server/httplib_include.h"
-
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 
+#include "server/httplib_include.h"
 #include "solver/status.h"
 #include "storage/status.h"
 
@@ -50,8 +49,8 @@ std::optional<nlohmann::json> ParseJsonBody(const httplib::Request& req, httplib
 // would wait for the client to close the connection. On failure writes 413 (beyond the limit) or
 // 400 (the body ended early, or its chunked framing is broken), makes the connection close and
 // returns false.
-bool ReadBody(const httplib::Request& req, const httplib::ContentReader& content,
-              std::size_t limit, httplib::Response& res, std::string* body);
+bool ReadBody(const httplib::Request& req, const httplib::ContentReader& content, std::size_t limit,
+              httplib::Response& res, std::string* body);
 
 // 413 with the limit in the detail. The caller closes the connection when the body is unread.
 void WriteBodyTooLarge(httplib::Response& res, std::size_t limit);

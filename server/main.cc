@@ -1,5 +1,4 @@
 // handeyed: the hand-eye calibration daemon (api.md "Binaries").
-#include "server/httplib_include.h"
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <spdlog/pattern_formatter.h>
@@ -17,6 +16,7 @@
 #include "server/config.h"
 #include "server/daemon.h"
 #include "server/deadline_server.h"
+#include "server/httplib_include.h"
 
 namespace {
 
@@ -61,7 +61,8 @@ std::unique_ptr<httplib::Server> MakeServer(const ServerConfig& config) {
         std::chrono::seconds(config.request_timeout_s)};
     return std::make_unique<handeye::server::DeadlineServer>(deadlines);
   }
-  auto server = std::make_unique<httplib::SSLServer>(config.tls_cert.c_str(), config.tls_key.c_str());
+  auto server =
+      std::make_unique<httplib::SSLServer>(config.tls_cert.c_str(), config.tls_key.c_str());
   if (!server->is_valid()) return nullptr;
   return server;
 }

@@ -8,8 +8,8 @@ namespace handeye {
 namespace {
 
 void WriteHistogram(std::ostringstream& out, const std::string& name, const std::string& labels,
-                    const std::array<double, 12>& bounds, const std::array<std::uint64_t, 12>& counts,
-                    std::uint64_t count, double sum) {
+                    const std::array<double, 12>& bounds,
+                    const std::array<std::uint64_t, 12>& counts, std::uint64_t count, double sum) {
   const std::string sep = labels.empty() ? "" : ",";
   std::uint64_t cumulative = 0;
   for (std::size_t b = 0; b < bounds.size(); ++b) {

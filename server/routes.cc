@@ -83,7 +83,8 @@ bool SegmentMatches(std::string_view segment, std::string_view pattern) {
     return true;
   };
   auto id_char = [](unsigned char ch) { return std::isalnum(ch) || ch == '_' || ch == '-'; };
-  if (pattern == "{id}") return !segment.empty() && segment.size() <= 64 && all_of(id_char, segment);
+  if (pattern == "{id}")
+    return !segment.empty() && segment.size() <= 64 && all_of(id_char, segment);
   if (pattern == "{index}" || pattern == "{n}") {
     return !segment.empty() && segment.size() <= 18 &&
            all_of([](unsigned char ch) { return std::isdigit(ch) != 0; }, segment);
@@ -125,15 +126,13 @@ const char* RoleName(Role role) {
 }
 
 // 401 / 403 written and true when the request may not proceed.
-bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& req,
-                  Response& res) {
+bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& req, Response& res) {
   if (ctx.config.tokens.empty() || IsPublic(route.label)) return false;
   const std::string header = req.get_header_value("Authorization");
   const std::string prefix = "Bearer ";
   if (header.compare(0, prefix.size(), prefix) != 0) {
     res.set_header("WWW-Authenticate", "Bearer realm=\"handeye\"");
-    WriteProblem(res, 401, "unauthorized", "Unauthorized",
-                 "send Authorization: Bearer <token>");
+    WriteProblem(res, 401, "unauthorized", "Unauthorized", "send Authorization: Bearer <token>");
     return true;
   }
   const std::string token = header.substr(prefix.size());
@@ -141,8 +140,8 @@ bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& r
     if (t.token != token) continue;
     if (static_cast<int>(t.role) >= static_cast<int>(route.role)) return false;
     WriteProblem(res, 403, "forbidden", "Forbidden",
-                 std::string("this token has the ") + RoleName(t.role) + " role; " +
-                     route.method + " " + route.label + " needs " + RoleName(route.role));
+                 std::string("this token has the ") + RoleName(t.role) + " role; " + route.method +
+                     " " + route.label + " needs " + RoleName(route.role));
     return true;
   }
   res.set_header("WWW-Authenticate", "Bearer realm=\"handeye\", error=\"invalid_token\"");
@@ -151,9 +150,8 @@ bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& r
 }
 
 bool IsDecimal(std::string_view text) {
-  return !text.empty() && std::all_of(text.begin(), text.end(), [](unsigned char ch) {
-    return std::isdigit(ch) != 0;
-  });
+  return !text.empty() && std::all_of(text.begin(), text.end(),
+                                      [](unsigned char ch) { return std::isdigit(ch) != 0; });
 }
 
 bool EqualsIgnoringCase(std::string_view a, std::string_view b) {
@@ -259,8 +257,8 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
     if (!allowed.empty() && !match) {
       res.set_header("Allow", allowed);
       WriteProblem(res, 405, "method-not-allowed", "Method not allowed",
-                   req.method + " is not allowed on " + current_request.label + " (allowed: " +
-                       allowed + ")");
+                   req.method + " is not allowed on " + current_request.label +
+                       " (allowed: " + allowed + ")");
       return refused();
     }
     if (!match) {  // answered here: cpp-httplib would read the body first, a chunked one whole
@@ -280,7 +278,7 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
   // body too; handlers' own problem bodies (in res.body, or sent by CloseAfterResponse's content
   // provider) are left as they are.
   server.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req,
-                                                                     Response& res) {
+                                                                   Response& res) {
     if (!res.body.empty() || res.content_provider_) {
       return httplib::Server::HandlerResponse::Unhandled;
     }

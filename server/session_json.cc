@@ -31,7 +31,8 @@ std::optional<Error> UnknownKey(const json& object, const std::string& path,
 std::optional<Error> ReadString(const json& object, const std::string& path, const char* key,
                                 std::string* out) {
   if (!object.contains(key)) return std::nullopt;
-  if (!object[key].is_string()) return TypeError(JsonPointerChild(path, key), "string", object[key]);
+  if (!object[key].is_string())
+    return TypeError(JsonPointerChild(path, key), "string", object[key]);
   *out = object[key].get<std::string>();
   return std::nullopt;
 }
@@ -39,7 +40,8 @@ std::optional<Error> ReadString(const json& object, const std::string& path, con
 std::optional<Error> ReadBool(const json& object, const std::string& path, const char* key,
                               bool* out) {
   if (!object.contains(key)) return std::nullopt;
-  if (!object[key].is_boolean()) return TypeError(JsonPointerChild(path, key), "boolean", object[key]);
+  if (!object[key].is_boolean())
+    return TypeError(JsonPointerChild(path, key), "boolean", object[key]);
   *out = object[key].get<bool>();
   return std::nullopt;
 }
@@ -62,13 +64,14 @@ std::optional<Error> ReadSolverSettings(const json& solver, const std::string& p
   if (auto e = UnknownKey(solver, path, {"method", "translation_norm", "refine"})) return e;
   if (auto e = ReadString(solver, path, "method", &out->method)) return e;
   if (!ParseMethod(out->method)) {
-    return Invalid(path + "/method", "unknown method '" + out->method +
-                                         "' (expected idq, cdq, tsai or park)");
+    return Invalid(path + "/method",
+                   "unknown method '" + out->method + "' (expected idq, cdq, tsai or park)");
   }
   if (auto e = ReadString(solver, path, "translation_norm", &out->translation_norm)) return e;
   if (!ParseTranslationNorm(out->translation_norm)) {
-    return Invalid(path + "/translation_norm", "unknown translation norm '" +
-                                                   out->translation_norm + "' (expected linf or l2)");
+    return Invalid(
+        path + "/translation_norm",
+        "unknown translation norm '" + out->translation_norm + "' (expected linf or l2)");
   }
   return ReadBool(solver, path, "refine", &out->refine);
 }
@@ -77,8 +80,8 @@ std::optional<Error> ReadSolverSettings(const json& solver, const std::string& p
 
 Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   if (!body.is_object()) return TypeError("", "object", body);
-  if (auto e = UnknownKey(body, "", {"name", "configuration", "units", "pairing", "solver",
-                                     "auto_solve"})) {
+  if (auto e = UnknownKey(body, "",
+                          {"name", "configuration", "units", "pairing", "solver", "auto_solve"})) {
     return *e;
   }
   storage::SessionSpec spec;
@@ -109,13 +112,14 @@ Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   if (body.contains("auto_solve")) {
     const json& a = body["auto_solve"];
     if (!a.is_object()) return TypeError("/auto_solve", "object", a);
-    if (auto e = UnknownKey(a, "/auto_solve", {"enabled", "min_rotation_deg", "min_axis_angle_deg"}))
+    if (auto e =
+            UnknownKey(a, "/auto_solve", {"enabled", "min_rotation_deg", "min_axis_angle_deg"}))
       return *e;
     if (auto e = ReadBool(a, "/auto_solve", "enabled", &spec.auto_solve.enabled)) return *e;
     if (auto e = ReadAngle(a, "/auto_solve", "min_rotation_deg", &spec.auto_solve.min_rotation_deg))
       return *e;
-    if (auto e = ReadAngle(a, "/auto_solve", "min_axis_angle_deg",
-                           &spec.auto_solve.min_axis_angle_deg))
+    if (auto e =
+            ReadAngle(a, "/auto_solve", "min_axis_angle_deg", &spec.auto_solve.min_axis_angle_deg))
       return *e;
   }
   return spec;
@@ -176,7 +180,8 @@ json PairToJson(const storage::PairRecord& pair) {
           {"camera", received.is_object() ? received.value("camera", json()) : json()},
           {"excluded", pair.excluded},
           {"received_at", FormatTime(pair.received_at_ms)},
-          {"canonical", {{"robot", matrix(pair.T_base_flange)}, {"camera", matrix(pair.T_cam_target)}}}};
+          {"canonical",
+           {{"robot", matrix(pair.T_base_flange)}, {"camera", matrix(pair.T_cam_target)}}}};
 }
 
 json SolveSummaryJson(const storage::SolveRecord& solve) {
@@ -191,8 +196,8 @@ json SolveSummaryJson(const storage::SolveRecord& solve) {
     }
     if (doc.contains("residuals")) {
       const json& r = doc["residuals"];
-      for (const char* key : {"rotation_deg", "translation", "pose_rotation_deg", "pose_translation",
-                              "linf"}) {
+      for (const char* key :
+           {"rotation_deg", "translation", "pose_rotation_deg", "pose_translation", "linf"}) {
         if (r.contains(key)) summary["residuals"][key] = r[key];
       }
     }

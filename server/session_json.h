@@ -21,10 +21,10 @@ Result<storage::SolverSettings> ParseSolveRequest(const nlohmann::json& body,
 
 // What GET /v1/sessions/{id} adds to the stored session: counts and readiness.
 struct SessionStatus {
-  std::int64_t pose_count = 0;      // pairs stored, excluded ones included
+  std::int64_t pose_count = 0;  // pairs stored, excluded ones included
   std::int64_t excluded_count = 0;
-  Diagnostics diagnostics;          // of the included pairs; .ready / .reason = readiness
-  nlohmann::json latest_solve;      // summary of the newest solve, or null
+  Diagnostics diagnostics;      // of the included pairs; .ready / .reason = readiness
+  nlohmann::json latest_solve;  // summary of the newest solve, or null
 };
 
 nlohmann::json SessionToJson(const storage::Session& session, const SessionStatus& status);

@@ -47,8 +47,8 @@ CalibrationOptions OptionsFor(const storage::Session& session,
 
 Diagnostics Readiness(const storage::Session& session, const SolverInput& input) {
   const CalibrationOptions options = OptionsFor(session, session.spec.solver);
-  const std::vector<Motion> motions = FormMotions(
-      input.pairs, options.configuration, EffectivePairing(input.pairs.size(), options));
+  const std::vector<Motion> motions = FormMotions(input.pairs, options.configuration,
+                                                  EffectivePairing(input.pairs.size(), options));
   const std::vector<Motion> usable = UsableMotions(motions, options.thresholds);
   return Diagnose(usable, static_cast<int>(motions.size()), static_cast<int>(input.pairs.size()),
                   options.thresholds);
@@ -69,8 +69,7 @@ SolveOutcome SolveSession(const storage::Session& session, const SolverInput& in
     outcome.state = degenerate ? SessionState::kDegenerate : SessionState::kFailed;
     outcome.reason = calibration.error().message;
   }
-  outcome.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return outcome;
 }
 
@@ -90,11 +89,13 @@ storage::StoreResult<SolveOutcome> SolveAndRecord(
     storage::NewSolve solve;
     solve.trigger = trigger;
     solve.method = chosen.method;
-    solve.options_json = json{{"method", chosen.method},
-                              {"translation_norm", chosen.translation_norm},
-                              {"refine", chosen.refine}}
-                             .dump();
-    solve.calibration_json = outcome.calibration.dump(-1, ' ', false, json::error_handler_t::replace);
+    solve.options_json = json{
+        {"method", chosen.method},
+        {"translation_norm", chosen.translation_norm},
+        {"refine",
+         chosen.refine}}.dump();
+    solve.calibration_json =
+        outcome.calibration.dump(-1, ' ', false, json::error_handler_t::replace);
     solve.new_state = SessionState::kSolved;
     auto stored = store.AddSolve(id, solve);
     if (!stored) return stored.status();

@@ -29,8 +29,8 @@ Diagnostics Readiness(const storage::Session& session, const SolverInput& input)
 
 struct SolveOutcome {
   storage::SessionState state = storage::SessionState::kFailed;
-  std::string reason;            // for degenerate / failed
-  nlohmann::json calibration;    // the document when solved, else null
+  std::string reason;          // for degenerate / failed
+  nlohmann::json calibration;  // the document when solved, else null
   double seconds = 0.0;
 };
 SolveOutcome SolveSession(const storage::Session& session, const SolverInput& input,
@@ -39,8 +39,8 @@ SolveOutcome SolveSession(const storage::Session& session, const SolverInput& in
 // Runs a solve on the store's current data and records it: a solved outcome is stored as a solve
 // (with the session's new state in the same transaction), a degenerate or failed one as the
 // session's state and reason. Returns the outcome, or the storage failure.
-storage::StoreResult<SolveOutcome> SolveAndRecord(storage::Store& store, const std::string& id,
-                                                  storage::SolveTrigger trigger,
-                                                  const std::optional<storage::SolverSettings>& settings);
+storage::StoreResult<SolveOutcome> SolveAndRecord(
+    storage::Store& store, const std::string& id, storage::SolveTrigger trigger,
+    const std::optional<storage::SolverSettings>& settings);
 
 }  // namespace handeye::server

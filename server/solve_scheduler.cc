@@ -50,9 +50,9 @@ void SolveScheduler::WorkerLoop() {
       wake_.wait(lock);
       continue;
     }
-    auto next = std::min_element(waiting_.begin(), waiting_.end(), [this](const auto& a, const auto& b) {
-      return Due(a.second) < Due(b.second);
-    });
+    auto next = std::min_element(
+        waiting_.begin(), waiting_.end(),
+        [this](const auto& a, const auto& b) { return Due(a.second) < Due(b.second); });
     const Clock::time_point due = Due(next->second);
     if (!stopping_ && Clock::now() < due) {
       wake_.wait_until(lock, due);

@@ -12,10 +12,14 @@ namespace handeye {
 Result<HandEyeEstimate> SolveHandEye(std::span<const Motion> motions, Method method,
                                      TranslationNorm translation_norm) {
   switch (method) {
-    case Method::kIdq: return SolveIdq(motions, translation_norm);
-    case Method::kCdq: return SolveCdq(motions);
-    case Method::kTsaiLenz: return SolveTsaiLenz(motions);
-    case Method::kParkMartin: return SolveParkMartin(motions);
+    case Method::kIdq:
+      return SolveIdq(motions, translation_norm);
+    case Method::kCdq:
+      return SolveCdq(motions);
+    case Method::kTsaiLenz:
+      return SolveTsaiLenz(motions);
+    case Method::kParkMartin:
+      return SolveParkMartin(motions);
   }
   return Error::InvalidInput("/method", "unknown method");
 }
@@ -39,8 +43,8 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
   calibration.pose_count = static_cast<int>(pairs.size());
   calibration.motion_count = static_cast<int>(motions.size());
   calibration.motions_used = static_cast<int>(usable.size());
-  calibration.diagnostics = Diagnose(usable, calibration.motion_count, calibration.pose_count,
-                                     options.thresholds);
+  calibration.diagnostics =
+      Diagnose(usable, calibration.motion_count, calibration.pose_count, options.thresholds);
   if (!calibration.diagnostics.ready) return Error::Degenerate(calibration.diagnostics.reason);
   if (pairing != options.pairing) {
     calibration.options.pairing = pairing;
@@ -50,18 +54,16 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
         " all-pairs motions: solved with consecutive pairs");
   }
 
-  Result<HandEyeEstimate> estimate =
-      SolveHandEye(usable, options.method, options.translation_norm);
+  Result<HandEyeEstimate> estimate = SolveHandEye(usable, options.method, options.translation_norm);
   if (!estimate) return estimate.error();
   calibration.estimate = *estimate;
   calibration.Y = MeanConstantTransform(pairs, estimate->X, options.configuration);
   calibration.residuals =
       ComputeResiduals(usable, pairs, estimate->X, calibration.Y, options.configuration);
-  calibration.estimates[MethodName(options.method)] = {estimate->X,
-                                                       calibration.residuals.summary};
+  calibration.estimates[MethodName(options.method)] = {estimate->X, calibration.residuals.summary};
   if (options.refine) {
-    Result<Refinement> refined = Refine(pairs, options.configuration, estimate->X, calibration.Y,
-                                        options.refinement);
+    Result<Refinement> refined =
+        Refine(pairs, options.configuration, estimate->X, calibration.Y, options.refinement);
     if (refined) {
       calibration.estimate.X = refined->X;  // τ stays the closed form's (the L∞ of its step 2)
       calibration.Y = refined->Y;
@@ -78,8 +80,7 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
       }
       calibration.refinement = std::move(*refined);
     } else {
-      calibration.diagnostics.warnings.push_back("refinement failed (" +
-                                                 refined.error().message +
+      calibration.diagnostics.warnings.push_back("refinement failed (" + refined.error().message +
                                                  "): serving the closed-form estimate");
     }
   }

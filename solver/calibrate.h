@@ -47,7 +47,7 @@ struct Calibration {
   int pose_count = 0;
   int motion_count = 0;
   int motions_used = 0;
-  HandEyeEstimate estimate;  // X (and τ for IDQ)
+  HandEyeEstimate estimate;   // X (and τ for IDQ)
   Pose Y = Pose::Identity();  // eye-in-hand T_base_target, eye-to-hand T_flange_target
   Residuals residuals;
   Diagnostics diagnostics;

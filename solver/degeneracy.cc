@@ -89,8 +89,8 @@ Diagnostics Diagnose(std::span<const Motion> usable, int motion_count, int pose_
   int mismatched = 0;
   for (const Motion& m : usable) {
     axes.push_back(RotationVectorFromRotation(m.A.linear()).normalized());
-    const double mismatch = RadToDeg(std::abs(RotationAngle(m.A.linear()) -
-                                              RotationAngle(m.B.linear())));
+    const double mismatch =
+        RadToDeg(std::abs(RotationAngle(m.A.linear()) - RotationAngle(m.B.linear())));
     if (mismatch > kAngleMismatchWarnDeg) ++mismatched;
   }
   d.max_axis_angle_deg = MaxAxisAngleDeg(axes);
@@ -103,29 +103,35 @@ Diagnostics Diagnose(std::span<const Motion> usable, int motion_count, int pose_
     d.reason = "need at least 3 stops to form two motions (have " + std::to_string(pose_count) +
                "): add more robot stops";
   } else if (usable.empty()) {
-    d.reason = Format("no motion rotates by %.3g° or more: the robot only translated or barely "
-                      "turned; rotate the tool between stops", thresholds.min_rotation_deg);
+    d.reason = Format(
+        "no motion rotates by %.3g° or more: the robot only translated or barely "
+        "turned; rotate the tool between stops",
+        thresholds.min_rotation_deg);
   } else if (usable.size() < 2 || d.max_axis_angle_deg < thresholds.min_axis_angle_deg) {
-    d.reason = Format("all rotations are about one axis (axes within %.3g°): rotate the tool "
-                      "about a second axis", d.max_axis_angle_deg);
+    d.reason = Format(
+        "all rotations are about one axis (axes within %.3g°): rotate the tool "
+        "about a second axis",
+        d.max_axis_angle_deg);
   } else {
     d.ready = true;
   }
 
   if (motion_count > d.usable_motion_count) {
-    d.warnings.push_back(std::to_string(motion_count - d.usable_motion_count) +
-                         " of " + std::to_string(motion_count) + " motions rotate less than " +
+    d.warnings.push_back(std::to_string(motion_count - d.usable_motion_count) + " of " +
+                         std::to_string(motion_count) + " motions rotate less than " +
                          Format("%.3g°", thresholds.min_rotation_deg) + " and were left out");
   }
   if (d.ready && d.conditioning < 0.05) {
-    d.warnings.push_back(Format("rotation axes are nearly parallel (conditioning %.3g): rotate "
-                                "about more different axes for a stable X", d.conditioning));
+    d.warnings.push_back(
+        Format("rotation axes are nearly parallel (conditioning %.3g): rotate "
+               "about more different axes for a stable X",
+               d.conditioning));
   }
   if (mismatched > 0) {
-    d.warnings.push_back(std::to_string(mismatched) + " motions rotate by a different angle on the " +
-                         "robot and camera sides (more than " +
-                         Format("%.3g°", kAngleMismatchWarnDeg) +
-                         "): check for bad stops or unsynchronised poses");
+    d.warnings.push_back(
+        std::to_string(mismatched) + " motions rotate by a different angle on the " +
+        "robot and camera sides (more than " + Format("%.3g°", kAngleMismatchWarnDeg) +
+        "): check for bad stops or unsynchronised poses");
   }
   return d;
 }

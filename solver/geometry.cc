@@ -15,9 +15,7 @@ Pose MakePose(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
 
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(),
-       v.z(), 0, -v.x(),
-       -v.y(), v.x(), 0;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
   return S;
 }
 
@@ -89,7 +87,8 @@ Eigen::Matrix3d ProjectToRotation(const Eigen::Matrix3d& M) {
 }
 
 bool IsRotationMatrix(const Eigen::Matrix3d& M, double tolerance, std::string* why) {
-  const double orthonormality = (M.transpose() * M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double orthonormality =
+      (M.transpose() * M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = M.determinant();
   if (!std::isfinite(orthonormality) || orthonormality > tolerance) {
     if (why) {

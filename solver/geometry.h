@@ -2,8 +2,8 @@
 //
 // - A pose `T_a_b` maps coordinates in frame b to frame a: p_a = T_a_b * p_b. Lengths in metres
 //   inside the solver; units are converted at the API boundary.
-// - Quaternions are Hamilton, stored scalar first as Eigen::Vector4d (w, x, y, z). A unit quaternion
-//   and its negative are the same rotation.
+// - Quaternions are Hamilton, stored scalar first as Eigen::Vector4d (w, x, y, z). A unit
+//   quaternion and its negative are the same rotation.
 // - Angles are radians unless a name says `_deg`.
 #pragma once
 
@@ -33,8 +33,8 @@ QuatWxyz QuatConjugate(const QuatWxyz& q);
 Eigen::Matrix4d QuatLeftMatrix(const QuatWxyz& a);
 Eigen::Matrix4d QuatRightMatrix(const QuatWxyz& b);
 
-// Rotation vector (unit axis * angle in rad, angle in [0, pi]) of a rotation matrix; accurate near 0
-// and near pi.
+// Rotation vector (unit axis * angle in rad, angle in [0, pi]) of a rotation matrix; accurate near
+// 0 and near pi.
 Eigen::Vector3d RotationVectorFromRotation(const Eigen::Matrix3d& R);
 // Rotation matrix of a rotation vector (axis * angle, rad): Rodrigues' formula.
 Eigen::Matrix3d RotationFromRotationVector(const Eigen::Vector3d& rotation_vector);

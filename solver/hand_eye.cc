@@ -4,10 +4,14 @@ namespace handeye {
 
 const char* MethodName(Method method) {
   switch (method) {
-    case Method::kIdq: return "idq";
-    case Method::kCdq: return "cdq";
-    case Method::kTsaiLenz: return "tsai";
-    case Method::kParkMartin: return "park";
+    case Method::kIdq:
+      return "idq";
+    case Method::kCdq:
+      return "cdq";
+    case Method::kTsaiLenz:
+      return "tsai";
+    case Method::kParkMartin:
+      return "park";
   }
   return "?";
 }

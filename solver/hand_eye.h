@@ -28,7 +28,7 @@ struct HandEyeEstimate {
   double tau = std::numeric_limits<double>::quiet_NaN();
 };
 
-const char* MethodName(Method method);          // "idq", "cdq", "tsai", "park"
-const char* NormName(TranslationNorm norm);     // "linf", "l2"
+const char* MethodName(Method method);       // "idq", "cdq", "tsai", "park"
+const char* NormName(TranslationNorm norm);  // "linf", "l2"
 
 }  // namespace handeye

@@ -33,7 +33,8 @@ IdqRotation IdqRealPart(std::span<const MotionDualQuats> motions) {
 IdqTranslationSystem BuildIdqTranslationSystem(std::span<const MotionDualQuats> motions,
                                                const QuatWxyz& q) {
   const Eigen::Index n = static_cast<Eigen::Index>(motions.size());
-  IdqTranslationSystem system{ComplementBasis(q), Eigen::MatrixXd(4 * n, 3), Eigen::VectorXd(4 * n)};
+  IdqTranslationSystem system{ComplementBasis(q), Eigen::MatrixXd(4 * n, 3),
+                              Eigen::VectorXd(4 * n)};
   for (Eigen::Index i = 0; i < n; ++i) {
     const MotionDualQuats& m = motions[static_cast<std::size_t>(i)];
     system.LZ.middleRows<4>(4 * i) = KMatrix(m.a.real, m.b.real) * system.Z;

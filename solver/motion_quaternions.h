@@ -21,9 +21,9 @@ struct MotionDualQuats {
 Eigen::Matrix4d KMatrix(const QuatWxyz& a, const QuatWxyz& b);
 
 // Sign normalisation (mandatory for both dual-quaternion methods): a0 >= 0 and b0 >= 0. Where a
-// rotation is within 10° of 180° the scalar parts are ~0 and their signs say nothing; there b's sign
-// is chosen so that q_X ⊗ b ⊗ conj(q_X) is closest to a, with q_X a sign-free rotation estimate
-// (Park–Martin on the log maps).
+// rotation is within 10° of 180° the scalar parts are ~0 and their signs say nothing; there b's
+// sign is chosen so that q_X ⊗ b ⊗ conj(q_X) is closest to a, with q_X a sign-free rotation
+// estimate (Park–Martin on the log maps).
 std::vector<MotionDualQuats> NormalisedMotionDualQuats(std::span<const Motion> motions);
 
 }  // namespace handeye

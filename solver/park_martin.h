@@ -9,9 +9,9 @@
 
 namespace handeye {
 
-// R_X from M = Σ β αᵀ (α = log R_A, β = log R_B): R_X = (MᵀM)^(-1/2) Mᵀ, computed as the polar factor
-// V Uᵀ of M = U S Vᵀ with a det correction, which equals the formula when M has full rank and stays
-// exact for two non-parallel motions (rank-2 M).
+// R_X from M = Σ β αᵀ (α = log R_A, β = log R_B): R_X = (MᵀM)^(-1/2) Mᵀ, computed as the polar
+// factor V Uᵀ of M = U S Vᵀ with a det correction, which equals the formula when M has full rank
+// and stays exact for two non-parallel motions (rank-2 M).
 Eigen::Matrix3d ParkMartinRotation(std::span<const Motion> motions);
 
 // A rotation estimate that does not depend on quaternion signs, for sign normalisation: Park–Martin

@@ -20,7 +20,7 @@ namespace {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
-using PoseBlock = std::array<double, 7>;  // qw qx qy qz tx ty tz
+using PoseBlock = std::array<double, 7>;   // qw qx qy qz tx ty tz
 using ErrorBlock = std::array<double, 6>;  // ω (rad), δt (m)
 
 // Median of χ² with 6 degrees of freedom.
@@ -132,7 +132,8 @@ struct WeightedStopCost {
   }
 };
 
-// A pose block on SE(3) with the error coordinates of refine.h: Plus(x, (ω, δt)) = [Exp(ω) R, t + δt].
+// A pose block on SE(3) with the error coordinates of refine.h: Plus(x, (ω, δt)) = [Exp(ω) R, t +
+// δt].
 class LeftPoseManifold final : public ceres::Manifold {
  public:
   int AmbientSize() const override { return 7; }
@@ -142,10 +143,9 @@ class LeftPoseManifold final : public ceres::Manifold {
     double q_delta[4];
     ceres::AngleAxisToQuaternion(delta, q_delta);
     ceres::QuaternionProduct(q_delta, x, x_plus_delta);
-    const double norm = std::sqrt(x_plus_delta[0] * x_plus_delta[0] +
-                                  x_plus_delta[1] * x_plus_delta[1] +
-                                  x_plus_delta[2] * x_plus_delta[2] +
-                                  x_plus_delta[3] * x_plus_delta[3]);
+    const double norm =
+        std::sqrt(x_plus_delta[0] * x_plus_delta[0] + x_plus_delta[1] * x_plus_delta[1] +
+                  x_plus_delta[2] * x_plus_delta[2] + x_plus_delta[3] * x_plus_delta[3]);
     for (int k = 0; k < 4; ++k) x_plus_delta[k] /= norm;
     for (int k = 0; k < 3; ++k) x_plus_delta[4 + k] = x[4 + k] + delta[3 + k];
     return true;
@@ -238,7 +238,8 @@ Matrix6d MarginalWhitening(const Context& ctx, const PosePair& pair, const Rigid
   return llt.matrixL().solve(Matrix6d::Identity());
 }
 
-// Whitened squared camera residual of each stop at (x, y), robot error marginalised (≈ χ²₆ at σ = 1).
+// Whitened squared camera residual of each stop at (x, y), robot error marginalised (≈ χ²₆ at σ =
+// 1).
 std::vector<double> MarginalChi2(const Context& ctx, const PoseBlock& x, const PoseBlock& y) {
   const RigidT<double> X = FromBlock(x.data()), Y = FromBlock(y.data());
   std::vector<double> out;
@@ -434,7 +435,8 @@ Result<Refinement> Refine(std::span<const PosePair> pairs, Configuration configu
   for (int round = 0; round < 3; ++round) {
     std::vector<bool> kept = use;
     if (!options.exclude_outliers) std::fill(kept.begin(), kept.end(), true);
-    const std::size_t kept_count = static_cast<std::size_t>(std::count(kept.begin(), kept.end(), true));
+    const std::size_t kept_count =
+        static_cast<std::size_t>(std::count(kept.begin(), kept.end(), true));
     if (kept_count < 3) return Error::Degenerate("fewer than 3 stops are not outliers");
     for (std::size_t k = 0; k < n; ++k) {
       if (!kept[k]) state.e[k] = ErrorBlock{0, 0, 0, 0, 0, 0};

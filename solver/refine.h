@@ -3,20 +3,21 @@
 //
 // Measurement model (the one solver/simulation.h draws from): each observed pose is the true pose
 // times a Gaussian error in its own frame, T_obs = T · [Exp(ω), δt] with ω ~ N(0, σ_r² I) (rad) and
-// δt ~ N(0, σ_t² I) (m), independently for the robot pose G_i (σ_r, σ_t of the robot) and the camera
-// pose C_i (those of the camera). The true poses satisfy G_i X C_i = Y (eye-in-hand) or
+// δt ~ N(0, σ_t² I) (m), independently for the robot pose G_i (σ_r, σ_t of the robot) and the
+// camera pose C_i (those of the camera). The true poses satisfy G_i X C_i = Y (eye-in-hand) or
 // inv(G_i) X C_i = Y (eye-to-hand).
 //
 // Two forms of the likelihood:
 // - errors-in-variables (default): unknowns X, Y and one latent robot pose per stop; residuals are
-//   the robot error (observed vs latent G_i) and the camera error (observed C_i vs the C_i that X, Y
-//   and the latent G_i predict), each whitened by its σ. This is the exact likelihood.
+//   the robot error (observed vs latent G_i) and the camera error (observed C_i vs the C_i that X,
+//   Y and the latent G_i predict), each whitened by its σ. This is the exact likelihood.
 // - weighted poses: unknowns X and Y only; the camera error at the observed G_i, whitened by the
 //   camera covariance plus the robot covariance propagated to first order (at the start estimate).
 //   The latent poses marginalised to first order: nearly the same optimum, far fewer unknowns.
 //
-// Uncertainty and flags are in "error coordinates" of X: rotation vector ω with R_est = Exp(ω) R_true
-// (rad, in X's parent frame: the flange eye-in-hand, the base eye-to-hand) and t_est - t_true (m).
+// Uncertainty and flags are in "error coordinates" of X: rotation vector ω with R_est = Exp(ω)
+// R_true (rad, in X's parent frame: the flange eye-in-hand, the base eye-to-hand) and t_est -
+// t_true (m).
 #pragma once
 
 #include <Eigen/Core>
@@ -31,8 +32,8 @@
 namespace handeye {
 
 // Standard deviations per axis of the pose errors. Only their ratios shape the estimate; their
-// overall size is rescaled from the residuals when RefineOptions::estimate_scale is set. The defaults
-// are a typical industrial cell (algorithms.md section 7).
+// overall size is rescaled from the residuals when RefineOptions::estimate_scale is set. The
+// defaults are a typical industrial cell (algorithms.md section 7).
 struct NoiseModel {
   double robot_rotation_deg = 0.02;
   double robot_translation_m = 0.2e-3;
@@ -58,7 +59,8 @@ struct RefineOptions {
   // A stop is an outlier when its whitened squared residual (≈ χ² with 6 degrees of freedom for a
   // good stop) exceeds this, after the scale is estimated. 30: p ≈ 4e-5 per good stop.
   double outlier_chi2 = 30.0;
-  // Leave flagged stops out of the final least squares (the served X). They stay flagged either way.
+  // Leave flagged stops out of the final least squares (the served X). They stay flagged either
+  // way.
   bool exclude_outliers = true;
   // Least-median-of-squares over random 3-stop subsets (closed form on each) for a start that gross
   // errors do not drag: used when its median residual beats the given start's. 0: off.
@@ -73,13 +75,13 @@ struct PoseUncertainty {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Vector3d rotation_std_rad() const;
   Eigen::Vector3d translation_std_m() const;
-  double rotation_total_rad() const;     // sqrt of the trace of the rotation block: RMS angle
-  double translation_total_m() const;    // sqrt of the trace of the translation block
+  double rotation_total_rad() const;   // sqrt of the trace of the rotation block: RMS angle
+  double translation_total_m() const;  // sqrt of the trace of the translation block
 };
 
 struct StopFit {
-  int index = 0;        // arrival index of the pair
-  double chi2 = 0.0;    // whitened squared residual, after the scale (≈ χ²₆ for a good stop)
+  int index = 0;      // arrival index of the pair
+  double chi2 = 0.0;  // whitened squared residual, after the scale (≈ χ²₆ for a good stop)
   bool outlier = false;
 };
 
@@ -88,9 +90,9 @@ struct Refinement {
   Pose Y = Pose::Identity();
   std::vector<StopFit> stops;  // one per pair, in the order given
   int outlier_count = 0;
-  double noise_scale = 1.0;    // factor applied to NoiseModel's σ
+  double noise_scale = 1.0;  // factor applied to NoiseModel's σ
   std::optional<PoseUncertainty> uncertainty;
-  int iterations = 0;          // all stages together
+  int iterations = 0;  // all stages together
   bool used_ransac_start = false;
   double duration_ms = 0.0;
 };
@@ -101,9 +103,10 @@ Result<Refinement> Refine(std::span<const PosePair> pairs, Configuration configu
                           const Pose& X0, const Pose& Y0, const RefineOptions& options = {});
 
 // The Cramér–Rao bound on X's error coordinates for the measurement model above with the given σ
-// (the inverse Fisher information of X, Y and the robot poses, X's block). The Fisher information is
-// evaluated at the given X, Y and robot poses G_i, with the camera poses made consistent with them
-// (C_i = the pose X, Y and G_i imply), so simulated noisy pairs with the true X, Y may be passed.
+// (the inverse Fisher information of X, Y and the robot poses, X's block). The Fisher information
+// is evaluated at the given X, Y and robot poses G_i, with the camera poses made consistent with
+// them (C_i = the pose X, Y and G_i imply), so simulated noisy pairs with the true X, Y may be
+// passed.
 PoseUncertainty CramerRaoBound(std::span<const PosePair> pairs, Configuration configuration,
                                const Pose& X, const Pose& Y, const NoiseModel& noise);
 

@@ -15,7 +15,8 @@ double Median(std::vector<double> values) {
 }
 
 // A value is an outlier when it is far above the others on a robust scale (median + 4.5 MAD-sigmas)
-// and also at least three times the median, so that noise-free or uniformly noisy data flag nothing.
+// and also at least three times the median, so that noise-free or uniformly noisy data flag
+// nothing.
 std::vector<bool> RobustOutliers(const std::vector<double>& values, double floor) {
   const double median = Median(values);
   std::vector<double> deviations;
@@ -59,8 +60,8 @@ std::vector<MotionResidual> MotionResiduals(std::span<const Motion> motions,
     r.i = pairs[static_cast<std::size_t>(m.i)].index;
     r.j = pairs[static_cast<std::size_t>(m.j)].index;
     r.rotation_deg = RadToDeg(RotationDistance(m.A.linear() * R_X, R_X * m.B.linear()));
-    r.translation_m = ((m.A.linear() * t_X + m.A.translation()) - (R_X * m.B.translation() + t_X))
-                          .norm();
+    r.translation_m =
+        ((m.A.linear() * t_X + m.A.translation()) - (R_X * m.B.translation() + t_X)).norm();
     out.push_back(r);
   }
   return out;

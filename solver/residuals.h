@@ -21,13 +21,13 @@ Summary Summarize(std::span<const double> values);
 struct MotionResidual {
   int i = 0;  // arrival indices of the two stops
   int j = 0;
-  double rotation_deg = 0.0;  // angle of (R_A R_X)(R_X R_B)ᵀ
+  double rotation_deg = 0.0;   // angle of (R_A R_X)(R_X R_B)ᵀ
   double translation_m = 0.0;  // |(R_A t_X + t_A) - (R_X t_B + t_X)|
 };
 
 struct PoseResidual {
-  int index = 0;              // arrival index
-  double rotation_deg = 0.0;  // angle between Y_i and the mean Ŷ
+  int index = 0;               // arrival index
+  double rotation_deg = 0.0;   // angle between Y_i and the mean Ŷ
   double translation_m = 0.0;  // distance between Y_i's and Ŷ's translations
   bool outlier = false;        // far outside the others (robust scale), a stop worth checking
 };

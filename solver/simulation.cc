@@ -43,13 +43,13 @@ SimulatedRun SimulateRun(const RunScenario& scenario, Rng& rng) {
   for (int k = 0; k < scenario.stops; ++k) {
     std::uniform_real_distribution<double> offset(-scenario.translation_range_m,
                                                   scenario.translation_range_m);
-    const Pose G = MakePose(flange_mean.linear() *
-                                RandomRotation(rng, 0.0, DegToRad(scenario.max_tilt_deg)),
-                            flange_mean.translation() +
-                                Eigen::Vector3d(offset(rng), offset(rng), offset(rng)));
-    // eye-in-hand: G X C = Y  =>  C = inv(X) inv(G) Y;  eye-to-hand: inv(G) X C = Y  =>  C = inv(X) G Y
-    const Pose C = in_hand ? Pose(run.X.inverse() * G.inverse() * run.Y)
-                           : Pose(run.X.inverse() * G * run.Y);
+    const Pose G = MakePose(
+        flange_mean.linear() * RandomRotation(rng, 0.0, DegToRad(scenario.max_tilt_deg)),
+        flange_mean.translation() + Eigen::Vector3d(offset(rng), offset(rng), offset(rng)));
+    // eye-in-hand: G X C = Y  =>  C = inv(X) inv(G) Y;  eye-to-hand: inv(G) X C = Y  =>  C = inv(X)
+    // G Y
+    const Pose C =
+        in_hand ? Pose(run.X.inverse() * G.inverse() * run.Y) : Pose(run.X.inverse() * G * run.Y);
     PosePair pair;
     pair.T_base_flange =
         Perturb(G, scenario.robot_rotation_noise_deg, scenario.robot_translation_noise_m, rng);

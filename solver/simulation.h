@@ -27,11 +27,11 @@ Pose Perturb(const Pose& T, double rotation_sigma_deg, double translation_sigma_
 struct RunScenario {
   Configuration configuration = Configuration::kEyeInHand;
   int stops = 15;
-  double max_tilt_deg = 40.0;           // flange orientations spread up to this angle around a mean
-  double translation_range_m = 0.15;    // flange positions spread per axis
+  double max_tilt_deg = 40.0;         // flange orientations spread up to this angle around a mean
+  double translation_range_m = 0.15;  // flange positions spread per axis
   double camera_rotation_noise_deg = 0.0;  // σ per axis on C_i
   double camera_translation_noise_m = 0.0;
-  double robot_rotation_noise_deg = 0.0;   // σ per axis on G_i
+  double robot_rotation_noise_deg = 0.0;  // σ per axis on G_i
   double robot_translation_noise_m = 0.0;
 };
 
@@ -47,8 +47,8 @@ SimulatedRun SimulateRun(const RunScenario& scenario, Rng& rng);
 // 0.02° / 0.2 mm per axis.
 RunScenario RealisticCellScenario(Configuration configuration, int stops = 15);
 
-// The paper's protocol (algorithms.md section 6): N motions B_i with random axes, rotation angle up to
-// 30°, translation up to 50 mm per axis; A_i = X B_i inv(X); Gaussian noise on B only: rotation
+// The paper's protocol (algorithms.md section 6): N motions B_i with random axes, rotation angle up
+// to 30°, translation up to 50 mm per axis; A_i = X B_i inv(X); Gaussian noise on B only: rotation
 // σ = 0.01·d deg, translation σ = 0.02·d mm per axis.
 struct PaperMotions {
   Pose X;

@@ -1,4 +1,5 @@
-// Result values for fallible solver and parser calls: a value, or an Error that says what went wrong.
+// Result values for fallible solver and parser calls: a value, or an Error that says what went
+// wrong.
 #pragma once
 
 #include <cassert>
@@ -17,7 +18,8 @@ enum class ErrorCode {
 struct Error {
   ErrorCode code;
   std::string message;
-  std::string path;  // JSON path of the offending field, e.g. "/pairs/3/robot/matrix/1/2"; may be empty
+  std::string
+      path;  // JSON path of the offending field, e.g. "/pairs/3/robot/matrix/1/2"; may be empty
 
   static Error InvalidInput(std::string path, std::string message) {
     return {ErrorCode::kInvalidInput, std::move(message), std::move(path)};
@@ -36,21 +38,33 @@ struct Error {
 template <typename T>
 class Result {
  public:
-  Result(T value) : state_(std::move(value)) {}          // NOLINT(google-explicit-constructor)
-  Result(Error error) : state_(std::move(error)) {}      // NOLINT(google-explicit-constructor)
+  Result(T value) : state_(std::move(value)) {}      // NOLINT(google-explicit-constructor)
+  Result(Error error) : state_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
 
   bool ok() const { return std::holds_alternative<T>(state_); }
   explicit operator bool() const { return ok(); }
 
-  const T& value() const& { assert(ok()); return std::get<T>(state_); }
-  T& value() & { assert(ok()); return std::get<T>(state_); }
-  T&& value() && { assert(ok()); return std::get<T>(std::move(state_)); }
+  const T& value() const& {
+    assert(ok());
+    return std::get<T>(state_);
+  }
+  T& value() & {
+    assert(ok());
+    return std::get<T>(state_);
+  }
+  T&& value() && {
+    assert(ok());
+    return std::get<T>(std::move(state_));
+  }
   const T& operator*() const& { return value(); }
   T& operator*() & { return value(); }
   const T* operator->() const { return &value(); }
   T* operator->() { return &value(); }
 
-  const Error& error() const { assert(!ok()); return std::get<Error>(state_); }
+  const Error& error() const {
+    assert(!ok());
+    return std::get<Error>(state_);
+  }
 
  private:
   std::variant<T, Error> state_;

@@ -39,7 +39,7 @@ class CachedStatement {
                   std::unique_ptr<SQLite::Statement> owned);
 
   SQLite::Statement* statement_;
-  bool* in_use_;                               // the cache entry's flag; null when not cached
+  bool* in_use_;                              // the cache entry's flag; null when not cached
   std::unique_ptr<SQLite::Statement> owned_;  // a one-off statement (the cached one was on loan)
 };
 

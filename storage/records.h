@@ -2,9 +2,8 @@
 //
 // Conventions:
 // - Times are milliseconds since the Unix epoch, UTC (`_ms`); the API formats them as RFC 3339.
-// - Poses are canonical: T_base_flange and T_cam_target in metres (solver/geometry.h), converted
-// from
-//   the client's units by the API layer before they reach the store.
+// - Poses are canonical: T_base_flange and T_cam_target in metres (solver/geometry.h),
+//   converted from the client's units by the API layer before they reach the store.
 // - JSON text (`_json`) is produced and parsed by the API layer; the store checks only that it is
 //   well-formed JSON and keeps it byte for byte.
 // - Units are the API's spellings: length "m"|"mm", angle "rad"|"deg".
@@ -40,7 +39,7 @@ std::optional<Pairing> ParsePairing(std::string_view name);
 struct SolverSettings {
   std::string method = "idq";             // "idq" | "cdq" | "tsai" | "park"
   std::string translation_norm = "linf";  // "linf" | "l2"
-  bool refine = true;  // maximum-likelihood refinement after the closed form (issue 5)
+  bool refine = true;               // maximum-likelihood refinement after the closed form (issue 5)
   std::string options_json = "{}";  // free-form further options, a JSON object (schema v2)
 };
 

@@ -19,7 +19,8 @@ struct SessionCounters {
 };
 
 std::optional<SessionCounters> FindCounters(Connection& db, const std::string& id) {
-  CachedStatement query = db.Prepare("SELECT seq, pair_count, solve_count FROM sessions WHERE id = ?");
+  CachedStatement query =
+      db.Prepare("SELECT seq, pair_count, solve_count FROM sessions WHERE id = ?");
   query->bind(1, id);
   if (!query->executeStep()) return std::nullopt;
   return SessionCounters{query->getColumn(0).getInt64(), query->getColumn(1).getInt64(),
@@ -171,8 +172,8 @@ StoreResult<std::vector<PairRecord>> SqliteStore::GetPairs(const std::string& se
   return Read("get pairs", [&](Connection& db) -> StoreResult<std::vector<PairRecord>> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
-    static const std::string kSql = std::string("SELECT ") + kPairColumns +
-                                    " FROM pairs WHERE session_seq = ? ORDER BY idx";
+    static const std::string kSql =
+        std::string("SELECT ") + kPairColumns + " FROM pairs WHERE session_seq = ? ORDER BY idx";
     CachedStatement query = db.Prepare(kSql);
     query->bind(1, *seq);
     std::vector<PairRecord> pairs;
@@ -186,8 +187,8 @@ StoreResult<PairRecord> SqliteStore::SetExcluded(const std::string& session_id, 
   return Write("set excluded", [&](Connection& db) -> StoreResult<PairRecord> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
-    static const std::string kSql = std::string("SELECT ") + kPairColumns +
-                                    " FROM pairs WHERE session_seq = ? AND idx = ?";
+    static const std::string kSql =
+        std::string("SELECT ") + kPairColumns + " FROM pairs WHERE session_seq = ? AND idx = ?";
     CachedStatement query = db.Prepare(kSql);
     query->bind(1, *seq);
     query->bind(2, index);

@@ -309,7 +309,8 @@ StoreResult<Page<Session>> SqliteStore::ListSessions(int limit, const std::strin
 
 Status SqliteStore::DeleteSession(const std::string& id) {
   return Write("delete session", [&](Connection& db) -> Status {
-    CachedStatement erase = db.Prepare("DELETE FROM sessions WHERE id = ?");  // pairs, solves go too
+    CachedStatement erase =
+        db.Prepare("DELETE FROM sessions WHERE id = ?");  // pairs, solves go too
     erase->bind(1, id);
     return erase->exec() == 0 ? NoSession(id) : Status::Ok();
   });

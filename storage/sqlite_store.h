@@ -1,24 +1,25 @@
 // The SQLite implementation of Store. Internal: callers use OpenSqliteStore (storage/store.h).
 //
 // Threading: one writer connection, used under `write_mutex_`; a pool of reader connections
-// (query_only) serves reads, each inside a read transaction so a read sees one snapshot. In WAL mode
-// readers never wait for the writer, and since this process has a single writer no SQLITE_BUSY
+// (query_only) serves reads, each inside a read transaction so a read sees one snapshot. In WAL
+// mode readers never wait for the writer, and since this process has a single writer no SQLITE_BUSY
 // arises between its own connections; another process's lock is waited for up to
 // `busy_timeout_ms`. Every connection keeps its prepared statements (storage/connection.h).
 //
 // Group commit: a commit in synchronous=FULL costs an fsync (milliseconds), so writes arriving
-// together share one. Each write joins `queue_`; when no group is being committed its caller becomes
-// the leader, takes the whole queue and, under `write_mutex_`, opens one BEGIN IMMEDIATE
+// together share one. Each write joins `queue_`; when no group is being committed its caller
+// becomes the leader, takes the whole queue and, under `write_mutex_`, opens one BEGIN IMMEDIATE
 // transaction, runs each write inside its own SAVEPOINT (a write that fails is rolled back alone; a
 // later write sees the earlier ones, so duplicate client ids are found across the group), commits
 // once and hands every write its result; the others wait on `committed_`, not on the write mutex,
-// and one of those queued meanwhile leads the next group. In synchronous=FULL a leader first waits a
-// moment (StoreOptions::group_commit_wait_us) for as many writers as the last group showed, so
-// that those returning from the last commit join this group rather than the one after. No write returns before the COMMIT that
-// holds it has returned; if the transaction fails, every write of the group whose own part had
-// succeeded fails with that error and nothing of the group is stored. Should SQLite roll the whole
-// transaction back by itself after one write's error (SQLITE_FULL, SQLITE_IOERR), that write fails
-// and the group's other writes are run again in a fresh transaction.
+// and one of those queued meanwhile leads the next group. In synchronous=FULL a leader first waits
+// a moment (StoreOptions::group_commit_wait_us) for as many writers as the last group showed, so
+// that those returning from the last commit join this group rather than the one after. No write
+// returns before the COMMIT that holds it has returned; if the transaction fails, every write of
+// the group whose own part had succeeded fails with that error and nothing of the group is stored.
+// Should SQLite roll the whole transaction back by itself after one write's error (SQLITE_FULL,
+// SQLITE_IOERR), that write fails and the group's other writes are run again in a fresh
+// transaction.
 #pragma once
 
 #include <chrono>

@@ -2,18 +2,15 @@
 // that another engine (PostgreSQL, for several daemons) could stand beside the SQLite one.
 //
 // Contract shared by every method:
-// - Thread-safe: any number of threads may call any method at once. Writes are serialised; reads
-// run
-//   concurrently with writes and see only committed data.
+// - Thread-safe: any number of threads may call any method at once. Writes are serialised;
+//   reads run concurrently with writes and see only committed data.
 // - Every write is one transaction: when a write returns ok it is durable (see Durability), and
-// when it
-//   returns an error nothing of it is stored and nothing committed before is affected.
+//   when it returns an error nothing of it is stored and nothing committed before is affected.
 // - Failures come back as a Status with a category (storage/status.h); no exception leaves a
-// method.
+//   method.
 // - A missing session is kNotFound.
 // - Lists take `limit` in [1, kMaxPageSize] (else kInvalid) and a cursor from the previous page
-// (empty
-//   for the first page; a malformed cursor is kInvalid).
+//   (empty for the first page; a malformed cursor is kInvalid).
 #pragma once
 
 #include <cstdint>
@@ -37,8 +34,8 @@ class Store {
   Store& operator=(const Store&) = delete;
 
   // --- Sessions
-  // ------------------------------------------------------------------------------------- Creates a
-  // session with a fresh id, state kCollecting, revision 1.
+
+  // Creates a session with a fresh id, state kCollecting, revision 1.
   virtual StoreResult<Session> CreateSession(const SessionSpec& spec) = 0;
   virtual StoreResult<Session> GetSession(const std::string& id) = 0;
   // Oldest first.
@@ -52,11 +49,11 @@ class Store {
       std::optional<std::int64_t> expected_revision) = 0;
 
   // --- Pose pairs
-  // ----------------------------------------------------------------------------------- Stores a
-  // batch atomically, in order, with the next dense indices. A pair whose client id the session
-  // already holds, or which repeats an id earlier in the batch, is reported as a duplicate with the
-  // existing index and not stored again. A pair with a non-finite pose or a received_json that is
-  // not a JSON object fails the whole batch with kInvalid (the message names its position).
+
+  // Stores a batch atomically, in order, with the next dense indices. A pair whose client id the
+  // session already holds, or which repeats an id earlier in the batch, is reported as a duplicate
+  // with the existing index and not stored again. A pair with a non-finite pose or a received_json
+  // that is not a JSON object fails the whole batch with kInvalid (the message names its position).
   virtual StoreResult<AppendOutcome> AppendPairs(const std::string& session_id,
                                                  const std::vector<NewPair>& pairs) = 0;
   // In index order.
@@ -69,8 +66,8 @@ class Store {
                                               bool excluded) = 0;
 
   // --- Solves
-  // --------------------------------------------------------------------------------------- Appends
-  // a solve with the next number (and the state change it carries, if any).
+
+  // Appends a solve with the next number (and the state change it carries, if any).
   virtual StoreResult<SolveRecord> AddSolve(const std::string& session_id,
                                             const NewSolve& solve) = 0;
   virtual StoreResult<SolveRecord> GetSolve(const std::string& session_id, std::int64_t number) = 0;
@@ -81,10 +78,10 @@ class Store {
   virtual StoreResult<std::optional<SolveRecord>> LatestSolve(const std::string& session_id) = 0;
 
   // --- Operations
-  // ----------------------------------------------------------------------------------- Writes a
-  // consistent copy of the whole database to `path` while writers go on (SQLite's online backup
-  // API). The copy appears at `path` atomically (written beside it, then renamed); an existing file
-  // there is replaced.
+
+  // Writes a consistent copy of the whole database to `path` while writers go on (SQLite's online
+  // backup API). The copy appears at `path` atomically (written beside it, then renamed); an
+  // existing file there is replaced.
   virtual Status BackupTo(const std::string& path) = 0;
   // Ok when the database answers a query (for /readyz).
   virtual Status Ping() = 0;
@@ -105,7 +102,7 @@ struct StoreOptions {
   // Connections serving reads concurrently with the writer: a read waits while all are busy, so
   // give at least as many as threads call the store at once (the daemon's HTTP threads).
   int reader_connections = 8;
-  bool quick_check = true;     // run `PRAGMA quick_check` at open; a failure is kCorrupt
+  bool quick_check = true;  // run `PRAGMA quick_check` at open; a failure is kCorrupt
   // Group commit (writes arriving together share one transaction and one fsync): with kFull, when
   // the last group showed several writers at once, the next group waits up to this long for as
   // many writes to arrive before it commits, so that writers returning from one commit join the

@@ -84,11 +84,13 @@ TEST_F(DaemonAuthTest, ReadTokenReadsButDoesNotWrite) {
   EXPECT_NE(post.doc["detail"].get<std::string>().find("read"), std::string::npos) << post.body;
   EXPECT_TRUE(daemon_->Post("/v1/sessions", {{"configuration", "eye_in_hand"}}).IsProblem(403));
   EXPECT_TRUE(daemon_->Post("/v1/sessions/" + id + "/solve", json::object()).IsProblem(403));
-  EXPECT_TRUE(daemon_->Patch("/v1/sessions/" + id + "/poses/0", {{"excluded", true}}).IsProblem(403));
+  EXPECT_TRUE(
+      daemon_->Patch("/v1/sessions/" + id + "/poses/0", {{"excluded", true}}).IsProblem(403));
   EXPECT_TRUE(daemon_->Delete("/v1/sessions/" + id).IsProblem(403));
   // NDJSON goes through the same check.
-  EXPECT_TRUE(daemon_->Send("POST", "/v1/sessions/" + id + "/poses", OnePair().dump() + "\n",
-                            "application/x-ndjson")
+  EXPECT_TRUE(daemon_
+                  ->Send("POST", "/v1/sessions/" + id + "/poses", OnePair().dump() + "\n",
+                         "application/x-ndjson")
                   .IsProblem(403));
   EXPECT_EQ(daemon_->Get("/v1/sessions/" + id).doc["pose_count"], 0);
   // A refused body does not spill into the next request of a keep-alive connection.
@@ -96,9 +98,9 @@ TEST_F(DaemonAuthTest, ReadTokenReadsButDoesNotWrite) {
   client.set_keep_alive(true);
   client.set_bearer_token_auth("r");
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(client.Post("/v1/sessions/" + id + "/poses", OnePair().dump(), "application/json")
-                  ->status,
-              403);
+    EXPECT_EQ(
+        client.Post("/v1/sessions/" + id + "/poses", OnePair().dump(), "application/json")->status,
+        403);
     EXPECT_EQ(client.Get("/v1/sessions/" + id)->status, 200);
   }
 }
@@ -108,8 +110,9 @@ TEST_F(DaemonAuthTest, WriteTokenWritesButDoesNotDelete) {
   const std::string id = daemon_->CreateSession({{"configuration", "eye_in_hand"}});
   ASSERT_FALSE(id.empty());
   EXPECT_EQ(daemon_->Post("/v1/sessions/" + id + "/poses", OnePair()).status, 201);
-  EXPECT_EQ(daemon_->Send("POST", "/v1/sessions/" + id + "/poses", OnePair().dump() + "\n",
-                          "application/x-ndjson")
+  EXPECT_EQ(daemon_
+                ->Send("POST", "/v1/sessions/" + id + "/poses", OnePair().dump() + "\n",
+                       "application/x-ndjson")
                 .status,
             201);
   EXPECT_EQ(daemon_->Patch("/v1/sessions/" + id + "/poses/0", {{"excluded", true}}).status, 200);
@@ -137,9 +140,9 @@ TEST_F(DaemonAuthTest, UnknownRouteWithoutTokenIsStillAProblem) {
 TEST(DaemonListenTest, PublicAddressWithoutTokensRefusesToStart) {
   Daemon scratch;  // only for its temporary directory
   const int port = FreePort();
-  const pid_t pid = SpawnDaemon(
-      {"--listen", "0.0.0.0:" + std::to_string(port), "--db", scratch.db_path()},
-      scratch.log_path());
+  const pid_t pid =
+      SpawnDaemon({"--listen", "0.0.0.0:" + std::to_string(port), "--db", scratch.db_path()},
+                  scratch.log_path());
   EXPECT_EQ(WaitForExit(pid, 10s), 2);
   EXPECT_NE(scratch.Log().find("token"), std::string::npos) << scratch.Log();
 }

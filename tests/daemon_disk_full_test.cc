@@ -108,8 +108,8 @@ TEST(DaemonDiskFullTest, FullFileSystemGives507AndLosesNothing) {
   ASSERT_TRUE(refused.IsProblem(507)) << "after " << batches << " batches";
   EXPECT_NE(refused.doc["detail"].get<std::string>().find("full"), std::string::npos)
       << refused.body;
-  std::printf("figure: full disk: 507 after %d more batches of 50 pairs (ballast %zu KiB)\n", batches,
-              ballast / 1024);
+  std::printf("figure: full disk: 507 after %d more batches of 50 pairs (ballast %zu KiB)\n",
+              batches, ballast / 1024);
 
   // Still full: still 507 for a write, reads and health answer, nothing is lost.
   EXPECT_TRUE(daemon.Post(Path(id, "/poses"), Batch(run, 50, "again")).IsProblem(507));

@@ -44,8 +44,8 @@ std::unique_ptr<Daemon> DaemonErrorsTest::daemon_;
 TEST_F(DaemonErrorsTest, MalformedJsonIs400) {
   EXPECT_TRUE(daemon_->Send("POST", "/v1/sessions", "{\"configuration\": ", "application/json")
                   .IsProblem(400));
-  EXPECT_TRUE(daemon_->Send("POST", Path("/poses"), "{\"robot\": [1,", "application/json")
-                  .IsProblem(400));
+  EXPECT_TRUE(
+      daemon_->Send("POST", Path("/poses"), "{\"robot\": [1,", "application/json").IsProblem(400));
   EXPECT_TRUE(daemon_->Send("PATCH", Path("/poses/0"), "nope", "application/json").IsProblem(400));
   EXPECT_TRUE(daemon_->Send("POST", Path("/solve"), "{]", "application/json").IsProblem(400));
   EXPECT_TRUE(daemon_->Get("/v1/sessions?limit=0").IsProblem(400));
@@ -78,7 +78,8 @@ TEST_F(DaemonErrorsTest, WrongMethodIs405WithAllow) {
   httplib::Client client = daemon_->Client();
   client.set_keep_alive(true);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(ToReply(client.Put("/v1/sessions", OnePair().dump(), "application/json")).status, 405);
+    EXPECT_EQ(ToReply(client.Put("/v1/sessions", OnePair().dump(), "application/json")).status,
+              405);
     EXPECT_EQ(ToReply(client.Get(Path())).status, 200);
   }
 }
@@ -140,8 +141,8 @@ TEST_F(DaemonErrorsTest, WrongContentTypeIs415) {
   EXPECT_TRUE(
       daemon_->Send("POST", "/v1/sessions", "{\"configuration\":\"eye_in_hand\"}", "text/csv")
           .IsProblem(415));
-  EXPECT_TRUE(daemon_->Send("PATCH", Path("/poses/0"), "{\"excluded\":true}", "text/plain")
-                  .IsProblem(415));
+  EXPECT_TRUE(
+      daemon_->Send("PATCH", Path("/poses/0"), "{\"excluded\":true}", "text/plain").IsProblem(415));
   // A refused body does not poison the keep-alive connection it came on.
   httplib::Client client = daemon_->Client();
   client.set_keep_alive(true);

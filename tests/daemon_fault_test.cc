@@ -42,11 +42,10 @@ struct Writer {
 };
 
 // Four clients on two sessions of a round (eye-in-hand, eye-to-hand in mm).
-constexpr Writer kWriters[] = {
-    {Mode::kSingle, 0, 1, PoseForm::kQuaternion},
-    {Mode::kBatch, 0, 7, PoseForm::kRotationVector},
-    {Mode::kBatch, 1, 5, PoseForm::kMillimetreDegree},
-    {Mode::kNdjson, 1, 10, PoseForm::kMillimetreDegree}};
+constexpr Writer kWriters[] = {{Mode::kSingle, 0, 1, PoseForm::kQuaternion},
+                               {Mode::kBatch, 0, 7, PoseForm::kRotationVector},
+                               {Mode::kBatch, 1, 5, PoseForm::kMillimetreDegree},
+                               {Mode::kNdjson, 1, 10, PoseForm::kMillimetreDegree}};
 
 // What the clients were told: the ids answered with 201, and every batch sent (its ids), whether
 // acknowledged or not, for the all-or-nothing check.
@@ -84,8 +83,8 @@ void RunWriter(const Daemon& daemon, const std::string& session_id, const Simula
       acknowledged->batches.push_back(ids);
     }
     const char* type = writer.mode == Mode::kNdjson ? "application/x-ndjson" : "application/json";
-    const HttpReply reply = ToReply(
-        client.Post(Path(session_id, "/poses"), RequestBody(pairs, writer.mode), type));
+    const HttpReply reply =
+        ToReply(client.Post(Path(session_id, "/poses"), RequestBody(pairs, writer.mode), type));
     if (reply.status != 201) {
       EXPECT_TRUE(reply.status == 0 || reply.status == 503) << reply.status << reply.body;
       return;
@@ -213,14 +212,16 @@ TEST(DaemonFaultTest, SigkillAtRandomMomentsDuringStreamingLosesNothing) {
     const double settle_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - restarted).count();
     for (std::size_t s = 0; s < sessions.size(); ++s) settled[sessions[s]] = Stable(docs[s]);
-    std::printf("round %2d: killed after %3d ms, %4zu pairs acknowledged (%3d requests), %4zu "
-                "stored, settled in %.2f s\n",
-                round, delay_ms, acknowledged.ids.size(), acknowledged.requests, stored.size(),
-                settle_s);
+    std::printf(
+        "round %2d: killed after %3d ms, %4zu pairs acknowledged (%3d requests), %4zu "
+        "stored, settled in %.2f s\n",
+        round, delay_ms, acknowledged.ids.size(), acknowledged.requests, stored.size(), settle_s);
   }
   EXPECT_GT(total_acknowledged, kRounds * 20) << "the kills came too early to test anything";
-  std::printf("figure: SIGKILL faults: %d rounds: %d pairs acknowledged, %d stored (%d in flight at the kill)\n", kRounds,
-              total_acknowledged, total_stored, in_flight_stored);
+  std::printf(
+      "figure: SIGKILL faults: %d rounds: %d pairs acknowledged, %d stored (%d in flight at the "
+      "kill)\n",
+      kRounds, total_acknowledged, total_stored, in_flight_stored);
   RecordProperty("rounds", kRounds);
   RecordProperty("pairs_acknowledged", total_acknowledged);
   RecordProperty("pairs_stored", total_stored);

@@ -64,12 +64,12 @@ struct HttpReply {
   // A problem+json document as api.md describes it, with `status` equal to the HTTP status.
   ::testing::AssertionResult IsProblem(int expected_status) const {
     if (status != expected_status) {
-      return ::testing::AssertionFailure() << "status " << status << ", expected "
-                                           << expected_status << "; body: " << body;
+      return ::testing::AssertionFailure()
+             << "status " << status << ", expected " << expected_status << "; body: " << body;
     }
     if (Header("Content-Type").rfind("application/problem+json", 0) != 0) {
-      return ::testing::AssertionFailure() << "content type '" << Header("Content-Type")
-                                           << "'; body: " << body;
+      return ::testing::AssertionFailure()
+             << "content type '" << Header("Content-Type") << "'; body: " << body;
     }
     if (!doc.is_object() || !doc.contains("type") || !doc["type"].is_string() ||
         !doc.contains("title") || !doc.contains("detail") || doc.value("status", 0) != status) {
@@ -179,8 +179,9 @@ class Daemon {
       int wait_status = 0;
       if (waitpid(pid_, &wait_status, WNOHANG) == pid_) {
         pid_ = -1;
-        return ::testing::AssertionFailure() << "handeyed exited with "
-                                             << ExitStatusOf(wait_status) << ":\n" << Log();
+        return ::testing::AssertionFailure()
+               << "handeyed exited with " << ExitStatusOf(wait_status) << ":\n"
+               << Log();
       }
       httplib::Client probe("127.0.0.1", port_);
       probe.set_connection_timeout(0, 200000);
@@ -204,7 +205,8 @@ class Daemon {
   // SIGTERM (expecting exit 0), then a start on the same database with the same flags.
   ::testing::AssertionResult Restart() {
     const int status = Stop(SIGTERM);
-    if (status != 0) return ::testing::AssertionFailure() << "exit status " << status << "\n" << Log();
+    if (status != 0)
+      return ::testing::AssertionFailure() << "exit status " << status << "\n" << Log();
     return Start(flags_);
   }
 
@@ -292,7 +294,8 @@ class Daemon {
     HttpReply reply;
     do {
       reply = Get("/v1/sessions/" + session_id + "/calibration");
-      if (reply.status == 200 && (pose_count < 0 || reply.doc.value("pose_count", -1) == pose_count))
+      if (reply.status == 200 &&
+          (pose_count < 0 || reply.doc.value("pose_count", -1) == pose_count))
         return reply;
       std::this_thread::sleep_for(5ms);
     } while (std::chrono::steady_clock::now() < deadline);

@@ -50,8 +50,8 @@ class DaemonFlowTest : public ::testing::Test {
                     const std::string& id_prefix = "") {
     json pairs = json::array();
     for (std::size_t k = 0; k < run.pairs.size(); ++k) {
-      pairs.push_back(PairJson(run.pairs[k], form,
-                               id_prefix.empty() ? "" : id_prefix + std::to_string(k)));
+      pairs.push_back(
+          PairJson(run.pairs[k], form, id_prefix.empty() ? "" : id_prefix + std::to_string(k)));
     }
     return {{"pairs", pairs}};
   }
@@ -66,7 +66,8 @@ std::unique_ptr<Daemon> DaemonFlowTest::daemon_;
 // ---- the full flow, every pose form, both configurations ----
 
 class DaemonFormsTest : public DaemonFlowTest,
-                        public ::testing::WithParamInterface<std::tuple<PoseForm, Configuration>> {};
+                        public ::testing::WithParamInterface<std::tuple<PoseForm, Configuration>> {
+};
 
 TEST_P(DaemonFormsTest, CalibrationMatchesGroundTruth) {
   const auto [form, configuration] = GetParam();
@@ -141,8 +142,8 @@ TEST_F(DaemonFlowTest, DefaultSolverAndSinglePairPosts) {
 
 TEST_F(DaemonFlowTest, SessionUnitsMillimetreDegree) {
   const SimulatedRun run = Simulate(Configuration::kEyeToHand, 6, 11);
-  const std::string id = NewSession(Configuration::kEyeToHand,
-                                    {{"units", {{"length", "mm"}, {"angle", "deg"}}}});
+  const std::string id =
+      NewSession(Configuration::kEyeToHand, {{"units", {{"length", "mm"}, {"angle", "deg"}}}});
   json pairs = json::array();
   for (const PosePair& pair : run.pairs) {
     auto pose = [](const Pose& T) {

@@ -842,9 +842,9 @@ TEST(DaemonHostileLogTest, JsonLogLinesStayJsonWhateverThePathHolds) {
   Daemon daemon;
   ASSERT_TRUE(daemon.Start({"--log-format", "json"}));
   // A quote, a backslash, invalid UTF-8 and a tab, all of which the access line repeats.
-  const RawReply reply = RawExchange(
-      daemon.port(), "GET /v1/sessions/a%22b%5Cc%FF%09d HTTP/1.1\r\nHost: x\r\n\r\n",
-      /*until_close=*/false);
+  const RawReply reply =
+      RawExchange(daemon.port(), "GET /v1/sessions/a%22b%5Cc%FF%09d HTTP/1.1\r\nHost: x\r\n\r\n",
+                  /*until_close=*/false);
   EXPECT_EQ(reply.status, 404) << reply.body;
   ASSERT_EQ(daemon.Stop(SIGTERM), 0);
   std::istringstream log(daemon.Log());

@@ -47,9 +47,10 @@ TEST(DaemonLifecycleTest, RestartOnTheSameDatabaseKeepsEverything) {
   Daemon daemon;
   ASSERT_TRUE(daemon.Start());
   const SimulatedRun run = Simulate(6, 101);
-  const std::string solved = daemon.CreateSession(
-      {{"name", "solved one"}, {"configuration", "eye_in_hand"},
-       {"solver", {{"method", "idq"}, {"translation_norm", "l2"}}}});
+  const std::string solved =
+      daemon.CreateSession({{"name", "solved one"},
+                            {"configuration", "eye_in_hand"},
+                            {"solver", {{"method", "idq"}, {"translation_norm", "l2"}}}});
   json pairs = json::array();
   for (std::size_t k = 0; k < run.pairs.size(); ++k) {
     pairs.push_back(PairJson(run.pairs[k], kAllPoseForms[k], "p" + std::to_string(k)));
@@ -119,7 +120,8 @@ void IngestUntilSignal(int signal) {
     });
   }
   const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (posted < 60 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  while (posted < 60 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(5ms);
   const int status = daemon.Stop(signal);
   for (std::thread& t : writers) t.join();
   if (signal == SIGTERM) {
@@ -243,8 +245,8 @@ TEST(DaemonLifecycleTest, BurstOf200PosesGivesAtMostFiveSolves) {
               solves.doc["solves"].size());
   EXPECT_GE(solves.doc["solves"].size(), 1u);
   EXPECT_LE(solves.doc["solves"].size(), 5u)
-      << "ingestion took "
-      << std::chrono::duration<double, std::milli>(ingested - start).count() << " ms";
+      << "ingestion took " << std::chrono::duration<double, std::milli>(ingested - start).count()
+      << " ms";
   EXPECT_EQ(solves.doc["solves"][0]["pose_count"], 200);
   EXPECT_EQ(daemon.Stop(SIGTERM), 0);
 }

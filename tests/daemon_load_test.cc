@@ -217,8 +217,9 @@ std::vector<std::string> ReportClients(const char* name, const std::vector<Clien
   const double p50 = Percentile(all, 50), p95 = Percentile(all, 95), p99 = Percentile(all, 99);
   const double max = all.empty() ? 0.0 : all.back();
   std::printf(
-      "figure: load %-7s %6zu requests, latency ms p50 %.2f p95 %.2f p99 %.2f max %.2f, %zu unexpected\n", name,
-      all.size(), p50, p95, p99, max, unexpected.size());
+      "figure: load %-7s %6zu requests, latency ms p50 %.2f p95 %.2f p99 %.2f max %.2f, %zu "
+      "unexpected\n",
+      name, all.size(), p50, p95, p99, max, unexpected.size());
   const std::string prefix = name;
   ::testing::Test::RecordProperty(prefix + "_requests", static_cast<int>(all.size()));
   ::testing::Test::RecordProperty(prefix + "_p50_ms", Fixed(p50, 3));
@@ -403,8 +404,8 @@ TEST(DaemonLoadTest, SixteenWritersAndEightPollersLoseNothing) {
   for (const WriterLog& log : logs.writers)
     pairs_posted += static_cast<int>(log.acknowledged.size());
   EXPECT_EQ(pairs_posted, kWriters * kPairsPerWriter);
-  std::printf("figure: load: %d pairs by %d writers (with %d pollers) in %.2f s: %.0f pairs/s\n", pairs_posted,
-              kWriters, kPollers, logs.seconds, pairs_posted / logs.seconds);
+  std::printf("figure: load: %d pairs by %d writers (with %d pollers) in %.2f s: %.0f pairs/s\n",
+              pairs_posted, kWriters, kPollers, logs.seconds, pairs_posted / logs.seconds);
   ::testing::Test::RecordProperty("pairs_posted", pairs_posted);
   ::testing::Test::RecordProperty("load_seconds", Fixed(logs.seconds, 3));
   ::testing::Test::RecordProperty("pairs_per_second", Fixed(pairs_posted / logs.seconds, 0));
@@ -420,8 +421,10 @@ TEST(DaemonLoadTest, SixteenWritersAndEightPollersLoseNothing) {
   }
   const double wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("figure: load: %d background solves (%.0f ms in all, the longest %.0f ms); %.2f s for the test\n",
-              solves.count, solves.total_ms, solves.max_ms, wall_seconds);
+  std::printf(
+      "figure: load: %d background solves (%.0f ms in all, the longest %.0f ms); %.2f s for the "
+      "test\n",
+      solves.count, solves.total_ms, solves.max_ms, wall_seconds);
   ::testing::Test::RecordProperty("solves", solves.count);
   ::testing::Test::RecordProperty("solve_ms_total", Fixed(solves.total_ms, 1));
   ::testing::Test::RecordProperty("solve_ms_max", Fixed(solves.max_ms, 1));

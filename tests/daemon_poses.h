@@ -14,32 +14,67 @@ namespace handeye::testing {
 using nlohmann::json;
 
 enum class PoseForm {
-  kMatrix, kQuaternion, kQuaternionWxyz, kQuaternionXyzw, kRotationVector, kEulerIntrinsicZYX,
-  kEulerExtrinsicXyz, kEulerProperZXZ, kMillimetreDegree, kUr, kKuka, kAbb, kFanuc, kYaskawa,
+  kMatrix,
+  kQuaternion,
+  kQuaternionWxyz,
+  kQuaternionXyzw,
+  kRotationVector,
+  kEulerIntrinsicZYX,
+  kEulerExtrinsicXyz,
+  kEulerProperZXZ,
+  kMillimetreDegree,
+  kUr,
+  kKuka,
+  kAbb,
+  kFanuc,
+  kYaskawa,
 };
 
-inline constexpr PoseForm kAllPoseForms[] = {
-    PoseForm::kMatrix, PoseForm::kQuaternion, PoseForm::kQuaternionWxyz, PoseForm::kQuaternionXyzw,
-    PoseForm::kRotationVector, PoseForm::kEulerIntrinsicZYX, PoseForm::kEulerExtrinsicXyz,
-    PoseForm::kEulerProperZXZ, PoseForm::kMillimetreDegree, PoseForm::kUr, PoseForm::kKuka,
-    PoseForm::kAbb, PoseForm::kFanuc, PoseForm::kYaskawa};
+inline constexpr PoseForm kAllPoseForms[] = {PoseForm::kMatrix,
+                                             PoseForm::kQuaternion,
+                                             PoseForm::kQuaternionWxyz,
+                                             PoseForm::kQuaternionXyzw,
+                                             PoseForm::kRotationVector,
+                                             PoseForm::kEulerIntrinsicZYX,
+                                             PoseForm::kEulerExtrinsicXyz,
+                                             PoseForm::kEulerProperZXZ,
+                                             PoseForm::kMillimetreDegree,
+                                             PoseForm::kUr,
+                                             PoseForm::kKuka,
+                                             PoseForm::kAbb,
+                                             PoseForm::kFanuc,
+                                             PoseForm::kYaskawa};
 
 inline const char* PoseFormName(PoseForm form) {
   switch (form) {
-    case PoseForm::kMatrix: return "Matrix";
-    case PoseForm::kQuaternion: return "Quaternion";
-    case PoseForm::kQuaternionWxyz: return "QuaternionWxyz";
-    case PoseForm::kQuaternionXyzw: return "QuaternionXyzw";
-    case PoseForm::kRotationVector: return "RotationVector";
-    case PoseForm::kEulerIntrinsicZYX: return "EulerZYX";
-    case PoseForm::kEulerExtrinsicXyz: return "Eulerxyz";
-    case PoseForm::kEulerProperZXZ: return "EulerZXZ";
-    case PoseForm::kMillimetreDegree: return "MillimetreDegree";
-    case PoseForm::kUr: return "Ur";
-    case PoseForm::kKuka: return "Kuka";
-    case PoseForm::kAbb: return "Abb";
-    case PoseForm::kFanuc: return "Fanuc";
-    case PoseForm::kYaskawa: return "Yaskawa";
+    case PoseForm::kMatrix:
+      return "Matrix";
+    case PoseForm::kQuaternion:
+      return "Quaternion";
+    case PoseForm::kQuaternionWxyz:
+      return "QuaternionWxyz";
+    case PoseForm::kQuaternionXyzw:
+      return "QuaternionXyzw";
+    case PoseForm::kRotationVector:
+      return "RotationVector";
+    case PoseForm::kEulerIntrinsicZYX:
+      return "EulerZYX";
+    case PoseForm::kEulerExtrinsicXyz:
+      return "Eulerxyz";
+    case PoseForm::kEulerProperZXZ:
+      return "EulerZXZ";
+    case PoseForm::kMillimetreDegree:
+      return "MillimetreDegree";
+    case PoseForm::kUr:
+      return "Ur";
+    case PoseForm::kKuka:
+      return "Kuka";
+    case PoseForm::kAbb:
+      return "Abb";
+    case PoseForm::kFanuc:
+      return "Fanuc";
+    case PoseForm::kYaskawa:
+      return "Yaskawa";
   }
   return "?";
 }
@@ -68,26 +103,36 @@ inline json PoseJson(const Pose& T, PoseForm form) {
       return {{"matrix", rows}};
     }
     case PoseForm::kQuaternion:
-      return {{"translation", Vec3Json(t)}, {"quaternion", {{"w", q[0]}, {"x", q[1]}, {"y", q[2]}, {"z", q[3]}}}};
+      return {{"translation", Vec3Json(t)},
+              {"quaternion", {{"w", q[0]}, {"x", q[1]}, {"y", q[2]}, {"z", q[3]}}}};
     case PoseForm::kQuaternionWxyz:
       return {{"translation", Vec3Json(t)}, {"quaternion_wxyz", {q[0], q[1], q[2], q[3]}}};
     case PoseForm::kQuaternionXyzw:
       return {{"translation", Vec3Json(t)}, {"quaternion_xyzw", {q[1], q[2], q[3], q[0]}}};
     case PoseForm::kRotationVector:
-      return {{"translation", Vec3Json(t)}, {"rotation_vector", Vec3Json(RotationVectorFromRotation(R))}};
-    case PoseForm::kEulerIntrinsicZYX: return EulerJson("ZYX", T);
-    case PoseForm::kEulerExtrinsicXyz: return EulerJson("xyz", T);
-    case PoseForm::kEulerProperZXZ: return EulerJson("ZXZ", T);
+      return {{"translation", Vec3Json(t)},
+              {"rotation_vector", Vec3Json(RotationVectorFromRotation(R))}};
+    case PoseForm::kEulerIntrinsicZYX:
+      return EulerJson("ZYX", T);
+    case PoseForm::kEulerExtrinsicXyz:
+      return EulerJson("xyz", T);
+    case PoseForm::kEulerProperZXZ:
+      return EulerJson("ZXZ", T);
     case PoseForm::kMillimetreDegree:
       return {{"translation", Vec3Json(t * 1000.0)},
               {"rotation_vector", Vec3Json(RotationVectorFromRotation(R) * (180.0 / kPi))},
               {"length_unit", "mm"},
               {"angle_unit", "deg"}};
-    case PoseForm::kUr: return VendorJson(VendorFormat::kUr, T);
-    case PoseForm::kKuka: return VendorJson(VendorFormat::kKuka, T);
-    case PoseForm::kAbb: return VendorJson(VendorFormat::kAbb, T);
-    case PoseForm::kFanuc: return VendorJson(VendorFormat::kFanuc, T);
-    case PoseForm::kYaskawa: return VendorJson(VendorFormat::kYaskawa, T);
+    case PoseForm::kUr:
+      return VendorJson(VendorFormat::kUr, T);
+    case PoseForm::kKuka:
+      return VendorJson(VendorFormat::kKuka, T);
+    case PoseForm::kAbb:
+      return VendorJson(VendorFormat::kAbb, T);
+    case PoseForm::kFanuc:
+      return VendorJson(VendorFormat::kFanuc, T);
+    case PoseForm::kYaskawa:
+      return VendorJson(VendorFormat::kYaskawa, T);
   }
   return nullptr;
 }

@@ -1,7 +1,8 @@
+#include "solver/geometry.h"
+
 #include <gtest/gtest.h>
 
 #include "solver/dual_quaternion.h"
-#include "solver/geometry.h"
 #include "solver/simulation.h"
 #include "test_support.h"
 

@@ -42,8 +42,8 @@ struct ReferenceResult {
   double tau;
 };
 
-// min_y max_k |(M y - c)_k| by enumerating every vertex: 4 active rows with signs, s_k (M_k y - c_k)
-// = τ, solved exactly; the feasible vertex of least τ is the optimum.
+// min_y max_k |(M y - c)_k| by enumerating every vertex: 4 active rows with signs, s_k (M_k y -
+// c_k) = τ, solved exactly; the feasible vertex of least τ is the optimum.
 std::pair<Eigen::Vector3d, double> ChebyshevByVertices(const Eigen::MatrixXd& M,
                                                        const Eigen::VectorXd& c) {
   const int n = static_cast<int>(M.rows());
@@ -93,7 +93,8 @@ ReferenceResult ReferenceIdq(const std::vector<Motion>& motions) {
   const Eigen::VectorXd c = -L_dual * q;
   const auto [y, tau] = ChebyshevByVertices(L * Z, c);
   const Vec4 q_dual = Z * y;
-  const Eigen::Quaterniond qq(q(0), q(1), q(2), q(3)), qd(q_dual(0), q_dual(1), q_dual(2), q_dual(3));
+  const Eigen::Quaterniond qq(q(0), q(1), q(2), q(3)),
+      qd(q_dual(0), q_dual(1), q_dual(2), q_dual(3));
   const Eigen::Quaterniond t = qd * qq.conjugate();
   return {MakePose(qq.toRotationMatrix(), 2.0 * Eigen::Vector3d(t.x(), t.y(), t.z())), tau};
 }

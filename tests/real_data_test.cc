@@ -57,10 +57,10 @@ TEST_P(PublishedX, L2MethodsLandNearThePublishedX) {
     Method method;
     TranslationNorm norm;
   };
-  for (const L2Method& m : {L2Method{Method::kIdq, TranslationNorm::kL2},
-                            L2Method{Method::kCdq, TranslationNorm::kL2},
-                            L2Method{Method::kTsaiLenz, TranslationNorm::kL2},
-                            L2Method{Method::kParkMartin, TranslationNorm::kL2}}) {
+  for (const L2Method& m :
+       {L2Method{Method::kIdq, TranslationNorm::kL2}, L2Method{Method::kCdq, TranslationNorm::kL2},
+        L2Method{Method::kTsaiLenz, TranslationNorm::kL2},
+        L2Method{Method::kParkMartin, TranslationNorm::kL2}}) {
     CalibrationOptions options;
     options.refine = false;  // the closed form itself (refinement is tested in refine_test)
     options.configuration = set.configuration;

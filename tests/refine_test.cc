@@ -1,5 +1,7 @@
 // Maximum-likelihood refinement (solver/refine.h, issue 5): accuracy against IDQ and against the
 // Cramér–Rao bound, outlier flags, calibration of the reported uncertainty, the UR5e set, timing.
+#include "solver/refine.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -10,7 +12,6 @@
 #include "api/calibration_json.h"
 #include "solver/calibrate.h"
 #include "solver/idq.h"
-#include "solver/refine.h"
 #include "solver/simulation.h"
 #include "test_support.h"
 
@@ -49,16 +50,16 @@ ClosedForm Idq(const std::vector<PosePair>& pairs, Configuration configuration,
   return {X, MeanConstantTransform(pairs, X, configuration)};
 }
 
-// Corrupts the camera pose of `count` stops (evenly spread) by a 5° rotation and a 20 mm translation
-// in random directions; returns their positions.
+// Corrupts the camera pose of `count` stops (evenly spread) by a 5° rotation and a 20 mm
+// translation in random directions; returns their positions.
 std::vector<int> Corrupt(std::vector<PosePair>& pairs, int count, Rng& rng) {
   std::vector<int> bad;
   const int n = static_cast<int>(pairs.size());
   for (int k = 0; k < count; ++k) {
     const int at = (k * n) / count + 1 < n ? (k * n) / count + 1 : n - 1;
-    const Pose offset = MakePose(
-        Eigen::AngleAxisd(DegToRad(5.0), RandomUnitVector(rng)).toRotationMatrix(),
-        0.020 * RandomUnitVector(rng));
+    const Pose offset =
+        MakePose(Eigen::AngleAxisd(DegToRad(5.0), RandomUnitVector(rng)).toRotationMatrix(),
+                 0.020 * RandomUnitVector(rng));
     pairs[static_cast<std::size_t>(at)].T_cam_target =
         pairs[static_cast<std::size_t>(at)].T_cam_target * offset;
     bad.push_back(at);
@@ -192,8 +193,9 @@ TEST_P(RefineConfig, CorruptedStopsAreFlaggedAndIgnored) {
   const double false_rate = static_cast<double>(false_flags) / good;
   const double rot_ratio = stats.RmsRotDeg() / stats.CrbRotDeg();
   const double trans_ratio = stats.RmsTransMm() / stats.CrbTransMm();
-  std::printf("  found %.1f %% of corrupted stops, %.2f %% false flags; error / clean CRB %.3f / %.3f\n",
-              100 * found_rate, 100 * false_rate, rot_ratio, trans_ratio);
+  std::printf(
+      "  found %.1f %% of corrupted stops, %.2f %% false flags; error / clean CRB %.3f / %.3f\n",
+      100 * found_rate, 100 * false_rate, rot_ratio, trans_ratio);
   EXPECT_GE(found_rate, 0.90);
   EXPECT_LE(false_rate, 0.05);
   EXPECT_LE(rot_ratio, 1.5);
@@ -314,7 +316,8 @@ TEST(RefinePipeline, DocumentCarriesBothEstimatesAndTheUncertainty) {
     EXPECT_GT(u["translation"][axis].get<double>(), 0.0);
   }
   options.refine = false;
-  const nlohmann::json closed = CalibrationToJson(*Calibrate(run.pairs, options), LengthUnit::kMetre);
+  const nlohmann::json closed =
+      CalibrationToJson(*Calibrate(run.pairs, options), LengthUnit::kMetre);
   EXPECT_EQ(closed["refined"], false);
   EXPECT_TRUE(closed["uncertainty"].is_null());
 }
@@ -345,7 +348,8 @@ TEST(RefineRealData, Ur5eBadStopsAreFlaggedAndXMovesTowardTheCleanSolve) {
   ASSERT_TRUE(all->refinement.has_value());
   for (const PoseResidual& r : all->residuals.per_pose) {
     EXPECT_EQ(r.outlier, r.index == 4 || r.index == 6)
-        << "pair " << r.index + 1 << " chi2 " << all->refinement->stops[static_cast<std::size_t>(r.index)].chi2;
+        << "pair " << r.index + 1 << " chi2 "
+        << all->refinement->stops[static_cast<std::size_t>(r.index)].chi2;
   }
   const Result<Calibration> without = Calibrate(clean, options);
   ASSERT_TRUE(without.ok());
@@ -355,12 +359,14 @@ TEST(RefineRealData, Ur5eBadStopsAreFlaggedAndXMovesTowardTheCleanSolve) {
   const double idq_dt = testing::TranslationError(idq, target);
   const double dr = RadToDeg(testing::RotationError(all->estimate.X, target));
   const double dt = testing::TranslationError(all->estimate.X, target);
-  std::printf("  UR5e: from the solve without stops 5 and 7: IDQ-Linf %.3f deg %.2f mm, refined "
-              "%.3f deg %.2f mm; noise scale %.2f; uncertainty %.3f deg %.2f mm\n",
-              idq_dr, idq_dt * 1e3, dr, dt * 1e3, all->refinement->noise_scale,
-              RadToDeg(all->refinement->uncertainty->rotation_total_rad()),
-              1e3 * all->refinement->uncertainty->translation_total_m());
-  for (const StopFit& s : all->refinement->stops) std::printf("    pair %d chi2 %.1f\n", s.index + 1, s.chi2);
+  std::printf(
+      "  UR5e: from the solve without stops 5 and 7: IDQ-Linf %.3f deg %.2f mm, refined "
+      "%.3f deg %.2f mm; noise scale %.2f; uncertainty %.3f deg %.2f mm\n",
+      idq_dr, idq_dt * 1e3, dr, dt * 1e3, all->refinement->noise_scale,
+      RadToDeg(all->refinement->uncertainty->rotation_total_rad()),
+      1e3 * all->refinement->uncertainty->translation_total_m());
+  for (const StopFit& s : all->refinement->stops)
+    std::printf("    pair %d chi2 %.1f\n", s.index + 1, s.chi2);
   EXPECT_LT(dr, idq_dr);
   EXPECT_LT(dt, idq_dt);
 }

@@ -1,5 +1,7 @@
 // `handeye solve` end to end (in-process): every pose form and both configurations give the truth
 // on noise-free data; exit statuses 0 / 2 / 3 with messages that say why.
+#include "tools/solve_command.h"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -8,7 +10,6 @@
 #include "solver/pose_forms.h"
 #include "solver/simulation.h"
 #include "test_support.h"
-#include "tools/solve_command.h"
 
 namespace handeye {
 namespace {
@@ -81,9 +82,9 @@ json DatasetDocument(const SimulatedRun& run, Configuration configuration, PoseW
                      {"robot", write(p.T_base_flange, p.index)},
                      {"camera", write(p.T_cam_target, p.index)}});
   }
-  return {{"configuration", configuration == Configuration::kEyeInHand ? "eye_in_hand"
-                                                                        : "eye_to_hand"},
-          {"pairs", pairs}};
+  return {
+      {"configuration", configuration == Configuration::kEyeInHand ? "eye_in_hand" : "eye_to_hand"},
+      {"pairs", pairs}};
 }
 
 struct CommandRun {
@@ -119,7 +120,8 @@ TEST_P(EveryForm, RecoversXFromEveryPoseForm) {
     for (Method method : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
       SolveCommandOptions options;
       options.method = method;
-      const CommandRun result = RunSolve(DatasetDocument(run, GetParam(), form.write).dump(), options);
+      const CommandRun result =
+          RunSolve(DatasetDocument(run, GetParam(), form.write).dump(), options);
       ASSERT_EQ(result.status, 0) << form.name << ": " << result.err;
       EXPECT_TRUE(testing::PosesNear(PoseFromDocument(result.document["X"]), run.X, 1e-8, 1e-8))
           << form.name << " " << MethodName(method);
@@ -140,7 +142,8 @@ TEST(SolveCommand, OutputLengthsFollowTheDocumentUnit) {
   doc["units"] = {{"length", "mm"}};
   for (json& pair : doc["pairs"])
     for (const char* side : {"robot", "camera"})
-      for (int r = 0; r < 3; ++r) pair[side]["matrix"][r][3] = pair[side]["matrix"][r][3].get<double>() * 1e3;
+      for (int r = 0; r < 3; ++r)
+        pair[side]["matrix"][r][3] = pair[side]["matrix"][r][3].get<double>() * 1e3;
   const CommandRun result = RunSolve(doc.dump());
   ASSERT_EQ(result.status, 0) << result.err;
   EXPECT_EQ(result.document["X"]["length_unit"], "mm");
@@ -170,11 +173,14 @@ TEST(SolveCommand, MalformedInputExitsTwoAndNamesTheField) {
       {"not orthonormal", non_orthonormal.dump(), "/pairs/2/robot/matrix"},
       {"unknown field", unknown_field.dump(), "/pairs/1/camera"},
       {"configuration", bad_configuration.dump(), "/configuration"},
-      {"nan", "{\"configuration\":\"eye_in_hand\",\"pairs\":[{\"robot\":{\"translation\":[NaN,0,0],"
-              "\"rotation_vector\":[0,0,0]},\"camera\":{\"matrix\":[]}}]}", "JSON"},
-      {"huge number", std::string(R"({"configuration":"eye_in_hand","pairs":[{"robot":)") +
-                          R"({"translation":[1e400,0,0],"rotation_vector":[0,0,0]},)" +
-                          R"("camera":{"translation":[0,0,0],"rotation_vector":[0,0,0]}}]})",
+      {"nan",
+       "{\"configuration\":\"eye_in_hand\",\"pairs\":[{\"robot\":{\"translation\":[NaN,0,0],"
+       "\"rotation_vector\":[0,0,0]},\"camera\":{\"matrix\":[]}}]}",
+       "JSON"},
+      {"huge number",
+       std::string(R"({"configuration":"eye_in_hand","pairs":[{"robot":)") +
+           R"({"translation":[1e400,0,0],"rotation_vector":[0,0,0]},)" +
+           R"("camera":{"translation":[0,0,0],"rotation_vector":[0,0,0]}}]})",
        "1e400"},  // the JSON parser itself rejects numbers beyond double range
   };
   for (const BadInput& c : cases) {
@@ -189,7 +195,8 @@ TEST(SolveCommand, DegenerateDataExitsThreeWithAReason) {
   Rng rng(6);
   SimulatedRun run = SimulateRun({}, rng);
   run.pairs.resize(2);
-  const CommandRun result = RunSolve(DatasetDocument(run, Configuration::kEyeInHand, Matrix).dump());
+  const CommandRun result =
+      RunSolve(DatasetDocument(run, Configuration::kEyeInHand, Matrix).dump());
   EXPECT_EQ(result.status, kExitDegenerate);
   EXPECT_NE(result.err.find("at least 3 stops"), std::string::npos) << result.err;
 }

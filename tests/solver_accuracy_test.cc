@@ -74,12 +74,12 @@ TEST_P(NoiseFree, EveryMethodRecoversXAndY) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllConfigurations, NoiseFree,
-    ::testing::Combine(::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
-                       ::testing::Values(Pairing::kAll, Pairing::kConsecutive),
-                       ::testing::Values(40.0, 150.0)),
-    NoiseFreeCaseName);
+INSTANTIATE_TEST_SUITE_P(AllConfigurations, NoiseFree,
+                         ::testing::Combine(::testing::Values(Configuration::kEyeInHand,
+                                                              Configuration::kEyeToHand),
+                                            ::testing::Values(Pairing::kAll, Pairing::kConsecutive),
+                                            ::testing::Values(40.0, 150.0)),
+                         NoiseFreeCaseName);
 
 TEST(NoiseFree, RelativeRotationsOf175DegreesAboutVaryingAxes) {
   // Consecutive stops turned by ~175° about alternating axes: the case where OpenCV 4.6's Tsai,
@@ -90,7 +90,8 @@ TEST(NoiseFree, RelativeRotationsOf175DegreesAboutVaryingAxes) {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   for (int k = 0; k < 6; ++k) {
     const Eigen::Vector3d axis = (Eigen::Vector3d::Unit(k % 3) + 0.2 * RandomUnitVector(rng));
-    R = R * Eigen::AngleAxisd(DegToRad(k == 0 ? 0.0 : 175.0 + k), axis.normalized()).toRotationMatrix();
+    R = R *
+        Eigen::AngleAxisd(DegToRad(k == 0 ? 0.0 : 175.0 + k), axis.normalized()).toRotationMatrix();
     const Pose G = MakePose(R, Eigen::Vector3d(0.4 + 0.05 * k, 0.1 * k, 0.5));
     pairs.push_back({G, Pose(X.inverse() * G.inverse() * Y), k});
   }

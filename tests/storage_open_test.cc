@@ -252,8 +252,8 @@ TEST(Concurrency, GroupedSinglePairAppendsStayAtomicAndExactlyOnce) {
   const std::string id = store->CreateSession(SampleSpec("group")).value().id;
   constexpr int kThreads = 16, kCalls = 30, kShared = 8;
   std::mutex mutex;
-  std::map<std::string, std::set<std::int64_t>> acknowledged;  // client id -> indices given
-  std::map<std::string, int> stored_by;                         // id -> calls that stored it
+  std::map<std::string, std::set<std::int64_t>> acknowledged;    // client id -> indices given
+  std::map<std::string, int> stored_by;                          // id -> calls that stored it
   std::map<std::int64_t, std::pair<std::string, int>> by_index;  // index -> (id, stop) stored
   int storing_calls = 0;
   std::atomic<int> failures{0};

@@ -24,9 +24,9 @@ inline ::testing::AssertionResult PosesNear(const Pose& estimate, const Pose& tr
                                             double rotation_tol_rad, double translation_tol_m) {
   const double dr = RotationError(estimate, truth), dt = TranslationError(estimate, truth);
   if (dr <= rotation_tol_rad && dt <= translation_tol_m) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "rotation error " << dr << " rad (tolerance "
-                                       << rotation_tol_rad << "), translation error " << dt
-                                       << " m (tolerance " << translation_tol_m << ")";
+  return ::testing::AssertionFailure()
+         << "rotation error " << dr << " rad (tolerance " << rotation_tol_rad
+         << "), translation error " << dt << " m (tolerance " << translation_tol_m << ")";
 }
 
 // The shared real data sets (../shared/data), or "" when this checkout has none.

@@ -5,7 +5,6 @@
 
 #include "api/calibration_json.h"
 #include "api/dataset_json.h"
-
 #include "tools/backup_command.h"
 #include "tools/paper_experiments.h"
 #include "tools/solve_command.h"
@@ -26,8 +25,9 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
   solve->add_option("FILE", options.input, "Dataset document, or - for stdin")->required();
   solve->add_option("--method", flags.method, "idq (default, the paper's method), cdq, tsai, park")
       ->check(CLI::IsMember({"idq", "cdq", "tsai", "park"}));
-  solve->add_option("--translation-norm", flags.translation_norm,
-                    "IDQ translation step: linf (the paper's, default) or l2")
+  solve
+      ->add_option("--translation-norm", flags.translation_norm,
+                   "IDQ translation step: linf (the paper's, default) or l2")
       ->check(CLI::IsMember({"linf", "l2"}));
   solve->add_option("--pairing", flags.pairing, "Override the document's pairing: all, consecutive")
       ->check(CLI::IsMember({"all", "consecutive"}));

@@ -18,7 +18,7 @@ struct SolveCommandOptions {
   Method method = Method::kIdq;
   TranslationNorm translation_norm = TranslationNorm::kLinf;
   std::optional<Pairing> pairing;  // overrides the document's
-  bool refine = true;  // maximum-likelihood refinement after the closed form
+  bool refine = true;              // maximum-likelihood refinement after the closed form
   bool normalize_quaternions = false;
   int indent = 2;  // -1: one line
 };

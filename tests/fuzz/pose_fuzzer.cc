@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const nlohmann::json j = nlohmann::json::parse(data, data + size, nullptr, false);
   if (j.is_discarded()) return 0;
   for (const handeye::Units units :
-       {handeye::Units{}, handeye::Units{handeye::LengthUnit::kMillimetre, handeye::AngleUnit::kDegree}}) {
+       {handeye::Units{},
+        handeye::Units{handeye::LengthUnit::kMillimetre, handeye::AngleUnit::kDegree}}) {
     const handeye::Result<handeye::Pose> pose = handeye::ParsePose(j, units, "");
     if (!pose) {
       if (pose.error().message.empty()) __builtin_trap();

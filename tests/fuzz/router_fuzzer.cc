@@ -69,7 +69,8 @@ std::string Exchange(int port, const std::string& request) {
   shutdown(fd, SHUT_WR);
   std::string response;
   char buffer[4096];
-  for (ssize_t n; (n = recv(fd, buffer, sizeof buffer, 0)) > 0;) response.append(buffer, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = recv(fd, buffer, sizeof buffer, 0)) > 0;)
+    response.append(buffer, static_cast<std::size_t>(n));
   close(fd);
   return response;
 }
