@@ -97,6 +97,8 @@ tags:
     description: Pose pairs received for a session.
   - name: solves
     description: Solving and the calibration history.
+  - name: guidance
+    description: Guided calibration, verifications and the drift state.
   - name: operations
     description: Health, readiness, metrics, this document and the dashboard.
 security:
@@ -551,6 +553,68 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/ServiceUnavailable'
+
+  /v1/sessions/{id}/verifications:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    post:
+      tags: [guidance]
+      operationId: postVerification
+      summary: Test one pose pair against the latest solve (does X still hold?)
+      description: >-
+        The measured camera pose against the one the latest solve's X and Y predict for the robot
+        pose (eye-in-hand `inv(X) inv(G) Y`, eye-to-hand `inv(X) G Y`), with the solve's
+        covariance of X and Y propagated and the camera and robot noise; a χ² test with 6 degrees
+        of freedom at the session's `verification_alpha`. Stored; never part of a solve. Updates
+        the session's `drift`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/Pair'}
+      responses:
+        '201':
+          description: The verdict, stored.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Verification'}
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/NotReady'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/UnprocessableEntity'
+        '507':
+          $ref: '#/components/responses/InsufficientStorage'
+    get:
+      tags: [guidance]
+      operationId: listVerifications
+      summary: The verifications, oldest first
+      parameters:
+        - $ref: '#/components/parameters/Limit'
+        - $ref: '#/components/parameters/Cursor'
+      responses:
+        '200':
+          description: One page of verifications.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/VerificationList'}
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
 
   /healthz:
     get:
@@ -1153,6 +1217,78 @@ components:
         - {format: kuka, values: [412.0, -133.0, 305.0, 90.0, 0.0, 180.0]}
         - {format: abb, values: [412.0, -133.0, 305.0, 0.0, 0.7071068, 0.7071068, 0.0]}
 
+    # ---------------------------------------------------------------- guidance
+    AccuracyTarget:
+      type: [object, 'null']
+      description: 1σ totals of X (sqrt of the trace of the rotation / translation covariance).
+      required: [rotation_deg, translation]
+      additionalProperties: false
+      properties:
+        rotation_deg: {type: number, exclusiveMinimum: 0}
+        translation: {type: number, exclusiveMinimum: 0, description: In the session's length unit.}
+    ViewSettings:
+      type: object
+      description: >-
+        Where suggested stops keep the target in view. Off-axis: angle between the optical axis
+        (+z of the camera) and the ray to the target origin; tilt: angle between the lines of the
+        optical axis and the target's z axis (0–90°); distance: camera to target origin.
+      additionalProperties: false
+      properties:
+        max_off_axis_deg: {type: number, default: 20}
+        max_tilt_deg: {type: number, default: 40}
+        distance:
+          type: [array, 'null']
+          items: {type: number}
+          minItems: 2
+          maxItems: 2
+          description: '[min, max] in the session''s unit; null: 0.8–1.25× the median of the stops.'
+        max_roll_deg:
+          type: [number, 'null']
+          description: 'Roll about the optical axis relative to the first stop; null: free.'
+    Workspace:
+      type: [object, 'null']
+      description: Box for the flange position in the base frame, in the session's unit.
+      required: [min, max]
+      additionalProperties: false
+      properties:
+        min: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+        max: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+    Drift:
+      type: object
+      description: >-
+        From the verifications of the latest solve: one drifted verdict makes it `suspected`, a
+        second in a row `drifted` (until a new solve); a consistent one resets `suspected`.
+      required: [state, since]
+      properties:
+        state: {type: string, enum: [none, suspected, drifted]}
+        since: {type: [string, 'null'], format: date-time}
+    Verification:
+      type: object
+      required: [index, solve_number, verdict, rotation_deg, translation, unit, mahalanobis, p_value]
+      properties:
+        index: {type: integer, minimum: 0}
+        id: {type: [string, 'null']}
+        solve_number: {type: integer, description: The solve it was tested against.}
+        verdict: {type: string, enum: [consistent, drifted]}
+        rotation_deg: {type: number, description: Angle between measured and predicted camera rotation.}
+        translation: {type: number, description: Distance between measured and predicted camera translation.}
+        unit: {$ref: '#/components/schemas/LengthUnit'}
+        mahalanobis: {type: number, description: Squared Mahalanobis distance of the camera error (χ², 6 dof).}
+        p_value: {type: number}
+        alpha: {type: number}
+        created_at: {type: string, format: date-time}
+        robot: {description: In the list only, the robot pose as received.}
+        camera: {description: In the list only, the camera pose as received.}
+    VerificationList:
+      type: object
+      required: [verifications, next_cursor]
+      properties:
+        verifications:
+          type: array
+          items: {$ref: '#/components/schemas/Verification'}
+        next_cursor:
+          $ref: '#/components/schemas/NextCursor'
+
     # ---------------------------------------------------------------- pairs
     Pair:
       type: object
@@ -1401,6 +1537,22 @@ components:
           $ref: '#/components/schemas/SolverSettings'
         auto_solve:
           $ref: '#/components/schemas/AutoSolveSettings'
+        target:
+          $ref: '#/components/schemas/AccuracyTarget'
+        view:
+          $ref: '#/components/schemas/ViewSettings'
+        workspace:
+          $ref: '#/components/schemas/Workspace'
+        robot_format:
+          type: [string, 'null']
+          enum: [ur, kuka, abb, fanuc, yaskawa, null]
+          description: The controller's pose format; suggestions carry the robot pose in it too.
+        verification_alpha:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 0.5
+          default: 0.01
+          description: Level of the verification χ² test (a drifted verdict when p < alpha).
     SessionState:
       type: string
       enum: [collecting, ready, solving, solved, degenerate, failed]
@@ -1517,6 +1669,24 @@ components:
         updated_at:
           type: string
           format: date-time
+        target:
+          $ref: '#/components/schemas/AccuracyTarget'
+        view:
+          $ref: '#/components/schemas/ViewSettings'
+        workspace:
+          $ref: '#/components/schemas/Workspace'
+        robot_format:
+          type: [string, 'null']
+          enum: [ur, kuka, abb, fanuc, yaskawa, null]
+          description: The controller's pose format; suggestions carry the robot pose in it too.
+        verification_alpha:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 0.5
+          default: 0.01
+          description: Level of the verification χ² test (a drifted verdict when p < alpha).
+        drift:
+          $ref: '#/components/schemas/Drift'
     SessionDiagnostics:
       type: object
       description: The current pairs' motion diagnostics (as in the calibration document), live.

@@ -11,6 +11,10 @@ add_library(handeye_server
   handlers_poses.cc
   handlers_sessions.cc
   handlers_solves.cc
+  handlers_verifications.cc
+  drift.cc
+  guidance_settings.cc
+  solved_model.cc
   http_util.cc
   metrics.cc
   routes.cc

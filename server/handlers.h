@@ -28,6 +28,13 @@ void GetCalibration(DaemonContext& ctx, const Request& req, Response& res);
 void ListSolves(DaemonContext& ctx, const Request& req, Response& res);
 void GetSolve(DaemonContext& ctx, const Request& req, Response& res);
 
+// Verifications (handlers_verifications.cc)
+void PostVerification(DaemonContext& ctx, const Request& req, Response& res);
+void ListVerifications(DaemonContext& ctx, const Request& req, Response& res);
+// Prometheus text: handeye_session_drifted{session="ID"} 1 for every session whose drift state is
+// "drifted" (computed at scrape time).
+std::string DriftedSessionsMetrics(DaemonContext& ctx);
+
 // Operations (handlers_ops.cc)
 void Healthz(DaemonContext& ctx, const Request& req, Response& res);
 void Readyz(DaemonContext& ctx, const Request& req, Response& res);

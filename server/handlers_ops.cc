@@ -19,7 +19,8 @@ void Readyz(DaemonContext& ctx, const Request&, Response& res) {
 
 void MetricsText(DaemonContext& ctx, const Request&, Response& res) {
   res.status = 200;
-  res.set_content(ctx.metrics.Render(), "text/plain; version=0.0.4; charset=utf-8");
+  res.set_content(ctx.metrics.Render() + DriftedSessionsMetrics(ctx),
+                  "text/plain; version=0.0.4; charset=utf-8");
 }
 
 void OpenApi(DaemonContext&, const Request&, Response& res) {

@@ -6,6 +6,7 @@
 #include "server/handlers.h"
 #include "server/http_util.h"
 #include "server/session_json.h"
+#include "server/solved_model.h"
 
 namespace handeye::server {
 
@@ -17,13 +18,6 @@ using nlohmann::json;
 // A body of 8 MiB holds 4 million invalid pairs like `1,`: listing them all would answer with
 // hundreds of megabytes, built in gigabytes of memory.
 constexpr std::size_t kMaxListedRejections = 100;
-
-Units SessionUnits(const storage::Session& session) {
-  Units units;
-  if (auto length = ParseLengthUnit(session.spec.length_unit)) units.length = *length;
-  if (auto angle = ParseAngleUnit(session.spec.angle_unit)) units.angle = *angle;
-  return units;
-}
 
 // One pair object validated into what the store takes; `path` is its JSON pointer.
 Result<storage::NewPair> ToNewPair(const json& pair, const Units& units, const std::string& path) {

@@ -5,6 +5,7 @@
 #include "api/calibration_json.h"
 #include "api/dataset_json.h"
 #include "api/pose_json.h"
+#include "server/guidance_settings.h"
 #include "server/http_util.h"
 
 namespace handeye::server {
@@ -20,12 +21,7 @@ Error Invalid(const std::string& path, const std::string& message) {
 // Rejects keys outside `allowed` at `path`.
 std::optional<Error> UnknownKey(const json& object, const std::string& path,
                                 std::initializer_list<const char*> allowed) {
-  for (const auto& [key, value] : object.items()) {
-    bool known = false;
-    for (const char* name : allowed) known = known || key == name;
-    if (!known) return Invalid(JsonPointerChild(path, key), "unknown field '" + key + "'");
-  }
-  return std::nullopt;
+  return RejectUnknownKeys(object, path, allowed);
 }
 
 std::optional<Error> ReadString(const json& object, const std::string& path, const char* key,
@@ -81,7 +77,8 @@ std::optional<Error> ReadSolverSettings(const json& solver, const std::string& p
 Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   if (!body.is_object()) return TypeError("", "object", body);
   if (auto e = UnknownKey(body, "",
-                          {"name", "configuration", "units", "pairing", "solver", "auto_solve"})) {
+                          {"name", "configuration", "units", "pairing", "solver", "auto_solve",
+                           "target", "view", "workspace", "robot_format", "verification_alpha"})) {
     return *e;
   }
   storage::SessionSpec spec;
@@ -122,6 +119,11 @@ Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
             ReadAngle(a, "/auto_solve", "min_axis_angle_deg", &spec.auto_solve.min_axis_angle_deg))
       return *e;
   }
+  // Guidance settings (issue 15) ride in the free-form solver options.
+  const LengthUnit unit = *ParseLengthUnit(spec.length_unit);
+  Result<GuidanceSettings> guidance = ParseGuidance(body, unit);
+  if (!guidance) return guidance.error();
+  spec.solver.options_json = OptionsWithGuidance(spec.solver.options_json, *guidance, unit);
   return spec;
 }
 
@@ -135,36 +137,44 @@ Result<storage::SolverSettings> ParseSolveRequest(const json& body,
 
 json SessionToJson(const storage::Session& s, const SessionStatus& status) {
   const Diagnostics& d = status.diagnostics;
-  return {{"id", s.id},
-          {"name", s.spec.name},
-          {"configuration", storage::ConfigurationName(s.spec.configuration)},
-          {"units", {{"length", s.spec.length_unit}, {"angle", s.spec.angle_unit}}},
-          {"pairing", storage::PairingName(s.spec.pairing)},
-          {"solver",
-           {{"method", s.spec.solver.method},
-            {"translation_norm", s.spec.solver.translation_norm},
-            {"refine", s.spec.solver.refine}}},
-          {"auto_solve",
-           {{"enabled", s.spec.auto_solve.enabled},
-            {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},
-            {"min_axis_angle_deg", s.spec.auto_solve.min_axis_angle_deg}}},
-          {"pose_count", status.pose_count},
-          {"excluded_count", status.excluded_count},
-          {"motion_count", d.motion_count},
-          {"usable_motion_count", d.usable_motion_count},
-          {"state", storage::SessionStateName(s.state)},
-          {"state_reason", s.state_reason},
-          {"readiness", {{"ready", d.ready}, {"reason", d.reason}}},
-          {"diagnostics",
-           {{"conditioning", d.conditioning},
-            {"max_axis_angle_deg", d.max_axis_angle_deg},
-            {"translation_rank_sv", d.translation_rank_sv},
-            {"warnings", d.warnings}}},
-          {"latest_solve", status.latest_solve},
-          {"solve_count", s.solve_count},
-          {"revision", s.revision},
-          {"created_at", FormatTime(s.created_at_ms)},
-          {"updated_at", FormatTime(s.updated_at_ms)}};
+  json doc = {{"id", s.id},
+              {"name", s.spec.name},
+              {"configuration", storage::ConfigurationName(s.spec.configuration)},
+              {"units", {{"length", s.spec.length_unit}, {"angle", s.spec.angle_unit}}},
+              {"pairing", storage::PairingName(s.spec.pairing)},
+              {"solver",
+               {{"method", s.spec.solver.method},
+                {"translation_norm", s.spec.solver.translation_norm},
+                {"refine", s.spec.solver.refine}}},
+              {"auto_solve",
+               {{"enabled", s.spec.auto_solve.enabled},
+                {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},
+                {"min_axis_angle_deg", s.spec.auto_solve.min_axis_angle_deg}}},
+              {"pose_count", status.pose_count},
+              {"excluded_count", status.excluded_count},
+              {"motion_count", d.motion_count},
+              {"usable_motion_count", d.usable_motion_count},
+              {"state", storage::SessionStateName(s.state)},
+              {"state_reason", s.state_reason},
+              {"readiness", {{"ready", d.ready}, {"reason", d.reason}}},
+              {"diagnostics",
+               {{"conditioning", d.conditioning},
+                {"max_axis_angle_deg", d.max_axis_angle_deg},
+                {"translation_rank_sv", d.translation_rank_sv},
+                {"warnings", d.warnings}}},
+              {"latest_solve", status.latest_solve},
+              {"solve_count", s.solve_count},
+              {"revision", s.revision},
+              {"created_at", FormatTime(s.created_at_ms)},
+              {"updated_at", FormatTime(s.updated_at_ms)}};
+  const LengthUnit unit = ParseLengthUnit(s.spec.length_unit).ok()
+                              ? *ParseLengthUnit(s.spec.length_unit)
+                              : LengthUnit::kMetre;
+  doc.update(GuidanceJson(GuidanceFromOptions(s.spec.solver.options_json, unit), unit));
+  doc["drift"] = {
+      {"state", DriftStateName(status.drift.state)},
+      {"since", status.drift.since_ms ? json(FormatTime(*status.drift.since_ms)) : json(nullptr)}};
+  return doc;
 }
 
 json PairToJson(const storage::PairRecord& pair) {

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "server/drift.h"
 #include "solver/degeneracy.h"
 #include "solver/status.h"
 #include "storage/records.h"
@@ -25,6 +26,7 @@ struct SessionStatus {
   std::int64_t excluded_count = 0;
   Diagnostics diagnostics;      // of the included pairs; .ready / .reason = readiness
   nlohmann::json latest_solve;  // summary of the newest solve, or null
+  Drift drift;                  // from the verifications of the newest solve
 };
 
 nlohmann::json SessionToJson(const storage::Session& session, const SessionStatus& status);

@@ -42,6 +42,11 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Compute(storage::Store& 
   auto latest = store.LatestSolve(session.id);
   if (!latest) return latest.status();
   status.latest_solve = *latest ? SolveSummaryJson(**latest) : nlohmann::json(nullptr);
+  if (*latest) {
+    auto verdicts = store.VerdictsOfSolve(session.id, (*latest)->number);
+    if (!verdicts) return verdicts.status();
+    status.drift = DeriveDrift(*verdicts);
+  }
   return status;
 }
 

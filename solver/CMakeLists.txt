@@ -17,6 +17,9 @@ add_library(handeye_solver
   calibrate.cc
   pose_forms.cc
   refine.cc
+  pose_information.cc
+  verification.cc
+  view.cc
 )
 target_include_directories(handeye_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP Ceres::ceres

@@ -125,6 +125,30 @@ struct SolveRecord {
   std::int64_t created_at_ms = 0;
 };
 
+// A verification (issue 15): a pose pair measured after a solve and tested against the X and Y of
+// that solve. Never part of a solve. The store keeps the test's outcome as the API wrote it.
+struct NewVerification {
+  std::int64_t solve_number = 0;  // the solve it was tested against
+  std::string received_json;      // the pair exactly as received (a JSON object)
+  std::string result_json;        // the test's outcome (a JSON object)
+  bool drifted = false;           // the verdict
+};
+
+struct VerificationRecord {
+  std::int64_t index = 0;  // 0-based arrival order within the session, dense
+  std::int64_t solve_number = 0;
+  std::string received_json;
+  std::string result_json;
+  bool drifted = false;
+  std::int64_t created_at_ms = 0;
+};
+
+// A verification's verdict and time alone (the drift state is derived from these).
+struct Verdict {
+  bool drifted = false;
+  std::int64_t created_at_ms = 0;
+};
+
 // One page of a keyset-paginated list. `next_cursor` is opaque to callers; it is empty when this is
 // the last page, and otherwise fetches the page after this one even if rows were added meanwhile.
 template <typename T>

@@ -67,7 +67,23 @@ ALTER TABLE sessions ADD COLUMN solver_options TEXT NOT NULL DEFAULT '{}'
   CHECK (CASE WHEN json_valid(solver_options) THEN json_type(solver_options) = 'object' ELSE 0 END);
 )sql";
 
-constexpr std::array<std::string_view, kSchemaVersion> kMigrations = {kV1, kV2};
+// Version 3: verifications (issue 15), pose pairs tested against a solve, never solved on.
+constexpr std::string_view kV3 = R"sql(
+CREATE TABLE verifications (
+  session_seq INTEGER NOT NULL REFERENCES sessions (seq) ON DELETE CASCADE,
+  idx INTEGER NOT NULL,
+  solve_number INTEGER NOT NULL,
+  received TEXT NOT NULL
+    CHECK (CASE WHEN json_valid(received) THEN json_type(received) = 'object' ELSE 0 END),
+  result TEXT NOT NULL
+    CHECK (CASE WHEN json_valid(result) THEN json_type(result) = 'object' ELSE 0 END),
+  drifted INTEGER NOT NULL CHECK (drifted IN (0, 1)),
+  created_at_ms INTEGER NOT NULL,
+  PRIMARY KEY (session_seq, idx)
+) WITHOUT ROWID;
+)sql";
+
+constexpr std::array<std::string_view, kSchemaVersion> kMigrations = {kV1, kV2, kV3};
 
 }  // namespace
 

@@ -297,4 +297,89 @@ StoreResult<std::optional<SolveRecord>> SqliteStore::LatestSolve(const std::stri
   });
 }
 
+// --- Verifications -------------------------------------------------------------------------------
+
+namespace {
+
+VerificationRecord ReadVerification(const SQLite::Statement& row) {
+  VerificationRecord v;
+  v.index = row.getColumn(0).getInt64();
+  v.solve_number = row.getColumn(1).getInt64();
+  v.received_json = row.getColumn(2).getString();
+  v.result_json = row.getColumn(3).getString();
+  v.drifted = row.getColumn(4).getInt() != 0;
+  v.created_at_ms = row.getColumn(5).getInt64();
+  return v;
+}
+
+constexpr const char* kVerificationColumns =
+    "idx, solve_number, received, result, drifted, created_at_ms";
+
+}  // namespace
+
+StoreResult<VerificationRecord> SqliteStore::AddVerification(const std::string& session_id,
+                                                             const NewVerification& verification) {
+  return Write("add verification", [&](Connection& db) -> StoreResult<VerificationRecord> {
+    const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
+    if (!seq) return NoSession(session_id);
+    CachedStatement next =
+        db.Prepare("SELECT COALESCE(MAX(idx) + 1, 0) FROM verifications WHERE session_seq = ?");
+    next->bind(1, *seq);
+    next->executeStep();
+    VerificationRecord record{next->getColumn(0).getInt64(), verification.solve_number,
+                              verification.received_json,    verification.result_json,
+                              verification.drifted,          NowMs()};
+    CachedStatement insert = db.Prepare(R"sql(
+        INSERT INTO verifications (session_seq, idx, solve_number, received, result, drifted,
+          created_at_ms) VALUES (?, ?, ?, ?, ?, ?, ?))sql");
+    insert->bind(1, *seq);
+    insert->bind(2, record.index);
+    insert->bind(3, record.solve_number);
+    insert->bindNoCopy(4, record.received_json);
+    insert->bindNoCopy(5, record.result_json);
+    insert->bind(6, record.drifted ? 1 : 0);
+    insert->bind(7, record.created_at_ms);
+    insert->exec();
+    Touch(db, *seq);
+    return record;
+  });
+}
+
+StoreResult<Page<VerificationRecord>> SqliteStore::ListVerifications(const std::string& session_id,
+                                                                     int limit,
+                                                                     const std::string& cursor) {
+  const std::optional<std::int64_t> after = ParseCursor(cursor, -1);
+  if (Status valid = CheckPage(limit, after, cursor); !valid.ok()) return valid;
+  return Read("list verifications", [&](Connection& db) -> StoreResult<Page<VerificationRecord>> {
+    const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
+    if (!seq) return NoSession(session_id);
+    static const std::string kSql = std::string("SELECT ") + kVerificationColumns +
+                                    " FROM verifications WHERE session_seq = ? AND idx > ? "
+                                    "ORDER BY idx LIMIT ?";
+    CachedStatement query = db.Prepare(kSql);
+    query->bind(1, *seq);
+    query->bind(2, *after);
+    query->bind(3, limit + 1);
+    return CollectPage(*query, limit, &ReadVerification, 0);
+  });
+}
+
+StoreResult<std::vector<Verdict>> SqliteStore::VerdictsOfSolve(const std::string& session_id,
+                                                               std::int64_t solve_number) {
+  return Read("verdicts", [&](Connection& db) -> StoreResult<std::vector<Verdict>> {
+    const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
+    if (!seq) return NoSession(session_id);
+    CachedStatement query = db.Prepare(
+        "SELECT drifted, created_at_ms FROM verifications WHERE session_seq = ? AND "
+        "solve_number = ? ORDER BY idx");
+    query->bind(1, *seq);
+    query->bind(2, solve_number);
+    std::vector<Verdict> verdicts;
+    while (query->executeStep()) {
+      verdicts.push_back({query->getColumn(0).getInt() != 0, query->getColumn(1).getInt64()});
+    }
+    return verdicts;
+  });
+}
+
 }  // namespace handeye::storage

@@ -98,6 +98,13 @@ class SqliteStore final : public Store {
                                             const std::string& cursor) override;
   StoreResult<std::optional<SolveRecord>> LatestSolve(const std::string& session_id) override;
 
+  StoreResult<VerificationRecord> AddVerification(const std::string& session_id,
+                                                  const NewVerification& verification) override;
+  StoreResult<Page<VerificationRecord>> ListVerifications(const std::string& session_id, int limit,
+                                                          const std::string& cursor) override;
+  StoreResult<std::vector<Verdict>> VerdictsOfSolve(const std::string& session_id,
+                                                    std::int64_t solve_number) override;
+
   Status BackupTo(const std::string& path) override;
   Status Ping() override;
 

@@ -77,6 +77,21 @@ class Store {
   // The newest solve, or std::nullopt when the session has none.
   virtual StoreResult<std::optional<SolveRecord>> LatestSolve(const std::string& session_id) = 0;
 
+  // --- Verifications (issue 15)
+
+  // Stores a verification with the next index; the session's revision grows (its drift state is
+  // derived from the verdicts). kInvalid when a JSON text is not an object.
+  virtual StoreResult<VerificationRecord> AddVerification(const std::string& session_id,
+                                                          const NewVerification& verification) = 0;
+  // In index order.
+  virtual StoreResult<Page<VerificationRecord>> ListVerifications(const std::string& session_id,
+                                                                  int limit,
+                                                                  const std::string& cursor) = 0;
+  // The verdicts (drifted or not) tested against solve `solve_number`, in index order, with their
+  // times: what the drift state is derived from.
+  virtual StoreResult<std::vector<Verdict>> VerdictsOfSolve(const std::string& session_id,
+                                                            std::int64_t solve_number) = 0;
+
   // --- Operations
 
   // Writes a consistent copy of the whole database to `path` while writers go on (SQLite's online

@@ -51,6 +51,7 @@ add_dependencies(storage_crash_test storage_crash_child)
 handeye_add_test(storage_backup_test storage_backup_test.cc LIBS handeye_backup_command)
 handeye_add_test(openapi_test openapi_test.cc LIBS handeye_openapi)
 handeye_add_test(refine_test refine_test.cc LIBS handeye_api nlohmann_json::nlohmann_json)
+handeye_add_test(verification_test verification_test.cc)
 # The daemon: integration tests that start the real handeyed (HANDEYE_BINARY_DIR/server/handeyed).
 # They talk HTTP with cpp-httplib's client (the imported target is per directory, so found here too).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
@@ -68,6 +69,7 @@ handeye_add_daemon_test(daemon_fault_test CONCURRENCY)
 handeye_add_daemon_test(daemon_disk_full_test)
 handeye_add_daemon_test(daemon_slow_client_test CONCURRENCY)
 handeye_add_daemon_test(daemon_hostile_test)
+handeye_add_daemon_test(daemon_guidance_test)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm

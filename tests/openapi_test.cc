@@ -28,6 +28,7 @@ const std::vector<Route> kRoutes = {
     {"/v1/sessions/{id}/calibration", {"get"}},
     {"/v1/sessions/{id}/solves", {"get"}},
     {"/v1/sessions/{id}/solves/{n}", {"get"}},
+    {"/v1/sessions/{id}/verifications", {"get", "post"}},
     {"/healthz", {"get"}},
     {"/readyz", {"get"}},
     {"/metrics", {"get"}},
