@@ -1,5 +1,6 @@
 #include "api/calibration_json.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "api/dataset_json.h"
@@ -50,21 +51,61 @@ json ResidualsJson(const Calibration& c, LengthUnit unit, const std::vector<std:
 }
 
 // Standard deviations of X (refine.h's error coordinates) in degrees and the session's unit.
+// Four-axis data without a constraint: X's translation along the axis is not determined, so every
+// translation figure that has a component along it is null (unknown, not a large number).
 json UncertaintyJson(const Calibration& c, LengthUnit unit) {
   if (!c.refinement || !c.refinement->uncertainty) return nullptr;
   const PoseUncertainty& u = *c.refinement->uncertainty;
   const Eigen::Vector3d r = u.rotation_std_rad(), t = u.translation_std_m() / MetresPer(unit);
+  const Observability& o = c.observability;
+  const Eigen::Vector3d k = o.geometry.axis_x;
+  // An axis within ~0.6° of orthogonal to k is unaffected by the free translation along k.
+  auto component = [&](int i) {
+    return !o.complete && std::abs(k(i)) > 0.01 ? json(nullptr) : json(t(i));
+  };
+  json translation = {
+      {"x", component(0)},
+      {"y", component(1)},
+      {"z", component(2)},
+      {"total", o.complete ? json(u.translation_total_m() / MetresPer(unit)) : json(nullptr)},
+      {"unit", LengthUnitName(unit)}};
+  if (o.one_axis) {
+    const Eigen::Matrix3d block = u.covariance.block<3, 3>(3, 3);
+    const double along = std::sqrt(std::max(0.0, k.dot(block * k))) / MetresPer(unit);
+    const double across =
+        std::sqrt(std::max(0.0, block.trace() - k.dot(block * k))) / MetresPer(unit);
+    translation["along_axis"] = o.complete ? json(along) : json(nullptr);
+    translation["orthogonal_to_axis"] = across;
+  }
   return {{"rotation_deg",
            {{"x", RadToDeg(r.x())},
             {"y", RadToDeg(r.y())},
             {"z", RadToDeg(r.z())},
             {"total", RadToDeg(u.rotation_total_rad())}}},
-          {"translation",
-           {{"x", t.x()},
-            {"y", t.y()},
-            {"z", t.z()},
-            {"total", u.translation_total_m() / MetresPer(unit)},
-            {"unit", LengthUnitName(unit)}}}};
+          {"translation", std::move(translation)}};
+}
+
+json VectorJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+// What the data determine of X (issue 14); lengths in the document's unit.
+json ObservabilityJson(const Calibration& c, LengthUnit unit) {
+  const Observability& o = c.observability;
+  if (!o.one_axis) return {{"complete", true}};
+  json j = {{"complete", o.complete},
+            {"axis", VectorJson(o.geometry.axis_x)},
+            {"y_axis", VectorJson(o.geometry.axis_y)}};
+  if (o.complete) {
+    const bool of_y = o.constraint.kind == AxisConstraint::Kind::kYAlongAxis;
+    j["constraint"] = {{of_y ? "y_translation_along_axis" : "x_translation_along_axis",
+                        o.constraint.value_m / MetresPer(unit)}};
+  } else {
+    j["unobservable"] = json::array({"X.translation_along_axis"});
+    j["reason"] =
+        "every robot rotation is about one axis (a four-axis robot): the data determine X except "
+        "its translation along that axis, set to 0; give constraints.x_translation_along_axis or "
+        "constraints.y_translation_along_axis to complete X";
+  }
+  return j;
 }
 
 json DiagnosticsJson(const Diagnostics& d) {
@@ -119,6 +160,7 @@ json CalibrationToJson(const Calibration& c, LengthUnit unit, const std::vector<
           {"residuals", ResidualsJson(c, unit, ids)},
           {"diagnostics", DiagnosticsJson(c.diagnostics)},
           {"estimates", std::move(estimates)},
+          {"observability", ObservabilityJson(c, unit)},
           {"uncertainty", UncertaintyJson(c, unit)},
           {"duration_ms", c.duration_ms}};
 }

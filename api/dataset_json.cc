@@ -4,6 +4,7 @@
 #include <exception>
 #include <map>
 
+#include "api/constraints_json.h"
 #include "api/json_text.h"
 
 namespace handeye {
@@ -25,8 +26,9 @@ Result<T> ParseStringField(const json& j, const std::string& path, const char* k
 Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& options) {
   if (!doc.is_object()) return TypeError("", "dataset object", doc);
   for (const auto& [key, value] : doc.items()) {
-    static const char* const kKnown[] = {"configuration", "units",       "pairing",    "pairs",
-                                         "name",          "description", "reference_X"};
+    static const char* const kKnown[] = {"configuration", "units",      "pairing",
+                                         "pairs",         "name",       "description",
+                                         "reference_X",   "constraints"};
     bool known = false;
     for (const char* name : kKnown) known = known || key == name;
     if (!known) {
@@ -54,6 +56,12 @@ Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& o
         ParseStringField<Pairing>(doc, "", "pairing", "\"all\" or \"consecutive\"", ParsePairing);
     if (!pairing) return pairing.error();
     dataset.pairing = *pairing;
+  }
+
+  if (doc.contains("constraints")) {
+    auto constraint = ParseConstraints(doc["constraints"], "/constraints", dataset.units.length);
+    if (!constraint) return constraint.error();
+    dataset.constraint = *constraint;
   }
 
   if (!doc.contains("pairs")) return Error::InvalidInput("/pairs", "is required");

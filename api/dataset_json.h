@@ -5,6 +5,8 @@
 //    "units": {"length": "m"|"mm", "angle": "rad"|"deg"},     optional
 //    "pairing": "all"|"consecutive",                          optional, default "all"
 //    "pairs": [{"robot": POSE, "camera": POSE, "id"?: string, "timestamp"?: string|number}, ...],
+//    "constraints"?: {"x_translation_along_axis"|"y_translation_along_axis": v}   four-axis data
+//                                                             (api/constraints_json.h)
 //    "name"?, "description"?, "reference_X"?                  metadata, accepted and ignored}
 //
 // Errors are InvalidInput with the JSON pointer of the offending field (see api/pose_json.h); a
@@ -18,6 +20,7 @@
 
 #include "api/pose_json.h"
 #include "api/units.h"
+#include "solver/four_axis.h"
 #include "solver/motions.h"
 #include "solver/status.h"
 
@@ -29,6 +32,7 @@ struct Dataset {
   Units units;
   std::vector<PosePair> pairs;   // in document order; PosePair::index = position; metres
   std::vector<std::string> ids;  // one per pair; "" when the pair has no "id"
+  AxisConstraint constraint;     // metres; kNone when the document has none
 };
 
 // "eye_in_hand" / "eye_to_hand" and "all" / "consecutive". Errors have an empty path.

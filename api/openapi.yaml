@@ -1553,13 +1553,58 @@ components:
           maximum: 0.5
           default: 0.01
           description: Level of the verification χ² test (a drifted verdict when p < alpha).
+        constraints:
+          $ref: '#/components/schemas/Constraints'
+    Constraints:
+      type: object
+      description: >-
+        Four-axis robots (SCARA, palletisers): when every robot rotation is about one axis k, the
+        data determine X except its translation along k (see `Observability`). One measured offset
+        along k, in the session's length unit, completes X: X's own
+        (`x_translation_along_axis`, `k_X · t_X`), or Y's (`y_translation_along_axis`, `k_Y · t_Y`:
+        eye-in-hand the target's offset along k in the base frame, eye-to-hand its offset on the
+        flange). At most one; `{}` for none. Ignored, with a warning, for six-axis data.
+      additionalProperties: false
+      maxProperties: 1
+      properties:
+        x_translation_along_axis: {type: number}
+        y_translation_along_axis: {type: number}
+    Observability:
+      type: object
+      description: >-
+        What the data determine of X. Six-axis data: `{"complete": true}`. Four-axis data (every
+        usable motion rotates about one axis, the robot translated in two directions orthogonal to
+        it): without a constraint `complete` is false, `unobservable` names
+        `X.translation_along_axis` (served as 0), with `axis` k in X's parent frame (the flange
+        eye-in-hand, the base eye-to-hand; unit, `kz ≥ 0`), `y_axis` the same direction in Y's
+        parent frame, and the `reason`; with a constraint `complete` is true and `constraint`
+        echoes it.
+      required: [complete]
+      properties:
+        complete: {type: boolean}
+        unobservable:
+          type: array
+          items: {type: string, enum: [X.translation_along_axis]}
+        axis:
+          type: array
+          items: {type: number}
+          minItems: 3
+          maxItems: 3
+        y_axis:
+          type: array
+          items: {type: number}
+          minItems: 3
+          maxItems: 3
+        reason: {type: string}
+        constraint: {$ref: '#/components/schemas/Constraints'}
     SessionState:
       type: string
       enum: [collecting, ready, solving, solved, degenerate, failed]
       description: >-
         `collecting`: not enough usable motions yet; `ready`: solvable, not solved yet; `solving`: a
         solve runs; `solved`: the latest solve succeeded; `degenerate`: the motions cannot determine
-        X (e.g. all rotations about one axis; `state_reason` says what to do); `failed`: the latest
+        X (e.g. all rotations about one axis and the robot moved in only one horizontal direction;
+        `state_reason` says what to do); `failed`: the latest
         solve failed for another reason.
     Readiness:
       type: object
@@ -1618,6 +1663,8 @@ components:
             method: {$ref: '#/components/schemas/Method'}
             translation_norm: {$ref: '#/components/schemas/TranslationNorm'}
             refine: {type: boolean}
+        constraints:
+          $ref: '#/components/schemas/Constraints'
         auto_solve:
           type: object
           required: [enabled, min_rotation_deg, min_axis_angle_deg]
@@ -1731,6 +1778,9 @@ components:
         method: {$ref: '#/components/schemas/Method'}
         translation_norm: {$ref: '#/components/schemas/TranslationNorm'}
         refine: {type: boolean}
+        constraints:
+          allOf: [{$ref: '#/components/schemas/Constraints'}]
+          description: Replaces the session's constraints for this solve (`{}` removes them).
     SolveTrigger:
       type: string
       enum: [auto, manual]
@@ -1926,7 +1976,9 @@ components:
       description: >-
         When refinement ran: standard deviations of X's rotation about each axis and of each
         translation component; `total` is the square root of the trace (the RMS size of the expected
-        error).
+        error). Four-axis data without a constraint: every translation figure with a component
+        along the undetermined axis is null (unknown), as is `total`; four-axis data add
+        `along_axis` (null without a constraint) and `orthogonal_to_axis`.
       required: [rotation_deg, translation]
       properties:
         rotation_deg:
@@ -1941,10 +1993,12 @@ components:
           type: object
           required: [x, y, z, total, unit]
           properties:
-            x: {type: number}
-            y: {type: number}
-            z: {type: number}
-            total: {type: number}
+            x: {type: [number, 'null']}
+            y: {type: [number, 'null']}
+            z: {type: [number, 'null']}
+            total: {type: [number, 'null']}
+            along_axis: {type: [number, 'null']}
+            orthogonal_to_axis: {type: number}
             unit: {$ref: '#/components/schemas/LengthUnit'}
     Calibration:
       type: object
@@ -1964,6 +2018,7 @@ components:
         - residuals
         - diagnostics
         - estimates
+        - observability
         - uncertainty
         - duration_ms
       properties:
@@ -2001,9 +2056,13 @@ components:
           $ref: '#/components/schemas/Diagnostics'
         estimates:
           type: object
-          description: One entry per stage or method run (e.g. `idq`, `refined`), keyed by its name.
+          description: >-
+            One entry per stage or method run (e.g. `idq`, `refined`; `four_axis` for the reduced
+            closed form of four-axis data), keyed by its name.
           additionalProperties:
             $ref: '#/components/schemas/Estimate'
+        observability:
+          $ref: '#/components/schemas/Observability'
         uncertainty:
           description: Present as an object when refinement ran, else null.
           oneOf:

@@ -24,7 +24,8 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
     if (!parsed) return;
     body = *parsed;
   }
-  Result<storage::SolverSettings> settings = ParseSolveRequest(body, session->spec.solver);
+  Result<storage::SolverSettings> settings =
+      ParseSolveRequest(body, session->spec.solver, session->spec.length_unit);
   if (!settings) return WriteValidationError(res, settings.error());
   auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
   if (!outcome) return WriteStorageError(res, outcome.status());

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "api/calibration_json.h"
+#include "api/constraints_json.h"
 #include "api/dataset_json.h"
 #include "api/pose_json.h"
 #include "server/guidance_settings.h"
@@ -72,13 +73,50 @@ std::optional<Error> ReadSolverSettings(const json& solver, const std::string& p
   return ReadBool(solver, path, "refine", &out->refine);
 }
 
+LengthUnit UnitOf(const std::string& length_unit) {
+  const Result<LengthUnit> unit = ParseLengthUnit(length_unit);
+  return unit ? *unit : LengthUnit::kMetre;
+}
+
+// `object`'s "constraints", validated, into settings->options_json.
+std::optional<Error> ReadConstraints(const json& object, const std::string& path,
+                                     const std::string& length_unit,
+                                     storage::SolverSettings* settings) {
+  if (!object.is_object() || !object.contains("constraints")) return std::nullopt;
+  const Result<AxisConstraint> constraint = ParseConstraints(
+      object["constraints"], JsonPointerChild(path, "constraints"), UnitOf(length_unit));
+  if (!constraint) return constraint.error();
+  json options = json::parse(settings->options_json, nullptr, false);
+  if (!options.is_object()) options = json::object();
+  options["constraints"] = object["constraints"];
+  settings->options_json = options.dump();
+  return std::nullopt;
+}
+
 }  // namespace
+
+json ConstraintsJsonOf(const storage::SolverSettings& settings) {
+  const json options = json::parse(settings.options_json, nullptr, false);
+  if (options.is_object() && options.contains("constraints") &&
+      options["constraints"].is_object()) {
+    return options["constraints"];
+  }
+  return json::object();
+}
+
+AxisConstraint ConstraintOf(const storage::SolverSettings& settings,
+                            const std::string& length_unit) {
+  const Result<AxisConstraint> constraint =
+      ParseConstraints(ConstraintsJsonOf(settings), "/constraints", UnitOf(length_unit));
+  return constraint ? *constraint : AxisConstraint{};
+}
 
 Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   if (!body.is_object()) return TypeError("", "object", body);
-  if (auto e = UnknownKey(body, "",
-                          {"name", "configuration", "units", "pairing", "solver", "auto_solve",
-                           "target", "view", "workspace", "robot_format", "verification_alpha"})) {
+  if (auto e =
+          UnknownKey(body, "",
+                     {"name", "configuration", "units", "pairing", "solver", "auto_solve", "target",
+                      "view", "workspace", "robot_format", "verification_alpha", "constraints"})) {
     return *e;
   }
   storage::SessionSpec spec;
@@ -124,14 +162,19 @@ Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   Result<GuidanceSettings> guidance = ParseGuidance(body, unit);
   if (!guidance) return guidance.error();
   spec.solver.options_json = OptionsWithGuidance(spec.solver.options_json, *guidance, unit);
+  if (auto e = ReadConstraints(body, "", spec.length_unit, &spec.solver)) return *e;
   return spec;
 }
 
 Result<storage::SolverSettings> ParseSolveRequest(const json& body,
-                                                  const storage::SolverSettings& defaults) {
+                                                  const storage::SolverSettings& defaults,
+                                                  const std::string& length_unit) {
   storage::SolverSettings settings = defaults;
   if (body.is_null()) return settings;
-  if (auto e = ReadSolverSettings(body, "", &settings)) return *e;
+  json solver = body;
+  if (solver.is_object()) solver.erase("constraints");
+  if (auto e = ReadSolverSettings(solver, "", &settings)) return *e;
+  if (auto e = ReadConstraints(body, "", length_unit, &settings)) return *e;
   return settings;
 }
 
@@ -150,6 +193,7 @@ json SessionToJson(const storage::Session& s, const SessionStatus& status) {
                {{"enabled", s.spec.auto_solve.enabled},
                 {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},
                 {"min_axis_angle_deg", s.spec.auto_solve.min_axis_angle_deg}}},
+              {"constraints", ConstraintsJsonOf(s.spec.solver)},
               {"pose_count", status.pose_count},
               {"excluded_count", status.excluded_count},
               {"motion_count", d.motion_count},

@@ -6,19 +6,29 @@
 
 #include "server/drift.h"
 #include "solver/degeneracy.h"
+#include "solver/four_axis.h"
 #include "solver/status.h"
 #include "storage/records.h"
 
 namespace handeye::server {
 
 // The body of POST /v1/sessions: {"name", "configuration", "units"?, "pairing"?, "solver"?,
-// "auto_solve"?}. Errors name the JSON path ("/solver/method").
+// "auto_solve"?, "constraints"?}. Errors name the JSON path ("/solver/method"). The constraints
+// (api/constraints_json.h, in the session's length unit) are kept in the solver settings'
+// options_json as {"constraints": {...}}.
 Result<storage::SessionSpec> ParseSessionSpec(const nlohmann::json& body);
 
-// The body of POST /v1/sessions/{id}/solve: {"method"?, "translation_norm"?, "refine"?}, with the
-// session's settings as defaults.
+// The body of POST /v1/sessions/{id}/solve: {"method"?, "translation_norm"?, "refine"?,
+// "constraints"?}, with the session's settings as defaults; `length_unit` is the session's.
 Result<storage::SolverSettings> ParseSolveRequest(const nlohmann::json& body,
-                                                  const storage::SolverSettings& defaults);
+                                                  const storage::SolverSettings& defaults,
+                                                  const std::string& length_unit = "m");
+
+// The constraints kept in `settings` ({} when none), as the client gave them, and as the solver's
+// AxisConstraint (metres) for a session in `length_unit`.
+nlohmann::json ConstraintsJsonOf(const storage::SolverSettings& settings);
+AxisConstraint ConstraintOf(const storage::SolverSettings& settings,
+                            const std::string& length_unit);
 
 // What GET /v1/sessions/{id} adds to the stored session: counts and readiness.
 struct SessionStatus {

@@ -4,6 +4,7 @@
 
 #include "api/calibration_json.h"
 #include "api/units.h"
+#include "server/session_json.h"
 
 namespace handeye::server {
 
@@ -42,6 +43,7 @@ CalibrationOptions OptionsFor(const storage::Session& session,
   options.thresholds.min_axis_angle_deg = session.spec.auto_solve.min_axis_angle_deg;
   options.max_all_pairs_motions = kMaxAllPairsMotions;
   options.refine = settings.refine;
+  options.axis_constraint = ConstraintOf(settings, session.spec.length_unit);
   return options;
 }
 
@@ -50,8 +52,8 @@ Diagnostics Readiness(const storage::Session& session, const SolverInput& input)
   const std::vector<Motion> motions = FormMotions(input.pairs, options.configuration,
                                                   EffectivePairing(input.pairs.size(), options));
   const std::vector<Motion> usable = UsableMotions(motions, options.thresholds);
-  return Diagnose(usable, static_cast<int>(motions.size()), static_cast<int>(input.pairs.size()),
-                  options.thresholds);
+  return DiagnosePairs(input.pairs, usable, static_cast<int>(motions.size()), options.configuration,
+                       options.thresholds);
 }
 
 SolveOutcome SolveSession(const storage::Session& session, const SolverInput& input,
@@ -89,11 +91,11 @@ storage::StoreResult<SolveOutcome> SolveAndRecord(
     storage::NewSolve solve;
     solve.trigger = trigger;
     solve.method = chosen.method;
-    solve.options_json = json{
-        {"method", chosen.method},
-        {"translation_norm", chosen.translation_norm},
-        {"refine",
-         chosen.refine}}.dump();
+    solve.options_json = json{{"method", chosen.method},
+                              {"translation_norm", chosen.translation_norm},
+                              {"refine", chosen.refine},
+                              {"constraints", ConstraintsJsonOf(chosen)}}
+                             .dump();
     solve.calibration_json =
         outcome.calibration.dump(-1, ' ', false, json::error_handler_t::replace);
     solve.new_state = SessionState::kSolved;

@@ -5,6 +5,7 @@ add_library(handeye_solver
   dual_quaternion.cc
   motions.cc
   simulation.cc
+  scara_simulation.cc
   motion_quaternions.cc
   park_martin.cc
   chebyshev_lp.cc
@@ -20,6 +21,8 @@ add_library(handeye_solver
   pose_information.cc
   verification.cc
   view.cc
+  four_axis.cc
+  axis_manifold.cc
 )
 target_include_directories(handeye_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP Ceres::ceres

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "solver/cdq.h"
+#include "solver/four_axis.h"
 #include "solver/idq.h"
 #include "solver/park_martin.h"
 #include "solver/tsai_lenz.h"
@@ -32,6 +33,47 @@ Pairing EffectivePairing(std::size_t stops, const CalibrationOptions& options) {
   return options.pairing;
 }
 
+namespace {
+
+// Four-axis data: the reduced closed form with the constraint (or 0) along the axis, and what the
+// document says about it.
+Result<HandEyeEstimate> SolveFourAxis(std::span<const Motion> usable,
+                                      std::span<const Motion> motions,
+                                      std::span<const PosePair> pairs,
+                                      const CalibrationOptions& options, Calibration& calibration) {
+  const OneAxisGeometry& geometry = calibration.diagnostics.one_axis_geometry;
+  const AxisConstraint& constraint = options.axis_constraint;
+  const double x_along_axis =
+      constraint.kind == AxisConstraint::Kind::kXAlongAxis ? constraint.value_m : 0.0;
+  Result<HandEyeEstimate> estimate = SolveOneAxis(usable, motions, geometry.axis_x, x_along_axis);
+  if (!estimate) return estimate;
+  calibration.Y = MeanConstantTransform(pairs, estimate->X, options.configuration);
+  ApplyAxisConstraint(geometry, constraint, estimate->X, calibration.Y);
+  calibration.observability.one_axis = true;
+  calibration.observability.geometry = geometry;
+  calibration.observability.constraint = constraint;
+  calibration.observability.complete = constraint.kind != AxisConstraint::Kind::kNone;
+  std::vector<std::string>& warnings = calibration.diagnostics.warnings;
+  warnings.push_back(std::string("solved with the four-axis closed form instead of ") +
+                     MethodName(options.method));
+  if (!calibration.observability.complete) {
+    warnings.push_back(
+        "X's translation along the rotation axis is not determined by four-axis data and was set "
+        "to 0: give constraints.x_translation_along_axis (the camera's offset along the axis) or "
+        "constraints.y_translation_along_axis (the target's) to complete X");
+  }
+  return estimate;
+}
+
+// The refinement holds the constrained block's translation along the axis (X's without a
+// constraint: at 0) and estimates everything else.
+FixedAxisTranslation FixedAxisFor(const Observability& observability) {
+  const bool of_y = observability.constraint.kind == AxisConstraint::Kind::kYAlongAxis;
+  return {of_y, of_y ? observability.geometry.axis_y : observability.geometry.axis_x};
+}
+
+}  // namespace
+
 Result<Calibration> Calibrate(std::span<const PosePair> pairs, const CalibrationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const Pairing pairing = EffectivePairing(pairs.size(), options);
@@ -43,9 +85,15 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
   calibration.pose_count = static_cast<int>(pairs.size());
   calibration.motion_count = static_cast<int>(motions.size());
   calibration.motions_used = static_cast<int>(usable.size());
-  calibration.diagnostics =
-      Diagnose(usable, calibration.motion_count, calibration.pose_count, options.thresholds);
+  calibration.diagnostics = DiagnosePairs(pairs, usable, calibration.motion_count,
+                                          options.configuration, options.thresholds);
   if (!calibration.diagnostics.ready) return Error::Degenerate(calibration.diagnostics.reason);
+  const bool one_axis = calibration.diagnostics.one_axis;
+  if (!one_axis && options.axis_constraint.kind != AxisConstraint::Kind::kNone) {
+    calibration.diagnostics.warnings.push_back(
+        "the constraint along the rotation axis was ignored: the motions rotate about several "
+        "axes and determine X completely");
+  }
   if (pairing != options.pairing) {
     calibration.options.pairing = pairing;
     calibration.diagnostics.warnings.push_back(
@@ -54,16 +102,21 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
         " all-pairs motions: solved with consecutive pairs");
   }
 
-  Result<HandEyeEstimate> estimate = SolveHandEye(usable, options.method, options.translation_norm);
+  Result<HandEyeEstimate> estimate =
+      one_axis ? SolveFourAxis(usable, motions, pairs, options, calibration)
+               : SolveHandEye(usable, options.method, options.translation_norm);
   if (!estimate) return estimate.error();
   calibration.estimate = *estimate;
-  calibration.Y = MeanConstantTransform(pairs, estimate->X, options.configuration);
+  if (!one_axis) calibration.Y = MeanConstantTransform(pairs, estimate->X, options.configuration);
   calibration.residuals =
       ComputeResiduals(usable, pairs, estimate->X, calibration.Y, options.configuration);
-  calibration.estimates[MethodName(options.method)] = {estimate->X, calibration.residuals.summary};
+  calibration.estimates[one_axis ? "four_axis" : MethodName(options.method)] = {
+      estimate->X, calibration.residuals.summary};
   if (options.refine) {
+    RefineOptions refinement = options.refinement;
+    if (one_axis) refinement.fixed_axis_translation = FixedAxisFor(calibration.observability);
     Result<Refinement> refined =
-        Refine(pairs, options.configuration, estimate->X, calibration.Y, options.refinement);
+        Refine(pairs, options.configuration, estimate->X, calibration.Y, refinement);
     if (refined) {
       calibration.estimate.X = refined->X;  // τ stays the closed form's (the L∞ of its step 2)
       calibration.Y = refined->Y;

@@ -31,6 +31,9 @@ struct CalibrationOptions {
   // in `estimates`. When the refinement fails, the closed form is served with a warning.
   bool refine = true;
   RefineOptions refinement;
+  // Four-axis data only (solver/four_axis.h): the measured translation along the rotation axis that
+  // completes X. Ignored, with a warning, when the data determine X by themselves.
+  AxisConstraint axis_constraint;
 };
 
 // The pairing Calibrate uses for `stops` stops under `options` (see max_all_pairs_motions).
@@ -42,6 +45,15 @@ struct StageEstimate {
   ResidualSummary residuals;
 };
 
+// What the data determine of X (issue 14). Six-axis data: complete. Four-axis data (one_axis):
+// complete only with a constraint; without one, X's translation along geometry.axis_x is set to 0.
+struct Observability {
+  bool complete = true;
+  bool one_axis = false;
+  OneAxisGeometry geometry;   // when one_axis
+  AxisConstraint constraint;  // the constraint applied (kNone: none)
+};
+
 struct Calibration {
   CalibrationOptions options;
   int pose_count = 0;
@@ -51,6 +63,7 @@ struct Calibration {
   Pose Y = Pose::Identity();  // eye-in-hand T_base_target, eye-to-hand T_flange_target
   Residuals residuals;
   Diagnostics diagnostics;
+  Observability observability;
   std::map<std::string, StageEstimate> estimates;  // keyed by stage name, e.g. "idq", "refined"
   // Set when the refinement ran and succeeded: `estimate.X` and `Y` are then the refined ones, the
   // per-pose outlier flags are the refinement's (and flagged stops are left out of X).

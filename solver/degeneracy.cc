@@ -14,7 +14,7 @@ namespace handeye {
 namespace {
 
 std::string Format(const char* format, double value) {
-  char buffer[160];
+  char buffer[320];
   std::snprintf(buffer, sizeof buffer, format, value);
   return buffer;
 }
@@ -132,6 +132,47 @@ Diagnostics Diagnose(std::span<const Motion> usable, int motion_count, int pose_
         std::to_string(mismatched) + " motions rotate by a different angle on the " +
         "robot and camera sides (more than " + Format("%.3g°", kAngleMismatchWarnDeg) +
         "): check for bad stops or unsynchronised poses");
+  }
+  return d;
+}
+
+Diagnostics DiagnosePairs(std::span<const PosePair> pairs, std::span<const Motion> usable,
+                          int motion_count, Configuration configuration,
+                          const UsabilityThresholds& thresholds) {
+  Diagnostics d = Diagnose(usable, motion_count, static_cast<int>(pairs.size()), thresholds);
+  const bool one_axis = pairs.size() >= 3 && usable.size() >= 2 &&
+                        d.max_axis_angle_deg < thresholds.min_axis_angle_deg;
+  if (!one_axis) return d;
+  d.one_axis_geometry =
+      AnalyseOneAxis(usable, pairs, configuration, DegToRad(thresholds.min_rotation_deg));
+  const double first = d.one_axis_geometry.plane_spread_m[0];
+  const double second = d.one_axis_geometry.plane_spread_m[1];
+  const std::string axes =
+      Format("all rotations are about one axis (axes within %.3g°", d.max_axis_angle_deg);
+  if (first < thresholds.min_plane_spread_m) {
+    d.reason =
+        axes +
+        Format(
+            ") and the robot barely moved orthogonal to it (%.3g mm): move the robot in two "
+            "horizontal "
+            "directions between stops (a four-axis robot), or rotate the tool about a second axis",
+            first * 1e3);
+  } else if (second < thresholds.min_plane_spread_m ||
+             second < thresholds.min_plane_spread_ratio * first) {
+    d.reason =
+        axes +
+        Format(") and the robot moved in only one direction orthogonal to it (spread %.3g mm",
+               first * 1e3) +
+        Format(
+            " x %.3g mm): move the robot in a second horizontal direction (a four-axis "
+            "robot), or rotate the tool about a second axis",
+            second * 1e3);
+  } else {
+    d.ready = true;
+    d.one_axis = true;
+    d.reason.clear();
+    d.warnings.push_back(
+        axes + "): four-axis mode, X is determined except its translation along that axis");
   }
   return d;
 }

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <random>
 
+#include "solver/axis_manifold.h"
 #include "solver/idq.h"
 #include "solver/residuals.h"
 
@@ -273,13 +274,27 @@ struct StageResult {
   std::optional<Matrix6d> covariance;  // of x's error coordinates, at σ scale 1
 };
 
+// The manifold of X's (of_y false) or Y's block: the full pose, or with four-axis data the pose
+// less its translation along the fixed axis; `basis` gets the map from its tangent to (ω, δt).
+ceres::Manifold* BlockManifold(const Context& ctx, bool of_y, Eigen::MatrixXd* basis) {
+  const std::optional<FixedAxisTranslation>& fixed = ctx.options.fixed_axis_translation;
+  if (!fixed || fixed->of_y != of_y) {
+    if (basis) *basis = Matrix6d::Identity();
+    return new LeftPoseManifold;
+  }
+  auto* manifold = new FixedAxisPoseManifold(std::make_unique<LeftPoseManifold>(), fixed->axis);
+  if (basis) *basis = manifold->Basis();
+  return manifold;
+}
+
 // One least-squares solve over the stops with use[k]; Cauchy loss of scale `cauchy_a` (whitened
 // norm units) when > 0.
 StageResult SolveStage(const Context& ctx, State& state, const std::vector<bool>& use,
                        double cauchy_a, bool covariance) {
   ceres::Problem problem;
-  problem.AddParameterBlock(state.x.data(), 7, new LeftPoseManifold);
-  problem.AddParameterBlock(state.y.data(), 7, new LeftPoseManifold);
+  Eigen::MatrixXd x_basis;  // X's tangent -> (ω, δt)
+  problem.AddParameterBlock(state.x.data(), 7, BlockManifold(ctx, false, &x_basis));
+  problem.AddParameterBlock(state.y.data(), 7, BlockManifold(ctx, true, nullptr));
   const bool eiv = ctx.options.form == RefineForm::kErrorsInVariables;
   const RigidT<double> X0 = FromBlock(state.x.data()), Y0 = FromBlock(state.y.data());
   auto* ordering = new ceres::ParameterBlockOrdering;
@@ -331,11 +346,12 @@ StageResult SolveStage(const Context& ctx, State& state, const std::vector<bool>
     const std::vector<std::pair<const double*, const double*>> blocks = {
         {state.x.data(), state.x.data()}};
     if (!estimator.Compute(blocks, &problem)) continue;
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> cov;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> cov(x_basis.cols(),
+                                                                               x_basis.cols());
     if (!estimator.GetCovarianceBlockInTangentSpace(state.x.data(), state.x.data(), cov.data())) {
       continue;
     }
-    result.covariance = Matrix6d(cov);
+    result.covariance = Matrix6d(x_basis * cov * x_basis.transpose());
     break;
   }
   return result;
@@ -451,7 +467,8 @@ Result<Refinement> Refine(std::span<const PosePair> pairs, Configuration configu
       for (std::size_t k = 0; k < n; ++k) {
         if (kept[k]) sum += chi2[k];
       }
-      const double dof = 6.0 * static_cast<double>(kept_count) - 12.0;
+      const double unknowns = options.fixed_axis_translation ? 11.0 : 12.0;
+      const double dof = 6.0 * static_cast<double>(kept_count) - unknowns;
       scale2 = std::max(sum / std::max(dof, 1.0), 1e-12);
     }
     if (!options.robust) break;
@@ -483,7 +500,8 @@ Result<Refinement> Refine(std::span<const PosePair> pairs, Configuration configu
 }
 
 PoseUncertainty CramerRaoBound(std::span<const PosePair> pairs, Configuration configuration,
-                               const Pose& X, const Pose& Y, const NoiseModel& noise) {
+                               const Pose& X, const Pose& Y, const NoiseModel& noise,
+                               const std::optional<FixedAxisTranslation>& fixed_axis) {
   const bool in_hand = configuration == Configuration::kEyeInHand;
   std::vector<PosePair> consistent(pairs.begin(), pairs.end());
   for (PosePair& pair : consistent) {
@@ -494,6 +512,7 @@ PoseUncertainty CramerRaoBound(std::span<const PosePair> pairs, Configuration co
   options.noise = noise;
   options.form = RefineForm::kErrorsInVariables;
   options.max_iterations = 0;
+  options.fixed_axis_translation = fixed_axis;
   const Context ctx = MakeContext(consistent, configuration, options);
   State state;
   state.x = ToBlock(X);

@@ -46,6 +46,13 @@ enum class RefineForm {
   kWeightedPoses,      // X, Y only: robot noise propagated into the camera residual's covariance
 };
 
+// Four-axis data (solver/four_axis.h): the block whose translation along `axis` the refinement
+// holds at its start value (X's, or Y's when `of_y`); the other directions are estimated.
+struct FixedAxisTranslation {
+  bool of_y = false;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit, in the block's parent frame
+};
+
 struct RefineOptions {
   RefineForm form = RefineForm::kErrorsInVariables;
   NoiseModel noise;
@@ -68,6 +75,7 @@ struct RefineOptions {
   unsigned ransac_seed = 1;
   bool compute_covariance = true;
   int max_iterations = 100;
+  std::optional<FixedAxisTranslation> fixed_axis_translation;  // four-axis data only
 };
 
 // Covariance of X's error coordinates (see above), order (ω_x, ω_y, ω_z, t_x, t_y, t_z).
@@ -107,7 +115,9 @@ Result<Refinement> Refine(std::span<const PosePair> pairs, Configuration configu
 // is evaluated at the given X, Y and robot poses G_i, with the camera poses made consistent with
 // them (C_i = the pose X, Y and G_i imply), so simulated noisy pairs with the true X, Y may be
 // passed.
+// With `fixed_axis`, the bound of the constrained four-axis problem (zero along a fixed X axis).
 PoseUncertainty CramerRaoBound(std::span<const PosePair> pairs, Configuration configuration,
-                               const Pose& X, const Pose& Y, const NoiseModel& noise);
+                               const Pose& X, const Pose& Y, const NoiseModel& noise,
+                               const std::optional<FixedAxisTranslation>& fixed_axis = {});
 
 }  // namespace handeye

@@ -34,6 +34,8 @@ handeye_add_test(pose_forms_test pose_forms_test.cc LIBS handeye_api)
 handeye_add_test(idq_reference_test idq_reference_test.cc)
 handeye_add_test(pose_json_test pose_json_test.cc LIBS handeye_api)
 handeye_add_test(degeneracy_test degeneracy_test.cc)
+handeye_add_test(four_axis_test four_axis_test.cc LIBS handeye_api)
+handeye_add_test(four_axis_interfaces_test four_axis_interfaces_test.cc LIBS handeye_cli)
 handeye_add_test(paper_experiments_test paper_experiments_test.cc LIBS handeye_paper_experiments)
 handeye_add_test(dataset_json_test dataset_json_test.cc LIBS handeye_api)
 handeye_add_test(real_data_test real_data_test.cc LIBS nlohmann_json::nlohmann_json)
@@ -70,6 +72,7 @@ handeye_add_daemon_test(daemon_disk_full_test)
 handeye_add_daemon_test(daemon_slow_client_test CONCURRENCY)
 handeye_add_daemon_test(daemon_hostile_test)
 handeye_add_daemon_test(daemon_guidance_test)
+handeye_add_daemon_test(daemon_four_axis_test)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm

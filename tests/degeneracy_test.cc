@@ -8,14 +8,18 @@
 namespace handeye {
 namespace {
 
-// Stops whose flange orientations are `rotation_of(k)`, positions spread, exact camera poses.
+// Stops whose flange orientations are `rotation_of(k)`, positions spread (in a plane orthogonal to
+// z; on a line along x when `on_a_line`), exact camera poses.
 template <typename RotationOf>
-std::vector<PosePair> ExactStops(int count, Configuration configuration, RotationOf rotation_of) {
+std::vector<PosePair> ExactStops(int count, Configuration configuration, RotationOf rotation_of,
+                                 bool on_a_line = false, Pose* X_out = nullptr) {
   Rng rng(5);
   const Pose X = RandomPose(rng, kPi, 0.1), Y = RandomPose(rng, kPi, 1.0);
+  if (X_out) *X_out = X;
   std::vector<PosePair> pairs;
   for (int k = 0; k < count; ++k) {
-    const Pose G = MakePose(rotation_of(k), Eigen::Vector3d(0.3 + 0.05 * k, -0.02 * k * k, 0.4));
+    const double y = on_a_line ? 0.0 : -0.02 * k * k;
+    const Pose G = MakePose(rotation_of(k), Eigen::Vector3d(0.3 + 0.05 * k, y, 0.4));
     const Pose C = configuration == Configuration::kEyeInHand ? Pose(X.inverse() * G.inverse() * Y)
                                                               : Pose(X.inverse() * G * Y);
     pairs.push_back({G, C, k});
@@ -40,11 +44,35 @@ void ExpectDegenerate(const std::vector<PosePair>& pairs, Configuration configur
 
 class Degenerate : public ::testing::TestWithParam<Configuration> {};
 
+Eigen::Matrix3d AboutZ(int k) {
+  return Eigen::AngleAxisd(DegToRad(20.0 * k), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+// One rotation axis and translations along one line: neither six-axis nor four-axis data.
 TEST_P(Degenerate, AllRotationsAboutOneAxis) {
-  const auto pairs = ExactStops(8, GetParam(), [](int k) {
-    return Eigen::AngleAxisd(DegToRad(20.0 * k), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  });
+  const auto pairs = ExactStops(8, GetParam(), AboutZ, true);
   ExpectDegenerate(pairs, GetParam(), "rotate the tool about a second axis");
+  ExpectDegenerate(pairs, GetParam(), "move the robot in a second horizontal direction");
+}
+
+// One rotation axis and translations spanning the plane orthogonal to it: four-axis mode (issue
+// 14), X exact except its translation along the axis (four_axis_test covers the rest).
+TEST_P(Degenerate, AllRotationsAboutOneAxisWithPlanarTranslationsSolveInFourAxisMode) {
+  Pose X;
+  const auto pairs = ExactStops(8, GetParam(), AboutZ, false, &X);
+  for (Method method : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
+    CalibrationOptions options;
+    options.refine = false;
+    options.configuration = GetParam();
+    options.method = method;
+    const Result<Calibration> result = Calibrate(pairs, options);
+    ASSERT_TRUE(result.ok()) << result.error().ToString();
+    EXPECT_TRUE(result->diagnostics.one_axis);
+    EXPECT_FALSE(result->observability.complete);
+    EXPECT_LT(testing::RotationError(result->estimate.X, X), 1e-8);
+    const Eigen::Vector3d error = result->estimate.X.translation() - X.translation();
+    EXPECT_LT(error.head<2>().norm(), 1e-8);  // the axis is z in both frames here
+  }
 }
 
 TEST_P(Degenerate, PureTranslations) {

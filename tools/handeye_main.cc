@@ -7,6 +7,7 @@
 #include "api/dataset_json.h"
 #include "tools/backup_command.h"
 #include "tools/paper_experiments.h"
+#include "tools/scara_experiment.h"
 #include "tools/solve_command.h"
 
 namespace {
@@ -37,6 +38,12 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
   solve->add_flag("--normalize", options.normalize_quaternions,
                   "Accept and normalise quaternions whose norm is not 1");
   solve->add_flag("--compact{-1}", options.indent, "Print the document on one line");
+  solve->add_option("--x-translation-along-axis", options.x_translation_along_axis,
+                    "Four-axis (SCARA) data: X's translation along the rotation axis, in the "
+                    "document's length unit (overrides its constraints)");
+  solve->add_option("--y-translation-along-axis", options.y_translation_along_axis,
+                    "Four-axis data: Y's translation along the rotation axis (eye-in-hand the "
+                    "target's height in the base frame, eye-to-hand its offset on the flange)");
   solve->callback([&] {
     options.method = *handeye::ParseMethod(flags.method);
     options.translation_norm = *handeye::ParseTranslationNorm(flags.translation_norm);
@@ -45,7 +52,8 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
   });
 }
 
-void AddSimulateCommand(CLI::App& app, handeye::PaperExperimentOptions& options, int& status) {
+void AddSimulateCommand(CLI::App& app, handeye::PaperExperimentOptions& options,
+                        handeye::ScaraExperimentOptions& scara_options, int& status) {
   CLI::App* simulate = app.add_subcommand("simulate", "Simulation experiments");
   simulate->require_subcommand(1);
   CLI::App* paper = simulate->add_subcommand(
@@ -54,6 +62,15 @@ void AddSimulateCommand(CLI::App& app, handeye::PaperExperimentOptions& options,
   paper->add_option("--seed", options.seed, "Random seed");
   paper->add_option("--out", options.out_dir, "Output directory");
   paper->callback([&] { status = handeye::RunPaperExperiments(options, std::cout); });
+  CLI::App* scara = simulate->add_subcommand(
+      "scara",
+      "Four-axis (SCARA) cells, both configurations: served X against the Cramér–Rao "
+      "bound, with and without a constraint along the axis: CSV and SVG plots");
+  scara->add_option("--trials", scara_options.trials, "Trials per point")
+      ->check(CLI::PositiveNumber);
+  scara->add_option("--seed", scara_options.seed, "Random seed");
+  scara->add_option("--out", scara_options.out_dir, "Output directory");
+  scara->callback([&] { status = handeye::RunScaraExperiment(scara_options, std::cout); });
 }
 
 void AddBackupCommand(CLI::App& app, std::string& db, std::string& out, int& status) {
@@ -72,9 +89,10 @@ int main(int argc, char** argv) {
   int status = 0;
   handeye::SolveCommandOptions solve_options;
   handeye::PaperExperimentOptions paper_options;
+  handeye::ScaraExperimentOptions scara_options;
   SolveFlags solve_flags;
   AddSolveCommand(app, solve_options, solve_flags, status);
-  AddSimulateCommand(app, paper_options, status);
+  AddSimulateCommand(app, paper_options, scara_options, status);
   std::string backup_db, backup_out;
   AddBackupCommand(app, backup_db, backup_out, status);
   try {

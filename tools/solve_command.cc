@@ -49,6 +49,20 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
   calibration_options.method = options.method;
   calibration_options.translation_norm = options.translation_norm;
   calibration_options.refine = options.refine;
+  calibration_options.axis_constraint = dataset->constraint;
+  if (options.x_translation_along_axis && options.y_translation_along_axis) {
+    err << "handeye solve: invalid input: give only one of --x-translation-along-axis and "
+           "--y-translation-along-axis\n";
+    return kExitBadInput;
+  }
+  const double metres = MetresPer(dataset->units.length);
+  if (options.x_translation_along_axis) {
+    calibration_options.axis_constraint = {AxisConstraint::Kind::kXAlongAxis,
+                                           *options.x_translation_along_axis * metres};
+  } else if (options.y_translation_along_axis) {
+    calibration_options.axis_constraint = {AxisConstraint::Kind::kYAlongAxis,
+                                           *options.y_translation_along_axis * metres};
+  }
   Result<Calibration> calibration = Calibrate(dataset->pairs, calibration_options);
   if (!calibration) {
     const Error& e = calibration.error();

@@ -20,6 +20,9 @@ struct SolveCommandOptions {
   std::optional<Pairing> pairing;  // overrides the document's
   bool refine = true;              // maximum-likelihood refinement after the closed form
   bool normalize_quaternions = false;
+  // Four-axis data: override the document's `constraints`, in its length unit (at most one).
+  std::optional<double> x_translation_along_axis;
+  std::optional<double> y_translation_along_axis;
   int indent = 2;  // -1: one line
 };
 

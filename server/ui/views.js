@@ -213,6 +213,7 @@ function xCard(cal, s, f, model) {
       `${METHOD_NAMES[cal.method] || cal.method}${cal.translation_norm ? ` (${cal.translation_norm === "l2" ? "L2" : "L∞"})` : ""}${cal.refined ? ", refined" : ""} · ${cal.pose_count} stops · ${cal.motions_used} motions used`,
       latest ? ` · solve #${latest.number}` : "",
       model.calibrationStale ? h("span", { class: "stale" }, " · older than the current stops") : null),
+    observabilityNote(cal, unit),
     h("div", { class: "matrix-row" }, matrixTable(X.matrix, unit, "x-matrix"), copyButton(JSON.stringify(X.matrix), "Copy matrix")),
     h("table", { class: "kv" }, h("tbody", {}, transformRows(X, unit))),
     h("h3", {}, "Robot controller formats"),
@@ -224,6 +225,21 @@ function xCard(cal, s, f, model) {
           h("td", { class: "mono" }, v.labels.map((l, k) => h("span", { class: "vv" }, h("span", { class: "vl" }, l), values[k]))),
           h("td", { class: "copy-cell" }, copyButton(values.join(", "))));
       }))));
+}
+
+// Four-axis data (issue 14): X's translation along the rotation axis is not determined; say so and
+// how to fix it.
+function observabilityNote(cal, unit) {
+  const o = cal.observability;
+  if (!o || o.complete !== false) return null;
+  const axis = (o.axis || []).map((v) => fmt(v, 3)).join(", ");
+  return h("div", { class: "readiness level-warn", "data-testid": "observability" },
+    h("strong", {}, "X is not complete: its translation along the rotation axis is unknown (set to 0)"),
+    h("p", {}, `Every robot rotation is about one axis [${axis}] (a four-axis robot, e.g. SCARA), so the data cannot tell the camera's offset along it.`),
+    h("p", {}, "To fix: measure one offset along the axis and give it as a constraint, in ", unit, ": X's (",
+      h("code", {}, `"constraints": {"x_translation_along_axis": v}`), ") or the target's (",
+      h("code", {}, `"y_translation_along_axis"`), "), when creating the session or in ",
+      h("code", {}, "POST /v1/sessions/{id}/solve"), "."));
 }
 
 function yCard(cal, f) {
