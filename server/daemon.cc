@@ -75,6 +75,11 @@ bool DaemonContext::SolvedOnAllIncludedPairs(const storage::Session& session) {
   return used == status->pose_count - status->excluded_count;
 }
 
+bool DaemonContext::HasNoPairs(const storage::Session& session) {
+  auto status = status_cache.Get(*store, session);
+  return status && status->pose_count == 0;
+}
+
 void DaemonContext::StartCatchUpAfterRestart() {
   catch_up_ = std::thread([this] { CatchUpAfterRestart(); });
 }
@@ -94,8 +99,8 @@ void DaemonContext::CatchUpAfterRestart() {
         spdlog::warn("session {} was left solving by a restart: solving again", session.id);
         store->UpdateSessionState(session.id, SessionState::kReady, "interrupted by a restart",
                                   std::nullopt);
-      } else if (SolvedOnAllIncludedPairs(session)) {
-        continue;
+      } else if (SolvedOnAllIncludedPairs(session) || HasNoPairs(session)) {
+        continue;  // nothing to evaluate: re-evaluating would only rewrite its reason
       }
       scheduler.Schedule(session.id);
       ++scheduled;

@@ -39,6 +39,7 @@ struct DaemonContext {
  private:
   void CatchUpAfterRestart();
   bool SolvedOnAllIncludedPairs(const storage::Session& session);
+  bool HasNoPairs(const storage::Session& session);
 
   std::atomic<bool> stopping_{false};
   std::thread catch_up_;

@@ -147,6 +147,22 @@ void IngestUntilSignal(int signal) {
   EXPECT_EQ(daemon.Stop(SIGTERM), 0);
 }
 
+// A session created just before a crash, with no pair yet, has nothing to evaluate: the catch-up
+// after the restart must leave it byte for byte as it was (it used to rewrite its state reason and
+// bump its revision, which the fault test saw once in 20 rounds).
+TEST(DaemonLifecycleTest, RestartLeavesAnEmptySessionUnchanged) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start());
+  const std::string empty =
+      daemon.CreateSession({{"name", "created before a crash"}, {"configuration", "eye_in_hand"}});
+  const json before = Snapshot(daemon, empty);
+  daemon.Stop(SIGKILL);
+  ASSERT_TRUE(daemon.Start());
+  // Give the catch-up thread ample time to have evaluated it, had it been scheduled.
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_EQ(Snapshot(daemon, empty), before);
+}
+
 TEST(DaemonLifecycleTest, SigtermDuringIngestionKeepsEveryAcknowledgedPair) {
   IngestUntilSignal(SIGTERM);
 }
