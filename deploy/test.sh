@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # One command from a fresh Debian 12 machine: install what is missing, build (warnings are errors)
 # and run the whole test suite with CTest (arguments go to ctest). HANDEYE_SANITIZE=address,undefined
-# runs it under the sanitizers in a build folder of its own; the concurrency tests under
+# runs it under the sanitizers in a build folder of its own, without the benchmarks (nothing runs
+# them there) and with the `slow` tests in their shortened form; the concurrency tests under
 # ThreadSanitizer: HANDEYE_SANITIZE=thread BUILD_DIR=build-tsan BUILD_TARGETS=concurrency_tests
-# ./deploy/test.sh -L concurrency
+# ./deploy/test.sh -L concurrency. `./deploy/test.sh -LE slow` leaves the slow tests out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./deploy/install-deps.sh
 if [ -n "${HANDEYE_SANITIZE:-}" ]; then
   export BUILD_DIR=${BUILD_DIR:-build-sanitize} BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo}
+  export BUILD_BENCH=${BUILD_BENCH:-OFF}
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}

@@ -1,15 +1,25 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# handeye_add_test(name source... [LIBS lib...] [CONCURRENCY]): one GoogleTest binary registered
-# with CTest. CONCURRENCY labels its tests `concurrency` and adds the binary to the target
-# concurrency_tests: CI builds that target and runs those tests under ThreadSanitizer.
+# handeye_add_test(name source... [LIBS lib...] [CONCURRENCY] [SLOW]): one GoogleTest binary
+# registered with CTest. CONCURRENCY labels its tests `concurrency` and adds the binary to the
+# target concurrency_tests: CI builds that target and runs those tests under ThreadSanitizer.
+# SLOW labels them `slow` (tens of seconds in Release): `ctest -LE slow` leaves them out. Under
+# AddressSanitizer or ThreadSanitizer they run a shortened form (testing::kSanitized in
+# test_support.h); the full form runs in the Release pass.
 add_custom_target(concurrency_tests)
 function(handeye_add_test name)
-  cmake_parse_arguments(ARG "CONCURRENCY" "" "LIBS" ${ARGN})
-  set(properties)
+  cmake_parse_arguments(ARG "CONCURRENCY;SLOW" "" "LIBS" ${ARGN})
+  set(labels)
   if(ARG_CONCURRENCY)
-    set(properties PROPERTIES LABELS concurrency)
+    list(APPEND labels concurrency)
+  endif()
+  if(ARG_SLOW)
+    list(APPEND labels slow)
+  endif()
+  set(properties)
+  if(labels)
+    set(properties PROPERTIES LABELS "${labels}")
   endif()
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   if(ARG_CONCURRENCY)
@@ -66,8 +76,8 @@ handeye_add_daemon_test(daemon_flow_test)
 handeye_add_daemon_test(daemon_errors_test)
 handeye_add_daemon_test(daemon_auth_test)
 handeye_add_daemon_test(daemon_lifecycle_test CONCURRENCY)
-handeye_add_daemon_test(daemon_load_test CONCURRENCY)
-handeye_add_daemon_test(daemon_fault_test CONCURRENCY)
+handeye_add_daemon_test(daemon_load_test CONCURRENCY SLOW)
+handeye_add_daemon_test(daemon_fault_test CONCURRENCY SLOW)
 handeye_add_daemon_test(daemon_disk_full_test)
 handeye_add_daemon_test(daemon_slow_client_test CONCURRENCY)
 handeye_add_daemon_test(daemon_hostile_test)
@@ -92,3 +102,4 @@ add_test(NAME dockerfile_lint_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dockerfile_lint_test.sh
                  ${PROJECT_SOURCE_DIR}/deploy/Dockerfile ${PROJECT_BINARY_DIR})
 set_tests_properties(dockerfile_lint_test PROPERTIES TIMEOUT 180)
+

@@ -19,7 +19,14 @@
 namespace handeye::testing {
 namespace {
 
-constexpr int kRounds = 20;
+// 20 rounds in the Release pass (labelled `slow`: about 90 s on two cores); under a sanitizer,
+// where each round costs several times more, 5 rounds check the same properties.
+constexpr int kRounds = kSanitized ? 5 : 20;
+// Deadlines, not durations: how long a restarted daemon may take to solve a round's sessions again.
+// A round settles in well under a second alone; a loaded 2-core CI machine (or a sanitizer) has
+// taken over 20 s, so the allowance is generous and a failure means a session never settled.
+constexpr auto kSettleAfterRestart = 90s;
+constexpr auto kSettleAfterSolveKill = 90s;
 
 std::string Path(const std::string& id, const std::string& rest = "") {
   return "/v1/sessions/" + id + rest;
@@ -208,7 +215,7 @@ TEST(DaemonFaultTest, SigkillAtRandomMomentsDuringStreamingLosesNothing) {
       EXPECT_EQ(Stable(daemon.Get(Path(id)).doc), before) << "session " << id << " changed";
     }
     const auto restarted = std::chrono::steady_clock::now();
-    const std::vector<json> docs = WaitUntilSettled(daemon, sessions, 20s);
+    const std::vector<json> docs = WaitUntilSettled(daemon, sessions, kSettleAfterRestart);
     const double settle_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - restarted).count();
     for (std::size_t s = 0; s < sessions.size(); ++s) settled[sessions[s]] = Stable(docs[s]);
@@ -251,7 +258,7 @@ TEST(DaemonFaultTest, SigkillDuringASolveLeavesNoSessionSolving) {
     ASSERT_EQ(daemon.Stop(SIGKILL), 128 + SIGKILL);
 
     ASSERT_TRUE(daemon.Start());
-    const std::vector<json> docs = WaitUntilSettled(daemon, {id}, 30s);
+    const std::vector<json> docs = WaitUntilSettled(daemon, {id}, kSettleAfterSolveKill);
     EXPECT_EQ(docs[0]["state"], "solved") << docs[0];
     const HttpReply calibration = daemon.Get(Path(id, "/calibration"));
     ASSERT_EQ(calibration.status, 200) << calibration.body;

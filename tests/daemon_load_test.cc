@@ -24,8 +24,9 @@ namespace {
 constexpr int kSessions = 4;
 constexpr int kWritersPerSession = 4;
 constexpr int kWriters = kSessions * kWritersPerSession;  // 16
-constexpr int kPairsPerWriter = 500;
-constexpr int kPairsPerSession = kWritersPerSession * kPairsPerWriter;  // 2000
+// Labelled `slow`; under a sanitizer (several times slower per request) a quarter of the pairs.
+constexpr int kPairsPerWriter = kSanitized ? 125 : 500;
+constexpr int kPairsPerSession = kWritersPerSession * kPairsPerWriter;  // 2000 (500)
 constexpr int kPollers = 8;
 // cpp-httplib holds one worker per keep-alive connection: with fewer workers than clients, a
 // client beyond them waits until another closes (with 16 workers, the old default, writes here

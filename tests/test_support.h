@@ -11,6 +11,20 @@
 
 namespace handeye::testing {
 
+// Built with AddressSanitizer or ThreadSanitizer (GCC and Clang define these macros): the tests
+// labelled `slow` then run a shortened form, since CI runs their full form in the Release pass.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 // Rotation error in rad between two poses' rotations.
 inline double RotationError(const Pose& estimate, const Pose& truth) {
   return RotationDistance(estimate.linear(), truth.linear());
