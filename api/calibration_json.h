@@ -1,5 +1,5 @@
-// The calibration document (api.md "Calibration document"): the output of `handeye solve` and the
-// body of GET .../calibration. Lengths in the caller's length unit, rotations in degrees.
+// The calibration document (schema Calibration in api/openapi.yaml): the output of `handeye solve`
+// and the body of GET .../calibration. Lengths in the caller's length unit, rotations in degrees.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,5 +1,5 @@
-// The dataset document (api.md "Dataset document"), the input of `handeye solve`, and the pair
-// shape shared with the HTTP API:
+// The dataset document (docs/conventions.md "Documents and the command line"), the input of
+// `handeye solve`, and the pair shape shared with the HTTP API:
 //
 //   {"configuration": "eye_in_hand"|"eye_to_hand",
 //    "units": {"length": "m"|"mm", "angle": "rad"|"deg"},     optional

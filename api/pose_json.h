@@ -1,5 +1,5 @@
-// Poses as JSON (api.md "Poses"): parsing every accepted form with field-precise errors, and the
-// output shape of X and Y in the calibration document.
+// Poses as JSON (docs/conventions.md "Pose forms"): parsing every accepted form with field-precise
+// errors, and the output shape of X and Y in the calibration document.
 //
 // Errors are Error::InvalidInput(path, message) where `path` is a JSON pointer (RFC 6901) to the
 // offending field, e.g. "/pairs/3/robot/matrix/1/2", and the message says the reason in plain
@@ -18,7 +18,7 @@
 namespace handeye {
 
 struct PoseParseOptions {
-  // Accept a quaternion of any non-zero norm and normalise it (api.md's `normalize` option);
+  // Accept a quaternion of any non-zero norm and normalise it (the `normalize` option);
   // otherwise its norm must be within `tolerance` of 1.
   bool normalize_quaternion = false;
   // For |RᵀR - I|, |det R - 1|, the matrix's last row and | |q| - 1 |.

@@ -8,7 +8,7 @@
 // OpenCV's inputs per stop: R/t_gripper2base = the robot pose G_i = T_base_flange, R/t_target2cam =
 // the camera pose C_i = T_cam_target; its output cam2gripper is our eye-in-hand X = T_flange_cam.
 // OpenCV forms motions over all pairs i < j, as A = inv(G_j) G_i and B = C_j inv(C_i) (the inverses
-// of our A_ij, B_ij; algorithms.md section 1).
+// of our A_ij, B_ij; docs/conventions.md "Motions").
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -33,10 +33,10 @@ struct ReferenceRun {
   double max_tilt_deg;  // flange orientation spread: relative rotations up to about twice this
 };
 
-// Moderate noise (the realistic figures of algorithms.md section 7). Tilts up to 40° keep every
-// relative rotation under 120°, where OpenCV's rot2quat takes its trace > 0 branch (q0 > 0 for both
-// sides of every motion); the wide run reaches past 120° (its other branches) but stays under 150°,
-// well away from the near-180° motions where OpenCV 4.6's sign handling fails.
+// Moderate noise (the realistic cell of docs/conventions.md "Simulation scenarios"). Tilts up to
+// 40° keep every relative rotation under 120°, where OpenCV's rot2quat takes its trace > 0 branch
+// (q0 > 0 for both sides of every motion); the wide run reaches past 120° (its other branches) but
+// stays under 150°, well away from the near-180° motions where OpenCV 4.6's sign handling fails.
 constexpr ReferenceRun kRuns[] = {
     {"eye_in_hand_8_stops", 101u, 8, 40.0},
     {"eye_in_hand_10_stops", 202u, 10, 40.0},

@@ -1,4 +1,4 @@
-// handeyed: the hand-eye calibration daemon (api.md "Binaries").
+// handeyed: the hand-eye calibration daemon (README "Configuration").
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <spdlog/pattern_formatter.h>

@@ -1,4 +1,4 @@
-// Sessions, pairs and solves as JSON (api.md "HTTP API"). Lives in server/ because it joins the
+// Sessions, pairs and solves as JSON (api/openapi.yaml). Lives in server/ because it joins the
 // API's JSON conventions to the store's records.
 #pragma once
 

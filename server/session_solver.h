@@ -24,7 +24,8 @@ SolverInput ToSolverInput(const std::vector<storage::PairRecord>& records);
 CalibrationOptions OptionsFor(const storage::Session& session,
                               const storage::SolverSettings& settings);
 
-// Readiness (algorithms.md section 5) of the included pairs with the session's thresholds.
+// Readiness (docs/conventions.md "When a solve is possible") of the included pairs with the
+// session's thresholds.
 Diagnostics Readiness(const storage::Session& session, const SolverInput& input);
 
 struct SolveOutcome {

@@ -1,5 +1,5 @@
-// CDQ: Daniilidis 1999, "Hand-eye calibration using dual quaternions" (IJRR 18(3)); algorithms.md
-// section 3. Per motion the 6x8 block
+// CDQ: Daniilidis 1999, "Hand-eye calibration using dual quaternions" (IJRR 18(3));
+// docs/conventions.md "Methods". Per motion the 6x8 block
 //     S_i = [[av-bv,   [av+bv]x,   0,     0       ],
 //            [a'v-b'v, [a'v+b'v]x, av-bv, [av+bv]x]]
 // on the unknown (q0, qv, q'0, q'v); the solution lies in the span of the last two right singular

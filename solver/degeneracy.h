@@ -1,5 +1,5 @@
-// When a solve is possible (algorithms.md section 5): the usability filter and the diagnostics
-// that say, in words a person can act on, what motion is missing.
+// When a solve is possible (docs/conventions.md "When a solve is possible"): the usability filter
+// and the diagnostics that say, in words a person can act on, what motion is missing.
 #pragma once
 
 #include <span>

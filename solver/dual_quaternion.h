@@ -1,4 +1,5 @@
-// Unit dual quaternions for rigid transforms (algorithms.md section 1).
+// Unit dual quaternions for rigid transforms (docs/conventions.md "Quaternions and dual
+// quaternions").
 //
 // For (R, t): real part q = quat(R) (Hamilton, w first), dual part q' = 1/2 (0, t) ⊗ q.
 // Back: t = 2 vec(q' ⊗ conj(q)). Then q·q' = 0 always holds.

@@ -11,7 +11,7 @@
 namespace handeye {
 
 enum class Method {
-  kIdq,         // improved dual quaternion (the paper's method), algorithms.md section 2
+  kIdq,         // improved dual quaternion (the paper's method), docs/conventions.md "Methods"
   kCdq,         // Daniilidis 1999, section 3
   kTsaiLenz,    // Tsai–Lenz 1989, the paper's "linear decoupled" baseline (LCM)
   kParkMartin,  // Park–Martin 1994

@@ -1,4 +1,4 @@
-// IDQ: the improved dual-quaternion method of the source paper (algorithms.md section 2).
+// IDQ: the improved dual-quaternion method of the source paper (docs/conventions.md "Methods").
 //
 //   1. Real part: q = the unit vector minimising |L q|, L = [K(a_i, b_i)] stacked (4n x 4, scalar
 //      parts included): the right singular vector of its smallest singular value.

@@ -1,5 +1,6 @@
-// Motions as sign-normalised unit dual quaternion pairs, and the paper's K block (algorithms.md
-// sections 1 and 2). Both dual-quaternion methods and Tsai–Lenz read motions through this.
+// Motions as sign-normalised unit dual quaternion pairs, and the paper's K block
+// (docs/conventions.md "Quaternions and dual quaternions", "Motions"). Both dual-quaternion methods
+// and Tsai–Lenz read motions through this.
 #pragma once
 
 #include <span>

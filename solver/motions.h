@@ -1,4 +1,4 @@
-// Pose pairs and the relative motions A X = X B formed from them (algorithms.md section 1).
+// Pose pairs and the relative motions A X = X B formed from them (docs/conventions.md "Motions").
 #pragma once
 
 #include <span>

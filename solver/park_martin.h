@@ -1,5 +1,5 @@
-// Park–Martin 1994 rotation (algorithms.md section 3) and the least-squares translation shared by
-// the decoupled methods.
+// Park–Martin 1994 rotation (docs/conventions.md "Methods") and the least-squares translation
+// shared by the decoupled methods.
 #pragma once
 
 #include <span>

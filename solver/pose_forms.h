@@ -1,6 +1,6 @@
-// The rotation and pose forms clients send (api.md "Poses"): Euler sequences and robot vendor
-// formats, converted to and from the solver's Pose. Pure mathematics: parsing of the short names
-// is here, everything JSON is in api/pose_json.h.
+// The rotation and pose forms clients send (docs/conventions.md "Pose forms"): Euler sequences and
+// robot vendor formats, converted to and from the solver's Pose. Pure mathematics: parsing of the
+// short names is here, everything JSON is in api/pose_json.h.
 //
 // Euler convention (the widely used rule, as in SciPy): the sequence names three axes; upper case
 // is intrinsic (rotating axes), lower case extrinsic (fixed axes). For angles (a, b, c):
@@ -52,7 +52,7 @@ Eigen::Matrix3d RotationFromEuler(const EulerSequence& sequence, const Eigen::Ve
 // extrinsic one) is set to 0. RotationFromEuler of the result is R in every case.
 Eigen::Vector3d EulerFromRotation(const EulerSequence& sequence, const Eigen::Matrix3d& R);
 
-// Robot controller pose formats (api.md). Each fixes its own units:
+// Robot controller pose formats (docs/conventions.md "Pose forms"). Each fixes its own units:
 //   kUr      [x, y, z, rx, ry, rz]     metres, rotation vector in rad
 //   kKuka    [X, Y, Z, A, B, C]        mm, degrees, R = Rz(A) Ry(B) Rx(C)
 //   kAbb     [x, y, z, q1, q2, q3, q4] mm, unit quaternion scalar first (q1 = w)
@@ -64,7 +64,7 @@ inline constexpr std::array<VendorFormat, 5> kAllVendorFormats = {
     VendorFormat::kUr, VendorFormat::kKuka, VendorFormat::kAbb, VendorFormat::kFanuc,
     VendorFormat::kYaskawa};
 
-// "ur", "kuka", "abb", "fanuc", "yaskawa" (lower case only, as in api.md).
+// "ur", "kuka", "abb", "fanuc", "yaskawa" (lower case only, as in the API).
 Result<VendorFormat> ParseVendorFormat(std::string_view name);
 std::string VendorFormatName(VendorFormat format);
 // Number of values of the format: 7 for abb, 6 for the others.

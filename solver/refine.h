@@ -33,7 +33,7 @@ namespace handeye {
 
 // Standard deviations per axis of the pose errors. Only their ratios shape the estimate; their
 // overall size is rescaled from the residuals when RefineOptions::estimate_scale is set. The
-// defaults are a typical industrial cell (algorithms.md section 7).
+// defaults are a typical industrial cell (docs/conventions.md "Simulation scenarios").
 struct NoiseModel {
   double robot_rotation_deg = 0.02;
   double robot_translation_m = 0.2e-3;

@@ -1,5 +1,5 @@
-// Residuals of an estimate of X (algorithms.md section 4): per motion, per pose, and summaries.
-// Rotations in degrees, lengths in metres (the API converts to the session's unit).
+// Residuals of an estimate of X (docs/conventions.md "Residuals"): per motion, per pose, and
+// summaries. Rotations in degrees, lengths in metres (the API converts to the session's unit).
 #pragma once
 
 #include <span>

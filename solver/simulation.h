@@ -43,13 +43,13 @@ struct SimulatedRun {
 
 SimulatedRun SimulateRun(const RunScenario& scenario, Rng& rng);
 
-// The realistic cell of algorithms.md section 7: camera noise 0.1° / 0.5 mm, robot noise
-// 0.02° / 0.2 mm per axis.
+// The realistic cell of docs/conventions.md "Simulation scenarios": camera noise 0.1° / 0.5 mm,
+// robot noise 0.02° / 0.2 mm per axis.
 RunScenario RealisticCellScenario(Configuration configuration, int stops = 15);
 
-// The paper's protocol (algorithms.md section 6): N motions B_i with random axes, rotation angle up
-// to 30°, translation up to 50 mm per axis; A_i = X B_i inv(X); Gaussian noise on B only: rotation
-// σ = 0.01·d deg, translation σ = 0.02·d mm per axis.
+// The paper's protocol (docs/conventions.md "Simulation scenarios"): N motions B_i with random
+// axes, rotation angle up to 30°, translation up to 50 mm per axis; A_i = X B_i inv(X); Gaussian
+// noise on B only: rotation σ = 0.01·d deg, translation σ = 0.02·d mm per axis.
 struct PaperMotions {
   Pose X;
   std::vector<Motion> motions;

@@ -35,7 +35,8 @@ std::optional<Configuration> ParseConfiguration(std::string_view name);
 std::string_view PairingName(Pairing pairing);  // "all" | "consecutive"
 std::optional<Pairing> ParsePairing(std::string_view name);
 
-// The session's default solver choice (api.md `solver`), as the API spells it.
+// The session's default solver choice (schema SolverSettings in api/openapi.yaml), as the API
+// spells it.
 struct SolverSettings {
   std::string method = "idq";             // "idq" | "cdq" | "tsai" | "park"
   std::string translation_norm = "linf";  // "linf" | "l2"
@@ -43,7 +44,8 @@ struct SolverSettings {
   std::string options_json = "{}";  // free-form further options, a JSON object (schema v2)
 };
 
-// When the daemon solves by itself (algorithms.md section 5 for the thresholds).
+// When the daemon solves by itself (docs/conventions.md "When a solve is possible" for the
+// thresholds).
 struct AutoSolveSettings {
   bool enabled = true;
   double min_rotation_deg = 5.0;
@@ -110,7 +112,7 @@ struct NewSolve {
   SolveTrigger trigger = SolveTrigger::kManual;
   std::string method;               // "idq", ...
   std::string options_json = "{}";  // the options the solve ran with, a JSON object
-  std::string calibration_json;     // the calibration document (api.md)
+  std::string calibration_json;     // schema Calibration in api/openapi.yaml
   // When set, the session's state and reason are updated in the same transaction.
   std::optional<SessionState> new_state;
   std::string new_state_reason;

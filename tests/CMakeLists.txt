@@ -103,3 +103,6 @@ add_test(NAME dockerfile_lint_test
                  ${PROJECT_SOURCE_DIR}/deploy/Dockerfile ${PROJECT_BINARY_DIR})
 set_tests_properties(dockerfile_lint_test PROPERTIES TIMEOUT 180)
 
+# Every Markdown document (and docs/conventions.md section) a source file cites is in the repository.
+add_test(NAME doc_references_test
+         COMMAND ${PROJECT_SOURCE_DIR}/deploy/check-doc-refs.sh ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,7 @@
 // The real `handeyed` binary for integration tests: started on an ephemeral loopback port with a
 // database in a temporary directory, stopped with a signal, restarted on the same database; an
 // HTTP client helper that answers status, headers and the parsed JSON body. Pose pairs in every
-// pose form of api.md come with it (daemon_poses.h).
+// pose form of docs/conventions.md come with it (daemon_poses.h).
 #pragma once
 
 #include <arpa/inet.h>
@@ -61,7 +61,8 @@ struct HttpReply {
     const auto it = headers.find(name);
     return it == headers.end() ? "" : it->second;
   }
-  // A problem+json document as api.md describes it, with `status` equal to the HTTP status.
+  // A problem+json document as api/openapi.yaml describes it, with `status` equal to the HTTP
+  // status.
   ::testing::AssertionResult IsProblem(int expected_status) const {
     if (status != expected_status) {
       return ::testing::AssertionFailure()

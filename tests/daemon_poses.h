@@ -1,10 +1,11 @@
-// Pose pairs written in every pose form of api.md (matrix, quaternions, rotation vector, Euler,
-// units overridden per pose, vendor formats), for the daemon integration tests.
+// Pose pairs written in every pose form of docs/conventions.md (matrix, quaternions, rotation
+// vector, Euler, units overridden per pose, vendor formats), for the daemon integration tests.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "matrix_json.h"
 #include "solver/geometry.h"
 #include "solver/motions.h"
 #include "solver/pose_forms.h"
@@ -143,14 +144,6 @@ inline json PairJson(const PosePair& pair, PoseForm form = PoseForm::kMatrix,
               {"camera", PoseJson(pair.T_cam_target, form)}};
   if (!id.empty()) out["id"] = id;
   return out;
-}
-
-// X from a calibration document's {"matrix": ...}, translation in the document's unit.
-inline Pose PoseFromMatrixJson(const json& matrix) {
-  Pose T = Pose::Identity();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = matrix.at(r).at(c).get<double>();
-  return T;
 }
 
 }  // namespace handeye::testing

@@ -1,4 +1,4 @@
-// IDQ against an independent implementation of algorithms.md section 2, written here from the
+// IDQ against an independent implementation of docs/conventions.md "Methods", written here from the
 // formulas alone: K from its printed block form, the rotation by an SVD of the stacked L, and the
 // L∞ step by enumerating the vertices of the Chebyshev problem instead of a simplex solver.
 #include <gtest/gtest.h>
@@ -120,7 +120,7 @@ TEST_P(IdqReference, XAndTauAgreeWithIndependentImplementationOnNoisyData) {
     EXPECT_TRUE(testing::PosesNear(ours->X, reference.X, 1e-6, 1e-6)) << "seed " << seed;
     EXPECT_NEAR(ours->tau, reference.tau, 1e-6 * std::max(1.0, reference.tau)) << "seed " << seed;
     EXPECT_GT(reference.tau, 1e-6) << "noisy data must give a positive τ";
-    // Sanity: near the truth (L∞ on 5 noisy stops is centimetre-level, algorithms.md section 7).
+    // Sanity: near the truth (L∞ on 5 noisy stops is centimetre-level).
     EXPECT_TRUE(testing::PosesNear(ours->X, run.X, DegToRad(2.0), 0.05));
   }
 }

@@ -1,5 +1,6 @@
 // The embedded OpenAPI document (api/openapi_document.h): it is api/openapi.yaml byte for byte,
-// an OpenAPI 3.1 document, and it describes every route of the HTTP contract (api.md) and method.
+// an OpenAPI 3.1 document, and it describes every route of the HTTP contract (the README's API
+// overview) and method.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -18,7 +19,7 @@ struct Route {
   std::vector<std::string_view> methods;
 };
 
-// Every route of api.md, with the methods it answers.
+// Every route of the HTTP contract, with the methods it answers.
 const std::vector<Route> kRoutes = {
     {"/v1/sessions", {"get", "post"}},
     {"/v1/sessions/{id}", {"get", "delete"}},

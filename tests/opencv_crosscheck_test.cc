@@ -223,7 +223,8 @@ TEST(OpenCvCrossCheck, FixtureIsWhatTheGeneratorWrites) {
   for (const nlohmann::json& run : fixture.at("runs")) {
     EXPECT_EQ(run.at("robot_T_base_flange").size(), run.at("stops").get<std::size_t>());
     EXPECT_EQ(run.at("camera_T_cam_target").size(), run.at("stops").get<std::size_t>());
-    // Kept away from 180°, where OpenCV 4.6's quaternion sign handling fails (algorithms.md §1).
+    // Kept away from 180°, where OpenCV 4.6's quaternion sign handling fails (docs/conventions.md
+    // "Motions").
     EXPECT_LT(run.at("max_relative_rotation_deg").get<double>(), 150.0);
     if (IsWide(run)) continue;
     // The data are noisy: OpenCV's methods do not all coincide with the truth or with each other.

@@ -1,9 +1,9 @@
-// The real data sets of ../shared/data (physical robots): the L2 methods land near the published X.
-// The sets are read from ../shared, which a user's clone does not have: the tests skip there.
-#include <gtest/gtest.h>
+// Real data (physical robots): the methods land near the published or independent X. The ETH set
+// is in the repository and always runs; the GPL sets are optional (real_data.h) and skip, saying
+// so, where they are absent.
+#include "real_data.h"
 
-#include <fstream>
-#include <nlohmann/json.hpp>
+#include <gtest/gtest.h>
 
 #include "solver/calibrate.h"
 #include "test_support.h"
@@ -11,48 +11,25 @@
 namespace handeye {
 namespace {
 
-Pose PoseFromRows(const nlohmann::json& rows) {
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) M(r, c) = rows.at(r).at(c).get<double>();
-  Pose T = Pose::Identity();
-  T.matrix() = M;
-  return T;
-}
-
-struct RealSet {
-  Configuration configuration;
-  std::vector<PosePair> pairs;
-  Pose reference_X;
-};
-
-// Loads ../shared/data/<folder>/pairs.json; false when it is absent.
-bool LoadRealSet(const std::string& folder, RealSet* set) {
-  const std::string path = testing::SharedDataFile(folder + "/pairs.json");
-  if (path.empty()) return false;
-  std::ifstream file(path);
-  const nlohmann::json doc = nlohmann::json::parse(file);
-  set->configuration = doc.at("configuration") == "eye_to_hand" ? Configuration::kEyeToHand
-                                                                : Configuration::kEyeInHand;
-  for (std::size_t k = 0; k < doc.at("robot_poses").size(); ++k) {
-    set->pairs.push_back({PoseFromRows(doc["robot_poses"][k]), PoseFromRows(doc["camera_poses"][k]),
-                          static_cast<int>(k)});
-  }
-  set->reference_X = PoseFromRows(doc.at("reference_X").at("matrix"));
-  return true;
-}
-
 struct PublishedCase {
   const char* folder;
   double rotation_tol_deg;  // the acceptance bounds of the issue
   double translation_tol_m;
 };
 
+constexpr char kEthSet[] = "ethz_sr300_eye_in_hand";  // bundled: never skips
+
+// The bundled set, or an optional one (nothing when absent).
+std::optional<testing::RealSet> LoadSet(const std::string& folder) {
+  return folder == kEthSet ? testing::LoadEthSet() : testing::LoadOptionalSet(folder);
+}
+
 class PublishedX : public ::testing::TestWithParam<PublishedCase> {};
 
 TEST_P(PublishedX, L2MethodsLandNearThePublishedX) {
-  RealSet set;
-  if (!LoadRealSet(GetParam().folder, &set)) GTEST_SKIP() << "../shared/data is absent";
+  const std::optional<testing::RealSet> loaded = LoadSet(GetParam().folder);
+  if (!loaded) GTEST_SKIP() << testing::OptionalSetSkip(GetParam().folder);
+  const testing::RealSet& set = *loaded;
   struct L2Method {
     Method method;
     TranslationNorm norm;
@@ -72,23 +49,50 @@ TEST_P(PublishedX, L2MethodsLandNearThePublishedX) {
     const double dt = testing::TranslationError(result->estimate.X, set.reference_X);
     EXPECT_LE(dr, GetParam().rotation_tol_deg) << MethodName(m.method);
     EXPECT_LE(dt, GetParam().translation_tol_m) << MethodName(m.method);
-    std::printf("  %-28s %-5s %7.3f deg %7.2f mm from the published X\n", GetParam().folder,
+    std::printf("  %-28s %-5s %7.3f deg %7.2f mm from the reference X\n", GetParam().folder,
                 MethodName(m.method), dr, dt * 1e3);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Sets, PublishedX,
-                         ::testing::Values(PublishedCase{"visp_franka_eye_in_hand", 0.1, 1e-3},
+                         // ETH: no published X; the independent X of tests/data, from which
+                         // OpenCV 4.6's methods land up to 0.17° / 2.7 mm.
+                         ::testing::Values(PublishedCase{kEthSet, 0.25, 4e-3},
+                                           PublishedCase{"visp_franka_eye_in_hand", 0.1, 1e-3},
                                            PublishedCase{"visp_franka_eye_to_hand", 0.3, 2.5e-3}),
                          [](const ::testing::TestParamInfo<PublishedCase>& param_info) {
                            return std::string(param_info.param.folder);
                          });
 
+// The default solve (IDQ, then the robust refinement) on the bundled set: near the independent X
+// and a small share of stops flagged. The refinement is another estimator (absolute poses,
+// weighted, robust) on streams that were not synchronised (residuals ~0.75° per motion), so it
+// may sit further from the closed-form X than the closed forms sit from each other (0.17° /
+// 2.7 mm): twice that is allowed, still far below a wrong solve (degrees, centimetres).
+TEST(RealData, RefinedSolveOnTheBundledSetIsNearTheIndependentX) {
+  const testing::RealSet set = testing::LoadEthSet();
+  ASSERT_EQ(set.pairs.size(), 169u);
+  const Result<Calibration> result = Calibrate(set.pairs, CalibrationOptions{});
+  ASSERT_TRUE(result.ok()) << result.error().ToString();
+  ASSERT_TRUE(result->refinement.has_value());
+  const double dr = RadToDeg(testing::RotationError(result->estimate.X, set.reference_X));
+  const double dt = testing::TranslationError(result->estimate.X, set.reference_X);
+  std::printf("  refined: %.3f deg %.2f mm from the independent X; motion rotation rms %.3f deg\n",
+              dr, dt * 1e3, result->residuals.summary.motion_rotation_deg.rms);
+  EXPECT_LE(dr, 0.5);
+  EXPECT_LE(dt, 8e-3);
+  int outliers = 0;
+  for (const PoseResidual& r : result->residuals.per_pose) outliers += r.outlier;
+  EXPECT_LT(outliers, 169 / 10);
+}
+
 TEST(RealData, IdqLinfIsTheChebyshevOptimumOnRealData) {
   // The paper's own method on the eye-to-hand set with relative rotations up to 175°: it must still
-  // give a sensible X (algorithms.md section 7 reports 2–32 mm from the published X for L∞).
-  RealSet set;
-  if (!LoadRealSet("visp_franka_eye_to_hand", &set)) GTEST_SKIP() << "../shared/data is absent";
+  // give a sensible X (an independent reproduction found 2–32 mm from the published X for L∞).
+  const std::optional<testing::RealSet> loaded =
+      testing::LoadOptionalSet("visp_franka_eye_to_hand");
+  if (!loaded) GTEST_SKIP() << testing::OptionalSetSkip("visp_franka_eye_to_hand");
+  const testing::RealSet& set = *loaded;
   CalibrationOptions options;
   options.refine = false;  // the closed form itself (refinement is tested in refine_test)
   options.configuration = set.configuration;
@@ -100,8 +104,10 @@ TEST(RealData, IdqLinfIsTheChebyshevOptimumOnRealData) {
 }
 
 TEST(RealData, Ur5eBadStopsStandOutInThePerPoseResiduals) {
-  RealSet set;
-  if (!LoadRealSet("jih189_ur5e_eye_in_hand", &set)) GTEST_SKIP() << "../shared/data is absent";
+  const std::optional<testing::RealSet> loaded =
+      testing::LoadOptionalSet("jih189_ur5e_eye_in_hand");
+  if (!loaded) GTEST_SKIP() << testing::OptionalSetSkip("jih189_ur5e_eye_in_hand");
+  const testing::RealSet& set = *loaded;
   CalibrationOptions options;
   options.refine = false;  // the closed form itself (refinement is tested in refine_test)
   options.method = Method::kParkMartin;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/calibration_json.h"
+#include "real_data.h"
 #include "solver/calibrate.h"
 #include "solver/idq.h"
 #include "solver/simulation.h"
@@ -322,25 +323,15 @@ TEST(RefinePipeline, DocumentCarriesBothEstimatesAndTheUncertainty) {
   EXPECT_TRUE(closed["uncertainty"].is_null());
 }
 
-// ---------------------------------------------------------------- the UR5e set (../shared/data)
-
-Pose PoseFromRows(const nlohmann::json& rows) {
-  Pose T = Pose::Identity();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = rows.at(r).at(c).get<double>();
-  return T;
-}
+// ---------------------------------------------------------------- the UR5e set (optional data)
 
 TEST(RefineRealData, Ur5eBadStopsAreFlaggedAndXMovesTowardTheCleanSolve) {
-  const std::string path = testing::SharedDataFile("jih189_ur5e_eye_in_hand/pairs.json");
-  if (path.empty()) GTEST_SKIP() << "../shared/data is absent";
-  std::ifstream file(path);
-  const nlohmann::json doc = nlohmann::json::parse(file);
-  std::vector<PosePair> pairs, clean;
-  for (std::size_t k = 0; k < doc.at("robot_poses").size(); ++k) {
-    pairs.push_back({PoseFromRows(doc["robot_poses"][k]), PoseFromRows(doc["camera_poses"][k]),
-                     static_cast<int>(k)});
-    if (k != 4 && k != 6) clean.push_back(pairs.back());
+  const std::optional<testing::RealSet> set = testing::LoadOptionalSet("jih189_ur5e_eye_in_hand");
+  if (!set) GTEST_SKIP() << testing::OptionalSetSkip("jih189_ur5e_eye_in_hand");
+  const std::vector<PosePair>& pairs = set->pairs;
+  std::vector<PosePair> clean;
+  for (const PosePair& pair : pairs) {
+    if (pair.index != 4 && pair.index != 6) clean.push_back(pair);
   }
   CalibrationOptions options;
   const Result<Calibration> all = Calibrate(pairs, options);

@@ -43,12 +43,6 @@ inline ::testing::AssertionResult PosesNear(const Pose& estimate, const Pose& tr
          << "), translation error " << dt << " m (tolerance " << translation_tol_m << ")";
 }
 
-// The shared real data sets (../shared/data), or "" when this checkout has none.
-inline std::string SharedDataFile(const std::string& relative) {
-  const std::filesystem::path path = std::filesystem::path(HANDEYE_SHARED_DATA_DIR) / relative;
-  return std::filesystem::exists(path) ? path.string() : std::string();
-}
-
 inline const char* ConfigurationLabel(Configuration configuration) {
   return configuration == Configuration::kEyeInHand ? "EyeInHand" : "EyeToHand";
 }

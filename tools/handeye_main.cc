@@ -1,4 +1,4 @@
-// handeye: the command-line tool (api.md "Binaries").
+// handeye: the command-line tool (docs/conventions.md "Documents and the command line").
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>

@@ -227,7 +227,8 @@ int RunPaperExperiments(const PaperExperimentOptions& options, std::ostream& log
   }
   const std::vector<PaperCellStats> cells = ComputePaperExperiments(options.trials, options.seed);
 
-  log << "Paper simulation protocol (algorithms.md section 6), seed " << options.seed << "\n\n";
+  log << "Paper simulation protocol (docs/conventions.md, Simulation scenarios), seed "
+      << options.seed << "\n\n";
   for (const ExperimentSpec& spec : kExperiments) {
     PrintSummary(cells, spec, options.trials, log);
     if (!WriteFile(dir / (std::string(spec.name) + ".csv"), CsvFor(cells, spec.name), log)) {

@@ -1,6 +1,6 @@
-// The source paper's simulation experiments (algorithms.md section 6), run against this project's
-// solvers: what `handeye simulate paper` calls. Writes one CSV per experiment and one SVG plot per
-// experiment and error kind, and prints a summary table.
+// The source paper's simulation experiments (docs/conventions.md "Simulation scenarios"), run
+// against this project's solvers: what `handeye simulate paper` calls. Writes one CSV per
+// experiment and one SVG plot per experiment and error kind, and prints a summary table.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,5 @@
-// `handeye solve`: dataset document in, calibration document out (api.md "Binaries").
+// `handeye solve`: dataset document in, calibration document out (docs/conventions.md "Documents
+// and the command line").
 #pragma once
 
 #include <iosfwd>
@@ -10,7 +11,7 @@
 
 namespace handeye {
 
-// Process exit statuses of `handeye solve`, fixed by api.md.
+// Process exit statuses of `handeye solve`, as docs/conventions.md states them.
 enum ExitStatus : int { kExitOk = 0, kExitBadInput = 2, kExitDegenerate = 3, kExitFailure = 1 };
 
 struct SolveCommandOptions {
