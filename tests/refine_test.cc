@@ -258,8 +258,10 @@ TEST(Refine, ThirtyStopsTiming) {
     best_ms = std::min(best_ms, r->duration_ms);
   }
   std::printf("  30 stops: refinement (robust stage, final stage, covariance) %.2f ms\n", best_ms);
+  // A guard against a gross regression only: speed is measured in bench/. About 10 ms alone, 121 ms
+  // measured on two cores at load 16 (seven builds at once); 1 s holds there with room.
 #if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
-  EXPECT_LT(best_ms, 50.0);
+  EXPECT_LT(best_ms, 1000.0);
 #endif
 }
 
