@@ -1,8 +1,8 @@
 // `handeye simulate scara` (issue 14): four-axis (SCARA) cells, eye-in-hand and eye-to-hand, the
-// realistic noise of algorithms.md section 7, stop counts from 5 to 30. For each the served
-// (refined) X's RMS error against the Cramér–Rao bound of the same problem, with a constraint on X,
-// on Y, and without (then only the part of X the data determine: the rotation and the translation
-// orthogonal to the axis). Writes scara.csv and two SVG plots, prints a summary.
+// realistic noise of docs/conventions.md "Simulation scenarios", stop counts from 5 to 30. For each
+// the served (refined) X's RMS error against the Cramér–Rao bound of the same problem, with a
+// constraint on X, on Y, and without (then only the part of X the data determine: the rotation and
+// the translation orthogonal to the axis). Writes scara.csv and two SVG plots, prints a summary.
 #pragma once
 
 #include <cstdint>
