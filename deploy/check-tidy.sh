@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Runs clang-tidy (.clang-tidy) over the project's own C++ sources in BUILD_DIR/compile_commands.json
+# (default build; configured by deploy/build.sh), one process per core; fails on any finding.
+# Arguments: file name patterns (regular expressions) to check only those, e.g. 'solver/'.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${BUILD_DIR:-build}
+if [ ! -f "$BUILD_DIR/compile_commands.json" ]; then
+  echo "no $BUILD_DIR/compile_commands.json: run ./deploy/build.sh first" >&2
+  exit 1
+fi
+# The project's sources: what git tracks, not generated files (the embedded UI and OpenAPI) or
+# the fuzz targets (clang-only flags).
+mapfile -t files < <(git ls-files '*.cc' | grep -v '^tests/fuzz/' | grep -E "${1:-.}")
+start=$(date +%s)
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+status=0
+printf '%s\n' "${files[@]}" |
+  xargs -P "$(nproc)" -n 4 clang-tidy -p "$BUILD_DIR" --quiet \
+    --extra-arg=-Wno-unknown-warning-option >"$log" 2>&1 || status=$?
+# clang-tidy prints "N warnings generated" for suppressed ones in system headers: only findings.
+grep -E 'warning:|error:' -A3 "$log" | grep -v 'warnings generated' || true
+if [ "$status" -ne 0 ] || grep -qE '(warning|error):' "$log"; then
+  echo "clang-tidy: findings in ${#files[@]} files ($(($(date +%s) - start)) s)" >&2
+  exit 1
+fi
+echo "clang-tidy: ${#files[@]} files clean in $(($(date +%s) - start)) s"
