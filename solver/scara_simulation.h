@@ -20,8 +20,8 @@ struct ScaraScenario {
 
 SimulatedRun SimulateScaraRun(const ScaraScenario& scenario, Rng& rng);
 
-// The realistic cell of docs/conventions.md "Simulation scenarios" on a SCARA: camera 0.1° / 0.5
-// mm, robot 0.02° / 0.2 mm per axis.
+// The realistic cell of docs/conventions.md "Simulation scenarios" on a SCARA: camera
+// 0.1° / 0.5 mm, robot 0.02° / 0.2 mm per axis.
 ScaraScenario RealisticScaraScenario(Configuration configuration, int stops = 15);
 
 }  // namespace handeye
