@@ -1,7 +1,12 @@
 #include "api/json_text.h"
 
 #include <cstdio>
+#include <memory>
 #include <optional>
+#include <set>
+#include <vector>
+
+#include "api/pose_json.h"
 
 namespace handeye {
 namespace {
@@ -83,6 +88,58 @@ std::optional<std::size_t> TooDeepAt(std::string_view text) {
   return std::nullopt;
 }
 
+// The JSON pointer of the first key that appears twice in one object, found while the document is
+// parsed (nlohmann's DOM would silently keep the last value: a client that sends "x" twice
+// could not tell which one counted). A parser callback: one frame per open object or array.
+class DuplicateKeyFinder {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, const json& parsed) {
+    if (duplicate) return true;
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        frames_.push_back({event == json::parse_event_t::object_start, {}, "", 0});
+        break;
+      case json::parse_event_t::key: {
+        Frame& frame = frames_.back();
+        frame.key = parsed.get<std::string>();
+        if (!frame.keys.insert(frame.key).second) duplicate = Path();
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        ElementDone();
+        break;
+      case json::parse_event_t::value:
+        ElementDone();
+        break;
+    }
+    return true;
+  }
+
+  std::optional<std::string> duplicate;
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;        // objects: the member being read
+    std::size_t index = 0;  // arrays: the element being read
+  };
+  void ElementDone() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  std::string Path() const {
+    std::string path;
+    for (const Frame& frame : frames_) {
+      path = frame.object ? JsonPointerChild(path, frame.key) : JsonPointerChild(path, frame.index);
+    }
+    return path;
+  }
+  std::vector<Frame> frames_;
+};
+
 // Length of the well-formed UTF-8 sequence starting at s[i] (Unicode 15, table 3-7), 0 if the
 // byte there starts none.
 std::size_t Utf8SequenceLength(std::string_view s, std::size_t i) {
@@ -119,8 +176,20 @@ Result<json> ParseJsonText(std::string_view text) {
                                        ": nested deeper than " + std::to_string(kMaxJsonDepth) +
                                        " levels");
   }
-  json doc = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
-  if (!doc.is_discarded()) return doc;
+  auto finder = std::make_shared<DuplicateKeyFinder>();  // the callback is copied
+  json doc = json::parse(
+      text.begin(), text.end(),
+      [finder](int depth, json::parse_event_t event, json& parsed) {
+        return (*finder)(depth, event, parsed);
+      },
+      /*allow_exceptions=*/false);
+  if (!doc.is_discarded()) {
+    if (finder->duplicate) {
+      return Error::InvalidInput(EscapeInvalidUtf8(*finder->duplicate),
+                                 "duplicate key: this member appears more than once in its object");
+    }
+    return doc;
+  }
   ErrorLocator locator;
   json::sax_parse(text.begin(), text.end(), &locator);
   if (locator.message.empty()) return Error::InvalidInput("", "invalid JSON");  // not expected

@@ -21,7 +21,9 @@ inline constexpr int kMaxJsonDepth = 64;
 // the reason and the byte position, e.g. "invalid JSON at byte 31: number out of range: '1e400'",
 // "invalid JSON at byte 9 (line 1, column 9): syntax error while parsing value - invalid literal;
 // last read: '\"name\":N'" or "invalid JSON at byte 65: nested deeper than 64 levels". Client bytes
-// quoted in the message are passed through EscapeInvalidUtf8. Never throws.
+// quoted in the message are passed through EscapeInvalidUtf8. A key that appears twice in one
+// object is an error too, with the JSON pointer of the second one as its path (the only error
+// with a non-empty path: the text is JSON, but not an unambiguous document). Never throws.
 Result<nlohmann::json> ParseJsonText(std::string_view text);
 
 // `text` with every byte that is not part of a well-formed UTF-8 sequence (RFC 3629: no overlong

@@ -68,10 +68,21 @@ info:
       before it is read and the connection closed: `Transfer-Encoding` together with
       `Content-Length`, or a `Content-Length` that is not one decimal number, gets `400`; a coding
       other than `chunked` gets `501`; more than 100 header fields get `431`; a body on a `GET`
-      gets `400`. A request with neither header has no body. Over plain HTTP a request must arrive
-      in bounded time, counted from its first byte: its headers within `--header-timeout` (10 s),
-      all of it within `--request-timeout` (60 s); a slower client gets `408` (problem
-      `request-timeout`) and the connection is closed.
+      gets `400`. A request with neither header has no body. Over HTTP and HTTPS alike a request
+      must arrive in bounded time, counted from its first byte: its headers (and, over HTTPS, the
+      TLS handshake) within `--header-timeout` (10 s), all of it within `--request-timeout`
+      (60 s); a slower client gets `408` (problem `request-timeout`) and the connection is closed.
+      An idle connection (no byte of a next request) is closed after 5 s; one client address may
+      hold at most `--max-connections-per-client` (256) open connections, beyond which a new one
+      is answered `503` (`too-many-connections`) and closed.
+    - Every request but `/healthz` and `/readyz` must name the daemon in its `Host` header
+      (`--allowed-hosts`), else `421`; a `POST`, `PATCH` or `DELETE` whose `Origin` header is not
+      the daemon's own (`http://` or `https://` and the `Host`) gets `403` (`cross-origin`).
+      Requests without `Origin` (curl, controllers, scripts) are not affected.
+    - A key that appears twice in one JSON object gets `422` naming the second one's JSON pointer
+      ("duplicate key"). Angles beyond ±1e4° (after unit conversion) get `422` at the component's
+      path, as translations beyond 1e4 m do. The session `name` is at most 200 characters
+      (Unicode code points, not bytes). The `Bearer` scheme is matched in any case.
     - Malformed JSON gets `400` whose `detail` says why and at which byte ("invalid JSON at byte 31:
       number out of range: '1e400'"); documents nested deeper than 64 levels are refused so.
       Translations beyond 10 km (1e4 m, after unit conversion) are rejected with `422` at the
@@ -148,6 +159,8 @@ paths:
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '422':
           $ref: '#/components/responses/UnprocessableEntity'
         '503':
@@ -177,6 +190,8 @@ paths:
           $ref: '#/components/responses/Forbidden'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '503':
           $ref: '#/components/responses/ServiceUnavailable'
 
@@ -211,6 +226,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '503':
           $ref: '#/components/responses/ServiceUnavailable'
     delete:
@@ -230,6 +247,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '503':
           $ref: '#/components/responses/ServiceUnavailable'
 
@@ -323,6 +342,8 @@ paths:
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '422':
           description: >-
             JSON request: a pair is invalid and nothing was stored (a problem whose `errors` name
@@ -363,6 +384,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '503':
           $ref: '#/components/responses/ServiceUnavailable'
 
@@ -407,6 +430,8 @@ paths:
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '422':
           $ref: '#/components/responses/UnprocessableEntity'
         '503':
@@ -459,6 +484,8 @@ paths:
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '422':
           $ref: '#/components/responses/UnprocessableEntity'
         '500':
@@ -495,6 +522,8 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         '409':
           $ref: '#/components/responses/NotReady'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '503':
           $ref: '#/components/responses/ServiceUnavailable'
 
@@ -525,6 +554,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '503':
           $ref: '#/components/responses/ServiceUnavailable'
 
@@ -551,6 +582,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '503':
           $ref: '#/components/responses/ServiceUnavailable'
 
@@ -683,6 +716,8 @@ paths:
           $ref: '#/components/responses/Forbidden'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
 
   /v1/openapi.yaml:
     get:
@@ -703,6 +738,8 @@ paths:
           $ref: '#/components/responses/Forbidden'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
 
   /:
     get:
@@ -723,6 +760,8 @@ paths:
                 type: string
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
 
   /ui/{file}:
     get:
@@ -765,6 +804,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
 
 components:
   securitySchemes:
@@ -883,7 +924,20 @@ components:
           schema:
             $ref: '#/components/schemas/Problem'
     Forbidden:
-      description: The token's role is too low for this operation.
+      description: >-
+        The token's role is too low for this operation (`forbidden`), or a state-changing request
+        (`POST`, `PATCH`, `DELETE`) carries an `Origin` that is not the daemon's own
+        (`cross-origin`: a page of another site).
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    MisdirectedRequest:
+      description: >-
+        The `Host` header names a host this daemon does not serve (`misdirected-request`): not
+        one of `--allowed-hosts` (default: `localhost`, `127.0.0.1`, `::1`, the listen address and
+        the machine's host name). A page that rebinds its own name to the daemon's address (DNS
+        rebinding) gets this. `/healthz` and `/readyz` answer whatever the `Host`.
       content:
         application/problem+json:
           schema:
@@ -962,7 +1016,9 @@ components:
     ServiceUnavailable:
       description: >-
         The database does not answer or is read-only (`storage-unavailable`, `read-only`; for
-        `/readyz`, `not-ready`). Nothing was stored; retry later.
+        `/readyz`, `not-ready`). Nothing was stored; retry later. Any request may also get `503`
+        `too-many-connections` (and the connection closed) when its client address already holds
+        `--max-connections-per-client` (256) open connections.
       content:
         application/problem+json:
           schema:
@@ -983,7 +1039,8 @@ components:
             `bad-request`, `unauthorized`, `forbidden`, `not-found`, `method-not-allowed`,
             `not-ready`, `payload-too-large`, `unsupported-media-type`, `invalid-input`,
             `storage-full`, `storage-unavailable`, `read-only`, `solve-failed`,
-            `header-fields-too-large`, `uri-too-long`, `not-implemented`, ...
+            `header-fields-too-large`, `uri-too-long`, `not-implemented`, `request-timeout`,
+            `misdirected-request`, `cross-origin`, `too-many-connections`, ...
           examples: [https://handeye.dev/problems/not-ready]
         title:
           type: string

@@ -48,6 +48,24 @@ Result<Pose> PoseWithinReach(const Eigen::Matrix3d& R, const Eigen::Vector3d& t_
   return MakePose(R, t_m);
 }
 
+// The largest angle accepted, in degrees: a pose states a few turns at most; beyond 1e4° a value
+// is garbage or a unit mix-up, and at 1e300° not one digit of the rotation is left.
+constexpr double kMaxAngleDeg = 1e4;
+
+// An error at angle_path(i) for the first of `radians` beyond kMaxAngleDeg.
+template <typename AnglePath>
+std::optional<Error> CheckAngles(const Eigen::Vector3d& radians, AnglePath angle_path) {
+  for (int i = 0; i < 3; ++i) {
+    const double degrees = RadToDeg(radians(i));
+    if (std::abs(degrees) > kMaxAngleDeg) {
+      const std::string angle = std::isfinite(degrees) ? "angle " + Num(degrees) + "°" : "angle";
+      return Error::InvalidInput(
+          angle_path(i), angle + " is beyond ±" + Num(kMaxAngleDeg) + "° (a wrong angle unit?)");
+    }
+  }
+  return std::nullopt;
+}
+
 // A rotation vector's matrix is NaN when its norm overflows (components near 1e308).
 std::optional<Error> CheckFinite(const Eigen::Matrix3d& R, const std::string& path) {
   if (R.allFinite()) return std::nullopt;
@@ -158,7 +176,13 @@ Result<Eigen::Matrix3d> ParseEuler(const json& j, const std::string& path, Angle
   if (!j.contains("angles")) return Error::InvalidInput(angles_path, "is required");
   auto angles = ReadVector3(j["angles"], angles_path);
   if (!angles) return angles.error();
-  return RotationFromEuler(*sequence, *angles * RadiansPer(angle_unit));
+  const Eigen::Vector3d radians = *angles * RadiansPer(angle_unit);
+  if (auto e = CheckAngles(radians, [&](int i) {
+        return JsonPointerChild(angles_path, static_cast<std::size_t>(i));
+      })) {
+    return *e;
+  }
+  return RotationFromEuler(*sequence, radians);
 }
 
 // {"matrix": 4x4}: translation in `length_unit`. Checked, never re-orthonormalised.
@@ -221,6 +245,12 @@ Result<Pose> ParseVendorPose(const json& j, const std::string& path,
     if (!q) return q.error();
     return PoseWithinReach(RotationFromQuat(*q), Eigen::Vector3d(v[0], v[1], v[2]) * 1e-3,
                            value_path);
+  }
+  const std::vector<double>& v = *values;  // x, y, z, then three angles (UR: rad, else deg)
+  const double radians_per = *format == VendorFormat::kUr ? 1.0 : DegToRad(1.0);
+  if (auto e = CheckAngles(Eigen::Vector3d(v[3], v[4], v[5]) * radians_per,
+                           [&](int i) { return value_path(i + 3); })) {
+    return *e;
   }
   const Pose T = PoseFromVendorValues(*format, *values);
   if (auto e = CheckFinite(T.linear(), values_path)) return *e;
@@ -295,6 +325,11 @@ Result<Pose> ParsePoseUnchecked(const json& j, const Units& defaults, const std:
   } else if (rotation == "rotation_vector") {
     auto v = ReadVector3(r, rotation_path);
     if (!v) return v.error();
+    if (auto e = CheckAngles(*v * RadiansPer(units.angle), [&](int i) {
+          return JsonPointerChild(rotation_path, static_cast<std::size_t>(i));
+        })) {
+      return *e;
+    }
     R = RotationFromRotationVector(*v * RadiansPer(units.angle));
     if (auto e = CheckFinite(*R, rotation_path)) return *e;
   } else {  // euler

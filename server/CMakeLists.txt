@@ -2,11 +2,13 @@
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 add_library(handeye_server
   config.cc
   daemon.cc
   deadline_server.cc
+  deadline_stream.cc
   handlers_ops.cc
   handlers_poses.cc
   handlers_sessions.cc
@@ -16,18 +18,21 @@ add_library(handeye_server
   guidance_settings.cc
   solved_model.cc
   http_util.cc
+  idle_connections.cc
+  request_guard.cc
   metrics.cc
   routes.cc
   session_json.cc
   session_solver.cc
   solve_scheduler.cc
   status_cache.cc
+  tls_session.cc
 )
 target_include_directories(handeye_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_server
   PUBLIC handeye_api handeye_storage handeye_openapi PkgConfig::HTTPLIB spdlog::spdlog
          nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE CLI11::CLI11 handeye_warnings)
+  PRIVATE OpenSSL::SSL CLI11::CLI11 handeye_warnings)
 
 add_executable(handeyed main.cc)
 target_link_libraries(handeyed PRIVATE handeye_server handeye_warnings)

@@ -1,6 +1,13 @@
 #include "server/config.h"
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -89,6 +96,10 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
         config->write_timeout_s = value.get<int>();
       else if (key == "keep_alive_max")
         config->keep_alive_max = value.get<int>();
+      else if (key == "max_connections_per_client")
+        config->max_connections_per_client = value.get<int>();
+      else if (key == "allowed_hosts")
+        config->allowed_hosts = value.get<std::vector<std::string>>();
       else if (key == "durability")
         config->durability = value.get<std::string>();
       else if (key == "insecure")
@@ -100,8 +111,11 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
       else if (key == "tokens") {
         config->tokens.clear();
         for (const json& t : value) {
-          config->tokens.push_back({t.at("token").get<std::string>(),
-                                    ParseRole(t.value("role", "read")), t.value("name", "")});
+          const std::string token = t.at("token").get<std::string>();
+          // An empty token would match an empty "Authorization: Bearer " header.
+          if (token.empty()) throw std::runtime_error("a token must not be empty");
+          config->tokens.push_back(
+              {token, ParseRole(t.value("role", "read")), t.value("name", "")});
         }
       } else {
         throw std::runtime_error("unknown key");
@@ -129,7 +143,39 @@ std::string FindConfigFile(int argc, char** argv) {
 }  // namespace
 
 bool IsLoopbackHost(const std::string& host) {
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+  if (host == "localhost") return true;
+  in_addr v4{};
+  if (inet_pton(AF_INET, host.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  in6_addr v6{};
+  if (inet_pton(AF_INET6, host.c_str(), &v6) != 1) return false;
+  if (IN6_IS_ADDR_LOOPBACK(&v6)) return true;
+  return IN6_IS_ADDR_V4MAPPED(&v6) && v6.s6_addr[12] == 127;
+}
+
+std::vector<std::string> AllowedHostNames(const ServerConfig& config) {
+  if (!config.allowed_hosts.empty()) return config.allowed_hosts;
+  std::vector<std::string> names = {"localhost", "127.0.0.1", "::1", config.host};
+  std::array<char, 256> name{};
+  if (gethostname(name.data(), name.size() - 1) == 0 && name[0] != '\0') {
+    names.emplace_back(name.data());
+  }
+  // A wildcard listener is reached at any of the machine's addresses.
+  ifaddrs* interfaces = nullptr;
+  if ((config.host == "0.0.0.0" || config.host == "::") && getifaddrs(&interfaces) == 0) {
+    for (const ifaddrs* it = interfaces; it != nullptr; it = it->ifa_next) {
+      if (it->ifa_addr == nullptr) continue;
+      const int family = it->ifa_addr->sa_family;
+      if (family != AF_INET && family != AF_INET6) continue;
+      std::array<char, NI_MAXHOST> address{};
+      const socklen_t length = family == AF_INET ? sizeof(sockaddr_in) : sizeof(sockaddr_in6);
+      if (getnameinfo(it->ifa_addr, length, address.data(), address.size(), nullptr, 0,
+                      NI_NUMERICHOST) == 0) {
+        names.emplace_back(address.data());
+      }
+    }
+    freeifaddrs(interfaces);
+  }
+  return names;
 }
 
 std::string ValidateServerConfig(const ServerConfig& config) {
@@ -152,6 +198,10 @@ std::string ValidateServerConfig(const ServerConfig& config) {
   }
   if (config.header_timeout_s < 1 || config.request_timeout_s < 1) {
     return "header and request timeouts must be at least 1 s";
+  }
+  if (config.max_connections_per_client < 1) return "max-connections-per-client must be at least 1";
+  for (const ApiToken& token : config.tokens) {
+    if (token.token.empty()) return "tokens: a token must not be empty";
   }
   return "";
 }
@@ -184,7 +234,8 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
                  "log_format, log_level, threads, solver_threads, solve_settle_ms, "
                  "solve_max_delay_ms, body_limit_bytes, "
                  "read_timeout_s, header_timeout_s, request_timeout_s, write_timeout_s, "
-                 "keep_alive_max, durability, insecure, tls_cert, "
+                 "keep_alive_max, max_connections_per_client, allowed_hosts, durability, "
+                 "insecure, tls_cert, "
                  "tls_key, tokens: [{token, role: read|write|admin, name}])")
       ->envname("HANDEYE_CONFIG");
   app.add_option("--log-format", config.log_format, "text or json (one JSON object per line)")
@@ -235,6 +286,16 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
   app.add_option("--write-timeout", config.write_timeout_s, "Seconds to write a response")
       ->envname("HANDEYE_WRITE_TIMEOUT")
       ->capture_default_str();
+  app.add_option("--max-connections-per-client", config.max_connections_per_client,
+                 "Open connections one client address may hold (503 beyond)")
+      ->envname("HANDEYE_MAX_CONNECTIONS_PER_CLIENT")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--allowed-hosts", config.allowed_hosts,
+                 "Host header names served, comma-separated (421 for others; * for any). "
+                 "Default: localhost, 127.0.0.1, ::1, the listen address, the host name")
+      ->envname("HANDEYE_ALLOWED_HOSTS")
+      ->delimiter(',');
   app.add_option("--durability", config.durability,
                  "full: every acknowledged pose survives a power cut; normal: survives a crash of "
                  "the daemon, not of the machine (faster)")

@@ -33,10 +33,12 @@ struct ServerConfig {
   int header_timeout_s = 10;   // request line and headers, from their first byte (408 after)
   int request_timeout_s = 60;  // the whole request, body included (408 after)
   int write_timeout_s = 10;
-  int keep_alive_max = 1000;        // requests per keep-alive connection
-  std::string durability = "full";  // full | normal (SQLite synchronous)
-  std::vector<ApiToken> tokens;     // empty: no authentication
-  bool insecure = false;            // allow a non-loopback listener without tokens
+  int keep_alive_max = 1000;               // requests per keep-alive connection
+  int max_connections_per_client = 256;    // open connections from one address (503 beyond)
+  std::vector<std::string> allowed_hosts;  // Host names served (421 else); empty: the defaults
+  std::string durability = "full";         // full | normal (SQLite synchronous)
+  std::vector<ApiToken> tokens;            // empty: no authentication
+  bool insecure = false;                   // allow a non-loopback listener without tokens
   std::string tls_cert;
   std::string tls_key;
   std::string config_file;
@@ -50,6 +52,13 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
 // "" when the configuration is usable, else why not (e.g. a public listener without tokens).
 std::string ValidateServerConfig(const ServerConfig& config);
 
+// True for "localhost" and for a numeric address in 127.0.0.0/8 or ::1 (also IPv4-mapped):
+// decided by the parsed address, so "127.0.0.1.example.invalid" is not loopback.
 bool IsLoopbackHost(const std::string& host);
+
+// The Host names a request may carry (request_guard.h): config.allowed_hosts, or when that is
+// empty the loopback names, the listen address (every interface address for 0.0.0.0 and ::) and
+// the machine's host name. "*" allows any.
+std::vector<std::string> AllowedHostNames(const ServerConfig& config);
 
 }  // namespace handeye

@@ -46,10 +46,7 @@ void Dashboard(DaemonContext&, const Request& req, Response& res) {
   if (!page) {
     return WriteProblem(res, 404, "not-found", "Not found", "the dashboard is not built in");
   }
-  // The page loads nothing from any other origin; say so to the browser too.
-  res.set_header("Content-Security-Policy",
-                 "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'; "
-                 "connect-src 'self'; frame-ancestors 'none'");
+  // Its Content-Security-Policy is set for every dashboard response (server/routes.cc).
   WriteUiAsset(*page, req, res);
 }
 

@@ -112,6 +112,10 @@ std::optional<json> ParseJsonBody(const httplib::Request& req, httplib::Response
 std::optional<json> ParseJsonOr400(std::string_view text, httplib::Response& res) {
   Result<json> parsed = ParseJsonText(text);
   if (parsed) return std::move(*parsed);
+  if (!parsed.error().path.empty()) {  // a duplicate key: valid JSON, an invalid document
+    WriteValidationError(res, parsed.error());
+    return std::nullopt;
+  }
   WriteProblem(res, 400, "bad-json", "Malformed JSON", parsed.error().message);
   return std::nullopt;
 }

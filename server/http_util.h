@@ -36,7 +36,7 @@ void WriteValidationErrors(httplib::Response& res, const nlohmann::json& errors)
 void WriteStorageError(httplib::Response& res, const storage::Status& status);
 
 // `text` as JSON (api/json_text.h), or 400 bad-json written, its detail the reason and the byte
-// position, and nullopt.
+// position (422 naming the key for a duplicate key), and nullopt.
 std::optional<nlohmann::json> ParseJsonOr400(std::string_view text, httplib::Response& res);
 
 // The request body as JSON. Writes 415 (content type not JSON) or 400 (syntax) and returns

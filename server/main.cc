@@ -4,19 +4,27 @@
 #include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 
 #include <algorithm>
+#include <array>
+#include <cerrno>
 #include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <string_view>
 #include <thread>
 
+#include "api/json_text.h"
 #include "server/config.h"
 #include "server/daemon.h"
 #include "server/deadline_server.h"
 #include "server/httplib_include.h"
+#include "server/tls_session.h"
 
 namespace {
 
@@ -37,6 +45,41 @@ class JsonStringMessage : public spdlog::custom_flag_formatter {
   }
 };
 
+// `%*` in the text pattern: the message with control characters and backslashes escaped (\n,
+// \r, \t, \\, \xNN) and invalid UTF-8 as \xNN, so that a client's bytes in a path or a name
+// can never start a line of their own (a forged log entry).
+class EscapedTextMessage : public spdlog::custom_flag_formatter {
+ public:
+  void format(const spdlog::details::log_msg& msg, const std::tm&,
+              spdlog::memory_buf_t& dest) override {
+    std::string text;
+    text.reserve(msg.payload.size());
+    for (const char c : std::string_view(msg.payload.data(), msg.payload.size())) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (c == '\\') {
+        text += "\\\\";
+      } else if (c == '\n') {
+        text += "\\n";
+      } else if (c == '\r') {
+        text += "\\r";
+      } else if (c == '\t') {
+        text += "\\t";
+      } else if (byte < 0x20 || byte == 0x7F) {
+        std::array<char, 5> escaped{};
+        std::snprintf(escaped.data(), escaped.size(), "\\x%02X", byte);
+        text += escaped.data();
+      } else {
+        text += c;
+      }
+    }
+    const std::string safe = handeye::EscapeInvalidUtf8(text);
+    dest.append(safe.data(), safe.data() + safe.size());
+  }
+  std::unique_ptr<custom_flag_formatter> clone() const override {
+    return std::make_unique<EscapedTextMessage>();
+  }
+};
+
 void SetUpLogging(const ServerConfig& config) {
   auto logger = spdlog::stderr_logger_mt("handeyed");
   auto formatter = std::make_unique<spdlog::pattern_formatter>(spdlog::pattern_time_type::utc);
@@ -44,7 +87,7 @@ void SetUpLogging(const ServerConfig& config) {
     formatter->add_flag<JsonStringMessage>('*').set_pattern(
         R"({"time":"%Y-%m-%dT%H:%M:%S.%eZ","level":"%l","logger":"%n","message":%*})");
   } else {
-    formatter->set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %l %v");
+    formatter->add_flag<EscapedTextMessage>('*').set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %l %*");
   }
   logger->set_formatter(std::move(formatter));
   logger->set_level(spdlog::level::from_str(config.log_level));
@@ -52,23 +95,37 @@ void SetUpLogging(const ServerConfig& config) {
   spdlog::set_default_logger(logger);
 }
 
-// Plain HTTP bounds the time a client may take to send a request (DeadlineServer); SSLServer
-// has its own socket loop, so with TLS only cpp-httplib's per-recv read timeout applies.
-std::unique_ptr<httplib::Server> MakeServer(const ServerConfig& config) {
-  if (config.tls_cert.empty()) {
-    const handeye::server::RequestDeadlines deadlines{
-        std::chrono::seconds(config.header_timeout_s),
-        std::chrono::seconds(config.request_timeout_s)};
-    return std::make_unique<handeye::server::DeadlineServer>(deadlines);
+// Plain HTTP and HTTPS alike bound the time a client may take to send a request, and hold idle
+// connections off the workers (DeadlineServer). nullptr when the TLS files do not load.
+std::unique_ptr<handeye::server::DeadlineServer> MakeServer(const ServerConfig& config) {
+  std::unique_ptr<handeye::server::TlsContext> tls;
+  if (!config.tls_cert.empty()) {
+    std::string error;
+    tls = handeye::server::TlsContext::Load(config.tls_cert, config.tls_key, &error);
+    if (!tls) {
+      spdlog::critical("cannot load TLS certificate {} / key {}: {}", config.tls_cert,
+                       config.tls_key, error);
+      return nullptr;
+    }
   }
-  auto server =
-      std::make_unique<httplib::SSLServer>(config.tls_cert.c_str(), config.tls_key.c_str());
-  if (!server->is_valid()) return nullptr;
-  return server;
+  const handeye::server::RequestDeadlines deadlines{std::chrono::seconds(config.header_timeout_s),
+                                                    std::chrono::seconds(config.request_timeout_s)};
+  const handeye::server::ConnectionLimits limits{config.threads, config.max_connections_per_client};
+  return std::make_unique<handeye::server::DeadlineServer>(deadlines, limits, std::move(tls));
+}
+
+// Idle connections cost a file descriptor each, not a thread: take every descriptor the hard
+// limit allows (the soft limit is often 1,024).
+void RaiseOpenFileLimit() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_NOFILE, &limit) != 0 || limit.rlim_cur >= limit.rlim_max) return;
+  limit.rlim_cur = limit.rlim_max;
+  if (setrlimit(RLIMIT_NOFILE, &limit) != 0) {
+    spdlog::warn("cannot raise the open-file limit: {}", std::strerror(errno));
+  }
 }
 
 void Configure(httplib::Server& server, const ServerConfig& config) {
-  server.new_task_queue = [threads = config.threads] { return new httplib::ThreadPool(threads); };
   server.set_payload_max_length(config.body_limit_bytes);
   server.set_read_timeout(config.read_timeout_s, 0);
   server.set_write_timeout(config.write_timeout_s, 0);
@@ -91,6 +148,7 @@ int main(int argc, char** argv) {
       handeye::LoadServerConfig(argc, argv, std::cout, std::cerr, &exit_status);
   if (!config) return exit_status;
   SetUpLogging(*config);
+  RaiseOpenFileLimit();
 
   // SIGTERM / SIGINT are taken by one thread with sigwait, so no handler runs in a request thread.
   sigset_t stop_signals;
@@ -118,11 +176,8 @@ int main(int argc, char** argv) {
   handeye::server::DaemonContext context(*config, std::move(*store));
   context.StartCatchUpAfterRestart();
 
-  std::unique_ptr<httplib::Server> server = MakeServer(*config);
-  if (!server) {
-    spdlog::critical("cannot load TLS certificate {} / key {}", config->tls_cert, config->tls_key);
-    return 1;
-  }
+  std::unique_ptr<handeye::server::DeadlineServer> server = MakeServer(*config);
+  if (!server) return 1;
   Configure(*server, *config);
   handeye::server::RegisterRoutes(*server, context);
 
@@ -133,12 +188,7 @@ int main(int argc, char** argv) {
     server->stop();
   });
 
-  int port = config->port;
-  if (port == 0) {
-    port = server->bind_to_any_port(config->host);
-  } else if (!server->bind_to_port(config->host, port)) {
-    port = -1;
-  }
+  const int port = server->Bind(config->host, config->port);
   if (port < 0) {
     spdlog::critical("cannot listen on {}:{}", config->host, config->port);
     pthread_kill(signal_thread.native_handle(), SIGTERM);
@@ -150,6 +200,7 @@ int main(int argc, char** argv) {
   server->listen_after_bind();
 
   signal_thread.join();
+  server->Drain();
   context.scheduler.Stop();
   spdlog::info("stopped");
   return 0;

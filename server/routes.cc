@@ -15,6 +15,7 @@
 #include "server/deadline_server.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
+#include "server/request_guard.h"
 
 namespace handeye::server {
 
@@ -69,6 +70,10 @@ std::vector<Route> RouteTable() {
       {"GET", "/ui/([A-Za-z0-9_-]{1,64}\\.[a-z]{1,8})", "/ui/{file}", Role::kRead, UiFile},
   };
 }
+
+// Liveness and readiness reveal nothing and are asked by probes that send whatever Host they
+// like (a container's address): exempt from the Host check as from tokens.
+bool IsProbe(const std::string& path) { return path == "/healthz" || path == "/readyz"; }
 
 // Paths anyone may read, token or not: probes and the dashboard page and files (it asks for a
 // token itself).
@@ -129,12 +134,20 @@ const char* RoleName(Role role) {
   return role == Role::kAdmin ? "admin" : role == Role::kWrite ? "write" : "read";
 }
 
+bool EqualsIgnoringCase(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
 // 401 / 403 written and true when the request may not proceed.
 bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& req, Response& res) {
   if (ctx.config.tokens.empty() || IsPublic(route.label)) return false;
   const std::string header = req.get_header_value("Authorization");
-  const std::string prefix = "Bearer ";
-  if (header.compare(0, prefix.size(), prefix) != 0) {
+  const std::string prefix = "Bearer ";  // the scheme is case-insensitive (RFC 9110 11.1)
+  if (header.size() < prefix.size() ||
+      !EqualsIgnoringCase(std::string_view(header).substr(0, prefix.size()), prefix)) {
     res.set_header("WWW-Authenticate", "Bearer realm=\"handeye\"");
     WriteProblem(res, 401, "unauthorized", "Unauthorized", "send Authorization: Bearer <token>");
     return true;
@@ -156,13 +169,6 @@ bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& r
 bool IsDecimal(std::string_view text) {
   return !text.empty() && std::all_of(text.begin(), text.end(),
                                       [](unsigned char ch) { return std::isdigit(ch) != 0; });
-}
-
-bool EqualsIgnoringCase(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
-         });
 }
 
 // A request whose body cannot be delimited safely is answered before anything reads it, and its
@@ -205,6 +211,35 @@ bool RefusedFraming(const DaemonContext& ctx, const Request& req, Response& res)
   return true;
 }
 
+// 421 for a Host that does not name the daemon, 403 for a state-changing request from another
+// origin (server/request_guard.h); the body is left unread, so the connection closes.
+bool RefusedByGuard(const RequestGuard& guard, const Request& req, Response& res) {
+  const std::string host = req.get_header_value("Host");
+  if (!guard.HostAllowed(host)) {
+    WriteProblem(res, 421, "misdirected-request", "Misdirected request",
+                 "this daemon does not serve the host '" + host +
+                     "' (a DNS rebinding attempt?); add it with --allowed-hosts if it is the "
+                     "daemon's own name");
+  } else if (const std::string origin = req.get_header_value("Origin");
+             !guard.OriginAllowed(req.method, origin, host)) {
+    WriteProblem(res, 403, "cross-origin", "Cross-origin request refused",
+                 req.method + " from the origin '" + origin +
+                     "' refused: changes are accepted from the daemon's own pages only");
+  } else {
+    return false;
+  }
+  CloseAfterResponse(res);
+  return true;
+}
+
+// The dashboard's policy, on every response under / and /ui/ (errors and 304 too): the page
+// loads nothing from any other origin, and no other page may frame it (clickjacking).
+constexpr const char* kDashboardPolicy =
+    "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'; "
+    "connect-src 'self'; frame-ancestors 'none'";
+
+bool IsDashboardPath(const std::string& path) { return path == "/" || path.rfind("/ui/", 0) == 0; }
+
 }  // namespace
 
 void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
@@ -240,9 +275,14 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
     if (method == "DELETE") server.Delete(route.pattern, call);
   }
 
-  server.set_pre_routing_handler([routes, &ctx](const Request& req, Response& res) {
+  auto guard =
+      std::make_shared<RequestGuard>(AllowedHostNames(ctx.config), !ctx.config.tls_cert.empty());
+  server.set_pre_routing_handler([routes, guard, &ctx](const Request& req, Response& res) {
     current_request = {Clock::now(), "unmatched"};
     if (RefusedFraming(ctx, req, res)) return httplib::Server::HandlerResponse::Handled;
+    if (!IsProbe(req.path) && RefusedByGuard(*guard, req, res)) {
+      return httplib::Server::HandlerResponse::Handled;
+    }
     std::string allowed;
     const Route* match = nullptr;
     for (const Route& r : *routes) {
@@ -276,6 +316,10 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
     }
     if (Unauthorized(ctx, *match, req, res)) return refused();
     return httplib::Server::HandlerResponse::Unhandled;
+  });
+
+  server.set_post_routing_handler([](const Request& req, Response& res) {
+    if (IsDashboardPath(req.path)) res.set_header("Content-Security-Policy", kDashboardPolicy);
   });
 
   // Errors produced by cpp-httplib itself (404, 413, 400 on a bad request line, 414) get a problem

@@ -1,5 +1,6 @@
 #include "server/session_json.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "api/calibration_json.h"
@@ -121,7 +122,11 @@ Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   }
   storage::SessionSpec spec;
   if (auto e = ReadString(body, "", "name", &spec.name)) return *e;
-  if (spec.name.size() > 200) return Invalid("/name", "must be at most 200 characters");
+  // Characters are Unicode code points: every UTF-8 byte that is not a continuation byte.
+  const auto characters = std::count_if(spec.name.begin(), spec.name.end(), [](char c) {
+    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  });
+  if (characters > 200) return Invalid("/name", "must be at most 200 characters");
   if (!body.contains("configuration")) return Invalid("/configuration", "is required");
   std::string configuration;
   if (auto e = ReadString(body, "", "configuration", &configuration)) return *e;

@@ -36,6 +36,12 @@ void SolveScheduler::Stop() {
     std::lock_guard lock(mutex_);
     if (stopping_ && workers_.empty()) return;
     stopping_ = true;
+    // Waiting solves are dropped, not run: a stop must not wait for a queue of them (1,200 ready
+    // sessions took 20 s). Their sessions are not solved on all their pairs, so the catch-up
+    // at the next start finds them (DaemonContext::StartCatchUpAfterRestart).
+    waiting_.clear();
+    again_.clear();
+    if (running_.empty()) idle_.notify_all();
   }
   wake_.notify_all();
   for (std::thread& worker : workers_) worker.join();

@@ -5,8 +5,8 @@
 // time; scheduling one whose solve is running queues exactly one more run after it. A burst of
 // 100 poses therefore gives one or two solves, and ingestion never waits for one.
 //
-// Thread-safe. Stop() runs what is waiting at once, lets running solves finish, then joins the
-// workers.
+// Thread-safe. Stop() drops what is waiting (the start-up catch-up solves it after a restart),
+// lets running solves finish, then joins the workers.
 #pragma once
 
 #include <chrono>

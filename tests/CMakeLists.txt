@@ -83,6 +83,12 @@ handeye_add_daemon_test(daemon_slow_client_test CONCURRENCY)
 handeye_add_daemon_test(daemon_hostile_test)
 handeye_add_daemon_test(daemon_guidance_test)
 handeye_add_daemon_test(daemon_four_axis_test)
+handeye_add_daemon_test(daemon_guard_test)
+handeye_add_daemon_test(daemon_shutdown_test CONCURRENCY)
+handeye_add_daemon_test(daemon_idle_connections_test CONCURRENCY)
+handeye_add_daemon_test(daemon_tls_test CONCURRENCY)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(daemon_tls_test PRIVATE OpenSSL::SSL)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm

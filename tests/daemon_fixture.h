@@ -13,10 +13,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -184,14 +186,27 @@ class Daemon {
                << "handeyed exited with " << ExitStatusOf(wait_status) << ":\n"
                << Log();
       }
-      httplib::Client probe("127.0.0.1", port_);
-      probe.set_connection_timeout(0, 200000);
-      if (auto res = probe.Get("/healthz"); res && res->status == 200) {
+      if (Probe(std::find(flags.begin(), flags.end(), "--tls-cert") != flags.end())) {
         return ::testing::AssertionSuccess();
       }
       std::this_thread::sleep_for(10ms);
     }
     return ::testing::AssertionFailure() << "handeyed did not answer /healthz:\n" << Log();
+  }
+
+  // GET /healthz answers 200 (over HTTPS, without checking the certificate, when `tls`).
+  bool Probe(bool tls) const {
+    std::unique_ptr<httplib::ClientImpl> probe;
+    if (tls) {
+      auto client = std::make_unique<httplib::SSLClient>("127.0.0.1", port_);
+      client->enable_server_certificate_verification(false);
+      probe = std::move(client);
+    } else {
+      probe = std::make_unique<httplib::ClientImpl>("127.0.0.1", port_);
+    }
+    probe->set_connection_timeout(0, 200000);
+    auto res = probe->Get("/healthz");
+    return res && res->status == 200;
   }
 
   // Sends `signal` and waits for the exit; returns its status (0 after a graceful stop).

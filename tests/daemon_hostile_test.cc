@@ -274,7 +274,7 @@ TEST_F(DaemonHostileTest, DeclaredTenGigabytesIs413AtOnce) {
     const RawReply reply =
         RawExchange(daemon_->port(),
                     "POST " + path +
-                        " HTTP/1.1\r\nHost: x\r\n"
+                        " HTTP/1.1\r\nHost: localhost\r\n"
                         "Content-Type: application/json\r\nContent-Length: 10000000000\r\n\r\n");
     EXPECT_LT(reply.elapsed, 1s) << "413 must not wait for the body";
     EXPECT_TRUE(reply.closed);
@@ -286,7 +286,7 @@ TEST_F(DaemonHostileTest, BodyJustOverTheLimitIs413AndAtTheLimitIsServed) {
   // Refused at the headers: the client is still sending, so a raw socket reads the answer.
   auto post = [](const std::string& path, const std::string& body) {
     return RawExchange(daemon_->port(), "POST " + path +
-                                            " HTTP/1.1\r\nHost: x\r\nContent-Type: "
+                                            " HTTP/1.1\r\nHost: localhost\r\nContent-Type: "
                                             "application/json\r\nContent-Length: " +
                                             std::to_string(body.size()) + "\r\n\r\n" + body);
   };
@@ -320,7 +320,7 @@ TEST_F(DaemonHostileTest, ChunkedBodyOverTheLimitIs413OnEveryRoute) {
     const std::string method = path == Ref("/poses/0") ? "PATCH" : "POST";
     const RawReply reply = RawExchange(
         daemon_->port(), method + " " + path +
-                             " HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                             " HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
                              "Transfer-Encoding: chunked\r\n\r\n" +
                              chunks);
     EXPECT_TRUE(reply.closed);
@@ -341,11 +341,12 @@ TEST_F(DaemonHostileTest, NdjsonLineBeyondTheLimitIs413AndSaysWhatWasStored) {
     chunked += size + std::string("\r\n") + piece + "\r\n";
   }
   chunked += "0\r\n\r\n";
-  const RawReply reply = RawExchange(
-      daemon_->port(), "POST /v1/sessions/" + scratch +
-                           "/poses HTTP/1.1\r\nHost: x\r\nContent-Type: application/x-ndjson\r\n"
-                           "Transfer-Encoding: chunked\r\n\r\n" +
-                           chunked);
+  const RawReply reply =
+      RawExchange(daemon_->port(),
+                  "POST /v1/sessions/" + scratch +
+                      "/poses HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/x-ndjson\r\n"
+                      "Transfer-Encoding: chunked\r\n\r\n" +
+                      chunked);
   EXPECT_TRUE(reply.closed);
   ExpectRefused(reply, 413, "limit of");
   // What the problem says was stored is what is stored: the lines of the first chunk.
@@ -501,9 +502,11 @@ TEST_F(DaemonHostileTest, AbsurdTranslationsAre422AtTheComponent) {
        "/robot/matrix", "not orthonormal"},
       {R"({"matrix": [[1e154, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]})",
        "/robot/matrix", "not orthonormal"},
+      // Angles beyond ±1e4° are garbage (or a unit mix-up), like translations beyond 1e4 m.
       {R"({"translation": [0, 0, 0], "rotation_vector": [1e308, 1e308, 1e308]})",
-       "/robot/rotation_vector", "too large"},
-      {R"({"format": "ur", "values": [0, 0, 0, 1e308, 1e308, 0]})", "/robot/values", "too large"},
+       "/robot/rotation_vector/0", "beyond ±10000°"},
+      {R"({"format": "ur", "values": [0, 0, 0, 1e308, 1e308, 0]})", "/robot/values/3",
+       "beyond ±10000°"},
       {R"({"translation": [0, 0, 0], "quaternion_wxyz": [1e308, 1e308, 0, 0]})",
        "/robot/quaternion_wxyz", "not unit length"},
   };
@@ -711,7 +714,7 @@ TEST_F(DaemonHostileTest, SqlFragmentsAsPairIdsAreStoredVerbatimAndDeduplicatedE
 TEST_F(DaemonHostileTest, AmbiguousFramingIsRefusedBeforeTheBodyIsRead) {
   const std::string create = R"({"name": "smuggled", "configuration": "eye_in_hand"})";
   const std::string smuggled =
-      "POST /v1/sessions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+      "POST /v1/sessions HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
       "Content-Length: " +
       std::to_string(create.size()) + "\r\n\r\n" + create;
   struct Case {
@@ -719,8 +722,8 @@ TEST_F(DaemonHostileTest, AmbiguousFramingIsRefusedBeforeTheBodyIsRead) {
     int status;
     std::string detail;
   };
-  const std::string post =
-      "POST " + Ref("/poses") + " HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n";
+  const std::string post = "POST " + Ref("/poses") +
+                           " HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n";
   const std::vector<Case> cases = {
       {"length and chunked",
        post +
@@ -759,29 +762,29 @@ TEST_F(DaemonHostileTest, AmbiguousFramingIsRefusedBeforeTheBodyIsRead) {
        400, "chunked framing is malformed"},
       {"bad chunk size, plain route",
        "PATCH " + Ref("/poses/0") +
-           " HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+           " HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
            "Transfer-Encoding: chunked\r\n\r\nxyz\r\n{}\r\n0\r\n\r\n" +
            smuggled,
        400, "chunked framing is malformed"},
       {"10,000 headers",
-       "GET " + Ref() + " HTTP/1.1\r\nHost: x\r\n" + Repeated("X-Filler: 1", 10000, "\r\n") +
-           "\r\n\r\n",
+       "GET " + Ref() + " HTTP/1.1\r\nHost: localhost\r\n" +
+           Repeated("X-Filler: 1", 10000, "\r\n") + "\r\n\r\n",
        431, "at most 100 are accepted"},
       // Refused requests whose body carries another request: the body is never parsed as one.
       {"405 with a body",
-       "PUT /v1/sessions HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+       "PUT /v1/sessions HTTP/1.1\r\nHost: localhost\r\nContent-Length: " +
            std::to_string(smuggled.size()) + "\r\n\r\n" + smuggled,
        405, "PUT is not allowed on /v1/sessions"},
       {"404 with a body",
-       "POST /v1/nothing HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+       "POST /v1/nothing HTTP/1.1\r\nHost: localhost\r\nContent-Length: " +
            std::to_string(smuggled.size()) + "\r\n\r\n" + smuggled,
        404, "no route for /v1/nothing"},
       {"GET with a body",
-       "GET " + Ref() + " HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+       "GET " + Ref() + " HTTP/1.1\r\nHost: localhost\r\nContent-Length: " +
            std::to_string(smuggled.size()) + "\r\n\r\n" + smuggled,
        400, "takes no body"},
       {"404 with a chunked body",
-       "POST /v1/nothing HTTP/1.1\r\nHost: x\r\n"
+       "POST /v1/nothing HTTP/1.1\r\nHost: localhost\r\n"
        "Transfer-Encoding: chunked\r\n\r\n5\r\nhello\r\n0\r\n\r\n" +
            smuggled,
        404, "no route for"},
@@ -793,7 +796,7 @@ TEST_F(DaemonHostileTest, AmbiguousFramingIsRefusedBeforeTheBodyIsRead) {
     ExpectRefused(reply, c.status, c.detail);
   }
   // A smuggled request aligned with the 4 KiB receive buffer is not executed either.
-  const std::string head = "PUT /v1/sessions HTTP/1.1\r\nHost: x\r\nContent-Length: ";
+  const std::string head = "PUT /v1/sessions HTTP/1.1\r\nHost: localhost\r\nContent-Length: ";
   const std::string padding(4096 - head.size() - 8, 'p');
   const std::string body = padding + smuggled;
   const RawReply aligned =
@@ -810,11 +813,11 @@ TEST_F(DaemonHostileTest, OversizedRequestLineAndHeaderLineAre4xx) {
   // cpp-httplib's limits (8 KiB each); the rest of the request is never taken for another one.
   RawReply reply =
       RawExchange(daemon_->port(), "GET /v1/sessions?name=" + std::string(100 * 1024, 'q') +
-                                       " HTTP/1.1\r\nHost: x\r\n\r\n" + "GET " + Ref() +
-                                       " HTTP/1.1\r\nHost: x\r\n\r\n");
+                                       " HTTP/1.1\r\nHost: localhost\r\n\r\n" + "GET " + Ref() +
+                                       " HTTP/1.1\r\nHost: localhost\r\n\r\n");
   EXPECT_TRUE(reply.closed);
   ExpectRefused(reply, 414, "the request line is longer than 8192 bytes");
-  reply = RawExchange(daemon_->port(), "GET " + Ref() + " HTTP/1.1\r\nHost: x\r\nX-Long: " +
+  reply = RawExchange(daemon_->port(), "GET " + Ref() + " HTTP/1.1\r\nHost: localhost\r\nX-Long: " +
                                            std::string(10000, 'h') + "\r\nX-After: 1\r\n\r\n");
   EXPECT_TRUE(reply.closed);
   ExpectRefused(reply, 400, "a header line is longer than 8192 bytes");
@@ -826,10 +829,11 @@ TEST_F(DaemonHostileTest, BodyWithoutALengthIsEmptyNotAWait) {
   for (const std::string& path : {std::string("/v1/sessions"), Ref("/poses"), Ref("/poses/0")}) {
     SCOPED_TRACE(path);
     const std::string method = path == Ref("/poses/0") ? "PATCH" : "POST";
-    const RawReply reply = RawExchange(
-        daemon_->port(),
-        method + " " + path + " HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n",
-        /*until_close=*/false);
+    const RawReply reply =
+        RawExchange(daemon_->port(),
+                    method + " " + path +
+                        " HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n\r\n",
+                    /*until_close=*/false);
     EXPECT_LT(reply.elapsed, 1s);
     EXPECT_EQ(reply.responses, 1);
     EXPECT_EQ(reply.status, 400) << reply.body;
@@ -842,9 +846,9 @@ TEST(DaemonHostileLogTest, JsonLogLinesStayJsonWhateverThePathHolds) {
   Daemon daemon;
   ASSERT_TRUE(daemon.Start({"--log-format", "json"}));
   // A quote, a backslash, invalid UTF-8 and a tab, all of which the access line repeats.
-  const RawReply reply =
-      RawExchange(daemon.port(), "GET /v1/sessions/a%22b%5Cc%FF%09d HTTP/1.1\r\nHost: x\r\n\r\n",
-                  /*until_close=*/false);
+  const RawReply reply = RawExchange(
+      daemon.port(), "GET /v1/sessions/a%22b%5Cc%FF%09d HTTP/1.1\r\nHost: localhost\r\n\r\n",
+      /*until_close=*/false);
   EXPECT_EQ(reply.status, 404) << reply.body;
   ASSERT_EQ(daemon.Stop(SIGTERM), 0);
   std::istringstream log(daemon.Log());
