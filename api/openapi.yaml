@@ -623,6 +623,8 @@ paths:
           $ref: '#/components/responses/NotReady'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
         '422':
           $ref: '#/components/responses/UnprocessableEntity'
         '507':
@@ -648,6 +650,8 @@ paths:
           $ref: '#/components/responses/Forbidden'
         '404':
           $ref: '#/components/responses/NotFound'
+        '421':
+          $ref: '#/components/responses/MisdirectedRequest'
 
   /healthz:
     get:
