@@ -73,7 +73,7 @@ info:
       TLS handshake) within `--header-timeout` (10 s), all of it within `--request-timeout`
       (60 s); a slower client gets `408` (problem `request-timeout`) and the connection is closed.
       An idle connection (no byte of a next request) is closed after 5 s; one client address may
-      hold at most `--max-connections-per-client` (256) open connections, beyond which a new one
+      hold at most `--max-connections-per-client` (4096) open connections, beyond which a new one
       is answered `503` (`too-many-connections`) and closed.
     - Every request but `/healthz` and `/readyz` must name the daemon in its `Host` header
       (`--allowed-hosts`), else `421`; a `POST`, `PATCH` or `DELETE` whose `Origin` header is not
@@ -1022,7 +1022,7 @@ components:
         The database does not answer or is read-only (`storage-unavailable`, `read-only`; for
         `/readyz`, `not-ready`). Nothing was stored; retry later. Any request may also get `503`
         `too-many-connections` (and the connection closed) when its client address already holds
-        `--max-connections-per-client` (256) open connections.
+        `--max-connections-per-client` (4096) open connections.
       content:
         application/problem+json:
           schema:

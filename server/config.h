@@ -33,8 +33,11 @@ struct ServerConfig {
   int header_timeout_s = 10;   // request line and headers, from their first byte (408 after)
   int request_timeout_s = 60;  // the whole request, body included (408 after)
   int write_timeout_s = 10;
-  int keep_alive_max = 1000;               // requests per keep-alive connection
-  int max_connections_per_client = 256;    // open connections from one address (503 beyond)
+  int keep_alive_max = 1000;  // requests per keep-alive connection
+  // Open connections from one address (503 beyond): above the 2,000 idle ones a single script
+  // may open and still leave room for that address's real requests; it bounds one client's file
+  // descriptors, not the idle connections themselves, which cost no worker.
+  int max_connections_per_client = 4096;
   std::vector<std::string> allowed_hosts;  // Host names served (421 else); empty: the defaults
   std::string durability = "full";         // full | normal (SQLite synchronous)
   std::vector<ApiToken> tokens;            // empty: no authentication

@@ -43,8 +43,8 @@ struct RequestDeadlines {
 };
 
 struct ConnectionLimits {
-  int workers = 64;                      // threads serving requests
-  int max_connections_per_client = 256;  // open connections per client address
+  int workers = 64;                       // threads serving requests
+  int max_connections_per_client = 4096;  // open connections per client address
 };
 
 // True on an HTTP worker whose current request was cut by a deadline (answered 408 by the

@@ -2,8 +2,9 @@
 // connections that send nothing, and a stream of 15 new idle connections a second, leave
 // /healthz and a session GET fast (p99 under 1 s); the listen backlog is 1,024; one client
 // address holding more than --max-connections-per-client connections is answered 503. Raw
-// sockets play the idle clients, from several loopback addresses (127.0.0.2 ...: all of
-// 127.0.0.0/8 is this machine), under the per-address cap.
+// sockets play the idle clients, from 127.0.0.1 like the requests timed beside them (the
+// default cap, 4096, leaves that room); the cap test plays clients at 127.0.0.5 and 127.0.0.6
+// (all of 127.0.0.0/8 is this machine).
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
@@ -28,8 +29,6 @@ void RaiseOpenFileLimit() {
   limit.rlim_cur = limit.rlim_max;
   setrlimit(RLIMIT_NOFILE, &limit);
 }
-
-std::string SourceAddress(int k) { return "127.0.0." + std::to_string(2 + k % 8); }
 
 // Latencies of /healthz and of a session GET, each on a fresh connection (as a prober and a
 // dashboard's first request), measured one after the other for `duration`.
@@ -80,7 +79,7 @@ TEST(DaemonIdleConnectionsTest, TwoThousandIdleConnectionsLeaveHealthzAndSession
   std::vector<std::unique_ptr<RawClient>> idle;
   const auto start = Clock::now();
   for (int k = 0; k < 2000; ++k) {
-    idle.push_back(std::make_unique<RawClient>(daemon.port(), SourceAddress(k).c_str()));
+    idle.push_back(std::make_unique<RawClient>(daemon.port()));
     ASSERT_TRUE(idle.back()->connected()) << "connection " << k << " refused or timed out";
   }
   std::printf("figure: idle connections: 2000 opened in %.2f s\n", SecondsSince(start));
@@ -108,7 +107,7 @@ TEST(DaemonIdleConnectionsTest, FifteenNewIdleConnectionsASecondLeaveHealthzAndS
     std::vector<std::unique_ptr<RawClient>> idle;  // kept open by the client; the daemon closes
     auto next = Clock::now();
     for (int k = 0; !done; ++k) {
-      idle.push_back(std::make_unique<RawClient>(daemon.port(), SourceAddress(k).c_str()));
+      idle.push_back(std::make_unique<RawClient>(daemon.port()));
       if (idle.back()->connected()) ++opened;
       next += std::chrono::microseconds(1000000 / 15);
       std::this_thread::sleep_until(next);
