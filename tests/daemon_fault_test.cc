@@ -124,9 +124,6 @@ std::vector<json> WaitUntilSettled(const Daemon& daemon, const std::vector<std::
           session.doc.value("pose_count", 0) - session.doc.value("excluded_count", 0);
       if (state == "solving" || state == "ready") {
         why = id + " is " + state;
-      } else if (state == "collecting" && session.doc.value("state_reason", "").empty()) {
-        // The catch-up evaluates every unsolved session after a restart and gives the reason.
-        why = id + " is not evaluated yet since the restart";
       } else if (included >= 3 && state != "solved") {
         why = id + " has " + std::to_string(included) + " pairs but is " + state + " (" +
               session.doc.value("state_reason", "") + ")";
