@@ -5,6 +5,7 @@ add_library(handeye_api
   dataset_json.cc
   calibration_json.cc
   constraints_json.cc
+  guidance_json.cc
   json_text.cc
 )
 target_include_directories(handeye_api PUBLIC ${PROJECT_SOURCE_DIR})

@@ -653,6 +653,84 @@ paths:
         '421':
           $ref: '#/components/responses/MisdirectedRequest'
 
+  /v1/sessions/{id}/suggestions:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    get:
+      tags: [guidance]
+      operationId: getSuggestions
+      summary: Where to stop next, best first
+      description: >-
+        After a solve, candidate stops that keep the target in view (the session's `view` and
+        `workspace`) ranked by the 1σ uncertainty of X predicted after adding each (one Gauss–Newton
+        information update per candidate at the current estimate, with the noise model); the
+        objective is max(σ_rot / target_rot, σ_trans / target_trans), or the sum in degrees and
+        millimetres without a target. Before the first solve, a default plan around the first
+        stop (`plan: default`).
+      parameters:
+        - name: count
+          in: query
+          schema: {type: integer, minimum: 1, maximum: 10, default: 3}
+      responses:
+        '200':
+          description: The suggestions.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Suggestions'}
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/NotReady'
+    post:
+      tags: [guidance]
+      operationId: rankSuggestions
+      summary: Rank the controller's own candidate robot poses
+      description: >-
+        As GET, on the given robot poses (`T_base_flange`, any pose form, the session's units);
+        candidates whose predicted camera pose leaves the view are left out and counted in
+        `out_of_view`. Needs a solve (409 before).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [candidates]
+              additionalProperties: false
+              properties:
+                candidates:
+                  type: array
+                  minItems: 1
+                  maxItems: 10000
+                  items: {$ref: '#/components/schemas/Pose'}
+                count: {type: integer, minimum: 1, maximum: 10, default: 3}
+      responses:
+        '200':
+          description: The ranked candidates.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Suggestions'}
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/NotReady'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/UnprocessableEntity'
+
   /healthz:
     get:
       tags: [operations]
@@ -1323,6 +1401,47 @@ components:
       properties:
         state: {type: string, enum: [none, suspected, drifted]}
         since: {type: [string, 'null'], format: date-time}
+    UncertaintyTotals:
+      type: [object, 'null']
+      required: [rotation_deg, translation]
+      properties:
+        rotation_deg:
+          type: object
+          required: [total]
+          properties: {total: {type: number}}
+        translation:
+          type: object
+          required: [total, unit]
+          properties:
+            total: {type: number}
+            unit: {$ref: '#/components/schemas/LengthUnit'}
+    SuggestedPose:
+      type: object
+      required: [matrix]
+      description: >-
+        4x4 matrix, translation in the session's unit; the robot pose also carries the session's
+        `robot_format` form under its name (e.g. `"kuka": [X, Y, Z, A, B, C]`).
+      properties:
+        matrix: {type: array, items: {type: array, items: {type: number}}}
+      additionalProperties: {type: array, items: {type: number}}
+    Suggestions:
+      type: object
+      required: [suggestions, current_uncertainty, target, converged, plan]
+      properties:
+        suggestions:
+          type: array
+          items:
+            type: object
+            required: [robot, camera_expected, predicted_uncertainty]
+            properties:
+              robot: {$ref: '#/components/schemas/SuggestedPose'}
+              camera_expected: {$ref: '#/components/schemas/SuggestedPose'}
+              predicted_uncertainty: {$ref: '#/components/schemas/UncertaintyTotals'}
+        current_uncertainty: {$ref: '#/components/schemas/UncertaintyTotals'}
+        target: {$ref: '#/components/schemas/AccuracyTarget'}
+        converged: {type: boolean}
+        plan: {type: string, enum: [ranked, default]}
+        out_of_view: {type: integer, description: POST only, candidates left out.}
     Verification:
       type: object
       required: [index, solve_number, verdict, rotation_deg, translation, unit, mahalanobis, p_value]
@@ -1795,6 +1914,12 @@ components:
           description: Level of the verification χ² test (a drifted verdict when p < alpha).
         drift:
           $ref: '#/components/schemas/Drift'
+        converged:
+          type: boolean
+          description: >-
+            The latest solve's reported uncertainty is within `target`; `state_reason` then says
+            "target reached after N stops". Before, a solved session's `readiness.reason` says
+            "about N more stops to reach the target".
     SessionDiagnostics:
       type: object
       description: The current pairs' motion diagnostics (as in the calibration document), live.

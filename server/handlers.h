@@ -35,6 +35,10 @@ void ListVerifications(DaemonContext& ctx, const Request& req, Response& res);
 // "drifted" (computed at scrape time).
 std::string DriftedSessionsMetrics(DaemonContext& ctx);
 
+// Suggestions (handlers_suggestions.cc)
+void GetSuggestions(DaemonContext& ctx, const Request& req, Response& res);
+void PostSuggestions(DaemonContext& ctx, const Request& req, Response& res);
+
 // Operations (handlers_ops.cc)
 void Healthz(DaemonContext& ctx, const Request& req, Response& res);
 void Readyz(DaemonContext& ctx, const Request& req, Response& res);

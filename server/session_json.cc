@@ -220,6 +220,13 @@ json SessionToJson(const storage::Session& s, const SessionStatus& status) {
                               ? *ParseLengthUnit(s.spec.length_unit)
                               : LengthUnit::kMetre;
   doc.update(GuidanceJson(GuidanceFromOptions(s.spec.solver.options_json, unit), unit));
+  doc["converged"] = status.converged;
+  if (status.converged && s.state == storage::SessionState::kSolved) {
+    doc["state_reason"] = "target reached after " + std::to_string(status.solve_stops) + " stops";
+  } else if (status.more_stops && s.state == storage::SessionState::kSolved) {
+    doc["readiness"]["reason"] =
+        "about " + std::to_string(*status.more_stops) + " more stops to reach the target";
+  }
   doc["drift"] = {
       {"state", DriftStateName(status.drift.state)},
       {"since", status.drift.since_ms ? json(FormatTime(*status.drift.since_ms)) : json(nullptr)}};

@@ -37,6 +37,10 @@ struct SessionStatus {
   Diagnostics diagnostics;      // of the included pairs; .ready / .reason = readiness
   nlohmann::json latest_solve;  // summary of the newest solve, or null
   Drift drift;                  // from the verifications of the newest solve
+  // Progress to the session's target (issue 15): converged, and the stops still needed.
+  bool converged = false;
+  int solve_stops = 0;
+  std::optional<int> more_stops;
 };
 
 nlohmann::json SessionToJson(const storage::Session& session, const SessionStatus& status);

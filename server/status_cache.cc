@@ -1,6 +1,7 @@
 #include "server/status_cache.h"
 
 #include "server/session_solver.h"
+#include "server/suggestions.h"
 
 namespace handeye::server {
 
@@ -46,6 +47,15 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Compute(storage::Store& 
     auto verdicts = store.VerdictsOfSolve(session.id, (*latest)->number);
     if (!verdicts) return verdicts.status();
     status.drift = DeriveDrift(*verdicts);
+    if (GuidanceFromOptions(session.spec.solver.options_json, SessionUnits(session).length)
+            .target) {
+      auto model = LoadSolvedModel(store, session);
+      if (!model) return model.status();
+      const GuidanceProgress progress = ComputeProgress(session, *model);
+      status.converged = progress.converged;
+      status.solve_stops = progress.solve_stops;
+      status.more_stops = progress.more_stops;
+    }
   }
   return status;
 }

@@ -23,6 +23,7 @@ add_library(handeye_solver
   view.cc
   four_axis.cc
   axis_manifold.cc
+  suggest.cc
 )
 target_include_directories(handeye_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP Ceres::ceres

@@ -118,6 +118,85 @@ TEST_P(DaemonGuidanceTest, VerificationsTestTheSolveAndTrackDrift) {
             std::string::npos);
 }
 
+// The first suggestion moves the robot; the target stays in view and the session converges.
+TEST_P(DaemonGuidanceTest, SuggestionsLeadToTheTarget) {
+  GuidedCell cell = MakeGuidedCell(GetParam(), 77);
+  const std::string id =
+      daemon_->CreateSession({{"configuration", ConfigurationJson(GetParam())},
+                              {"units", {{"length", "mm"}, {"angle", "deg"}}},
+                              {"robot_format", "ur"},
+                              {"target", {{"rotation_deg", 0.08}, {"translation", 0.8}}}});
+  EXPECT_TRUE(daemon_->Get(Path(id, "/suggestions")).IsProblem(409));
+  EXPECT_TRUE(daemon_->Get(Path(id, "/suggestions?count=11")).IsProblem(400));
+  const auto post = [&](const PosePair& pair) {
+    return daemon_->Post(Path(id, "/poses"), PairJson(pair, PoseForm::kMillimetreDegree));
+  };
+  ASSERT_EQ(post(cell.Measure(cell.RandomViewRobot(), 0)).status, 201);
+  // One stop: the default plan around it.
+  const HttpReply plan = daemon_->Get(Path(id, "/suggestions?count=4"));
+  ASSERT_EQ(plan.status, 200) << plan.body;
+  EXPECT_EQ(plan.doc["plan"], "default");
+  EXPECT_EQ(plan.doc["suggestions"].size(), 4u);
+  EXPECT_TRUE(plan.doc["current_uncertainty"].is_null());
+  EXPECT_TRUE(plan.doc["suggestions"][0]["robot"]["ur"].is_array());
+  EXPECT_TRUE(
+      daemon_->Post(Path(id, "/suggestions"), {{"candidates", {{{"matrix", {}}}}}}).IsProblem(422));
+  for (int k = 1; k < 3; ++k) ASSERT_EQ(post(cell.Measure(cell.RandomViewRobot(), k)).status, 201);
+  ASSERT_EQ(daemon_->WaitForCalibration(id, 3).status, 200);
+
+  const ViewSettings view;
+  int stops = 3;
+  json session;
+  for (; stops < 60; ++stops) {
+    const HttpReply reply = daemon_->Get(Path(id, "/suggestions"));
+    ASSERT_EQ(reply.status, 200) << reply.body;
+    session = daemon_->Get(Path(id)).doc;
+    if (reply.doc["converged"].get<bool>()) break;
+    // Before the target: how far it is, in stops.
+    const std::string reason = session["readiness"]["reason"].get<std::string>();
+    EXPECT_EQ(reason.rfind("about ", 0), 0u) << reason;
+    EXPECT_NE(reason.find(" more stops to reach the target"), std::string::npos) << reason;
+    EXPECT_FALSE(session["converged"].get<bool>());
+    ASSERT_EQ(reply.doc["plan"], "ranked");
+    ASSERT_EQ(reply.doc["suggestions"].size(), 3u);
+    const json& best = reply.doc["suggestions"][0];
+    const double sigma = best["predicted_uncertainty"]["rotation_deg"]["total"].get<double>();
+    EXPECT_LE(sigma, reply.doc["current_uncertainty"]["rotation_deg"]["total"].get<double>());
+    Pose G = PoseFromMatrixJson(best["robot"]["matrix"]);
+    G.translation() *= 1e-3;  // mm
+    const Pose C = PredictCamera(cell.configuration, cell.X, cell.Y, G);
+    EXPECT_LE(ViewOf(C).off_axis_deg, view.max_off_axis_deg);
+    EXPECT_LE(ViewOf(C).tilt_deg, view.max_tilt_deg);
+    ASSERT_EQ(post(cell.Measure(G, stops)).status, 201);
+    ASSERT_EQ(daemon_->WaitForCalibration(id, stops + 1).status, 200);
+  }
+  EXPECT_LT(stops, 60);
+  EXPECT_TRUE(session["converged"].get<bool>()) << session.dump();
+  EXPECT_EQ(session["state_reason"], "target reached after " + std::to_string(stops) + " stops");
+
+  // The controller's own candidates: ranked, out-of-view ones left out.
+  json candidates = json::array();
+  ViewSettings central;  // well inside the view, whatever the median distance of the stops
+  central.max_off_axis_deg = 5;
+  central.max_tilt_deg = 10;
+  const auto near_robot = [&] {
+    return RobotForCamera(cell.configuration, cell.X, cell.Y,
+                          SampleView(central, {0.4, 0.41}, 0.0, 1, cell.rng));
+  };
+  Pose far = near_robot();
+  far.translation() += Eigen::Vector3d(0, 0, 2.0);  // 2 m away: the target out of range
+  for (const Pose& G : {near_robot(), near_robot(), far}) {
+    Pose mm = G;
+    mm.translation() *= 1e3;
+    candidates.push_back(PoseJson(mm, PoseForm::kMatrix));
+  }
+  const HttpReply ranked =
+      daemon_->Post(Path(id, "/suggestions"), {{"candidates", candidates}, {"count", 5}});
+  ASSERT_EQ(ranked.status, 200) << ranked.body;
+  EXPECT_EQ(ranked.doc["suggestions"].size(), 2u);
+  EXPECT_EQ(ranked.doc["out_of_view"], 1);
+}
+
 INSTANTIATE_TEST_SUITE_P(Configurations, DaemonGuidanceTest,
                          ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
                          ConfigurationName());

@@ -30,6 +30,7 @@ const std::vector<Route> kRoutes = {
     {"/v1/sessions/{id}/solves", {"get"}},
     {"/v1/sessions/{id}/solves/{n}", {"get"}},
     {"/v1/sessions/{id}/verifications", {"get", "post"}},
+    {"/v1/sessions/{id}/suggestions", {"get", "post"}},
     {"/healthz", {"get"}},
     {"/readyz", {"get"}},
     {"/metrics", {"get"}},

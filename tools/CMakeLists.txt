@@ -5,7 +5,7 @@ target_include_directories(handeye_paper_experiments PUBLIC ${PROJECT_SOURCE_DIR
 target_link_libraries(handeye_paper_experiments PUBLIC handeye_solver PRIVATE handeye_warnings)
 
 # `handeye solve` as a library, so tests can run it in-process.
-add_library(handeye_cli solve_command.cc)
+add_library(handeye_cli solve_command.cc suggest_command.cc)
 target_include_directories(handeye_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_cli PUBLIC handeye_api PRIVATE handeye_warnings)
 

@@ -9,6 +9,7 @@
 #include "tools/paper_experiments.h"
 #include "tools/scara_experiment.h"
 #include "tools/solve_command.h"
+#include "tools/suggest_command.h"
 
 namespace {
 
@@ -81,6 +82,25 @@ void AddBackupCommand(CLI::App& app, std::string& db, std::string& out, int& sta
   backup->callback([&] { status = handeye::RunBackupCommand(db, out, std::cerr); });
 }
 
+// `handeye suggest FILE [--count K] [--robot-format F]`.
+void AddSuggestCommand(CLI::App& app, handeye::SuggestCommandOptions& options,
+                       std::string& robot_format, int& status) {
+  CLI::App* suggest = app.add_subcommand(
+      "suggest", "Suggest the next robot stops for a dataset document (JSON), best first");
+  suggest->add_option("FILE", options.input, "Dataset document, or - for stdin")->required();
+  suggest->add_option("--count", options.count, "How many stops to suggest, 1 to 10 (default 3)")
+      ->check(CLI::Range(1, 10));
+  suggest
+      ->add_option("--robot-format", robot_format,
+                   "Also write the robot pose in this format: ur, kuka, abb, fanuc, yaskawa")
+      ->check(CLI::IsMember({"ur", "kuka", "abb", "fanuc", "yaskawa"}));
+  suggest->add_option("--seed", options.seed, "Seed of the candidate sampler (default 1)");
+  suggest->callback([&] {
+    if (!robot_format.empty()) options.robot_format = *handeye::ParseVendorFormat(robot_format);
+    status = handeye::RunSuggestCommand(options, std::cin, std::cout, std::cerr);
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,6 +115,9 @@ int main(int argc, char** argv) {
   AddSimulateCommand(app, paper_options, scara_options, status);
   std::string backup_db, backup_out;
   AddBackupCommand(app, backup_db, backup_out, status);
+  handeye::SuggestCommandOptions suggest_options;
+  std::string suggest_robot_format;
+  AddSuggestCommand(app, suggest_options, suggest_robot_format, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

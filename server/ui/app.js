@@ -4,6 +4,7 @@
 // solve, compare methods).
 
 import { ApiError, get, getAll, getToken, onConnectionChange, request, sessionPath, setToken } from "./api.js";
+import { loadGuidance } from "./guidance.js";
 import { computeCoverage, configName, fmtDeg, fmtLen, h, relativeTime, renderSession, stateBadge, timeEl } from "./views.js";
 
 const POLL_MS = 2000;
@@ -186,16 +187,18 @@ async function pollSession() {
   }
   if (res.status === 304 || id !== state.selectedId) return;  // unchanged: no work
   const session = res.body;
-  const [calibration, pairs, solves] = await Promise.all([
+  const [calibration, pairs, solves, guidance] = await Promise.all([
     session.solve_count > 0 ? get(`${sessionPath(id)}/calibration`).then((r) => r.body).catch((e) => ({ error: e })) : null,
     getAll(`${sessionPath(id)}/poses`, "pairs"),
     getAll(`${sessionPath(id)}/solves`, "solves", 1000),
+    loadGuidance(session),
   ]);
   if (id !== state.selectedId) return;
   const model = state.model && state.model.session.id === id ? state.model : emptyModel(session);
   model.session = session;
   model.pairs = pairs;
   model.solves = solves;
+  model.guidance = guidance;
   if (calibration && !calibration.error) {
     model.calibration = calibration;
     model.calibrationNote = "";

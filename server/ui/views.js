@@ -5,6 +5,7 @@ import { barChart, drawAxisSphere, lineChart } from "./charts.js";
 import {
   axisCoverage, motionAxes, quaternionOf, rotationOf, rotationVectorOf, transformDistance, translationOf, vendorFormats, DEG,
 } from "./geometry.js";
+import { guidanceCard } from "./guidance.js";
 
 // ---------------------------------------------------------------- small DOM and format helpers
 
@@ -56,7 +57,7 @@ export const stateBadge = (state) => h("span", { class: `state state-${state}`, 
 
 const capitalise = (s) => (s ? s[0].toUpperCase() + s.slice(1) : s);
 
-function copyButton(text, label = "Copy") {
+export function copyButton(text, label = "Copy") {
   const btn = h("button", { type: "button", class: "btn btn-small copy", title: `Copy: ${text}` }, label);
   btn.addEventListener("click", async () => {
     let ok = false;
@@ -102,6 +103,7 @@ export function renderSession(root, model, actions) {
     root.append(card("Calibration", { class: "muted-card" }, h("p", { class: "empty" }, model.calibrationNote || "No calibration yet.")));
   }
   root.append(h("div", { class: "grid two" }, coverageCard(s, model, f), uncertaintyCard(model.calibration, unit)));
+  root.append(guidanceCard(s, model.guidance));
   root.append(residualCard(s, model, actions, unit));
   root.append(historyCard(model, unit));
   root.append(compareCard(s, model, actions, unit));
