@@ -14,7 +14,7 @@ endif()
 
 # Accuracy against the Cramér–Rao bound (issue 5), with OpenCV's methods beside ours when OpenCV is
 # installed (a benchmark dependency only).
-add_executable(accuracy accuracy.cc)
+add_executable(accuracy accuracy.cc noise_accuracy.cc)
 target_link_libraries(accuracy PRIVATE handeye_solver handeye_warnings)
 if(OpenCV_FOUND)
   target_compile_definitions(accuracy PRIVATE HANDEYE_HAVE_OPENCV)

@@ -4,7 +4,9 @@
 // IDQ-L2, CDQ, Tsai–Lenz, Park–Martin, and the refinement in both forms) and, when OpenCV was found
 // at build time, OpenCV's five calibrateHandEye methods.
 //
-//   build/bench/accuracy [trials=100]
+//   build/bench/accuracy [trials=100] [all|noise]
+//
+// First the noise-model scenarios of issue 13 (bench/noise_accuracy.cc; `noise`: only those), then:
 //
 // Scenarios (noise σ per axis, robot / camera):
 // - paper:     the paper's noise on one side only (camera 0.01° / 0.02 mm, d = 1), 11 stops; its
@@ -24,16 +26,10 @@
 #include <string>
 #include <vector>
 
+#include "bench/accuracy_methods.h"
 #include "solver/calibrate.h"
 #include "solver/refine.h"
 #include "solver/simulation.h"
-
-#ifdef HANDEYE_HAVE_OPENCV
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core.hpp>
-
-#include "bench/opencv_pose.h"
-#endif
 
 namespace handeye {
 namespace {
@@ -80,13 +76,6 @@ void Corrupt(std::vector<PosePair>& pairs, int count, Rng& rng) {
   }
 }
 
-using Solver = std::function<bool(const std::vector<PosePair>&, Configuration, Pose*)>;
-
-struct MethodEntry {
-  std::string name;
-  Solver solve;
-};
-
 Solver OurMethod(Method method, TranslationNorm norm, bool refine, RefineForm form,
                  const NoiseModel* noise) {
   return [=](const std::vector<PosePair>& pairs, Configuration configuration, Pose* X) {
@@ -104,39 +93,6 @@ Solver OurMethod(Method method, TranslationNorm norm, bool refine, RefineForm fo
   };
 }
 
-#ifdef HANDEYE_HAVE_OPENCV
-// Eye-in-hand: gripper2base = G, target2cam = C, result cam2gripper = X. Eye-to-hand: OpenCV's
-// documented trick, base2gripper = inv(G) in place of gripper2base, result cam2base = X.
-Solver OpenCvMethod(cv::HandEyeCalibrationMethod method) {
-  return [=](const std::vector<PosePair>& pairs, Configuration configuration, Pose* X) {
-    std::vector<cv::Mat> Rg, tg, Rc, tc;
-    for (const PosePair& pair : pairs) {
-      const Pose G = configuration == Configuration::kEyeInHand
-                         ? pair.T_base_flange
-                         : Pose(pair.T_base_flange.inverse());
-      Rg.push_back(RotationMat(G));
-      tg.push_back(TranslationMat(G));
-      Rc.push_back(RotationMat(pair.T_cam_target));
-      tc.push_back(TranslationMat(pair.T_cam_target));
-    }
-    cv::Mat R, t;
-    try {
-      cv::calibrateHandEye(Rg, tg, Rc, tc, R, t, method);
-    } catch (const cv::Exception&) {
-      return false;
-    }
-    Eigen::Matrix3d Rx;
-    Eigen::Vector3d tx;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) Rx(r, c) = R.at<double>(r, c);
-      tx(r) = t.at<double>(r, 0);
-    }
-    *X = MakePose(Rx, tx);
-    return std::isfinite(tx.norm());
-  };
-}
-#endif
-
 struct Accumulator {
   double rot2 = 0, trans2 = 0, ms = 0;
   int n = 0, failures = 0;
@@ -148,6 +104,9 @@ struct Accumulator {
 int main(int argc, char** argv) {
   using namespace handeye;
   const int trials = argc > 1 ? std::max(1, std::atoi(argv[1])) : 100;
+  const std::string part = argc > 2 ? argv[2] : "all";
+  if (part == "noise" || part == "all") RunNoiseModelScenarios(trials);
+  if (part == "noise") return 0;
   NoiseModel noise;  // set per scenario below; the solvers read it through the pointer
   std::vector<MethodEntry> methods = {
       {"IDQ-Linf", OurMethod(Method::kIdq, TranslationNorm::kLinf, false, {}, &noise)},
@@ -160,18 +119,11 @@ int main(int argc, char** argv) {
       {"refined (weighted)",
        OurMethod(Method::kIdq, TranslationNorm::kLinf, true, RefineForm::kWeightedPoses, &noise)},
   };
-#ifdef HANDEYE_HAVE_OPENCV
-  methods.push_back({"OpenCV TSAI", OpenCvMethod(cv::CALIB_HAND_EYE_TSAI)});
-  methods.push_back({"OpenCV PARK", OpenCvMethod(cv::CALIB_HAND_EYE_PARK)});
-  methods.push_back({"OpenCV HORAUD", OpenCvMethod(cv::CALIB_HAND_EYE_HORAUD)});
-  methods.push_back({"OpenCV ANDREFF", OpenCvMethod(cv::CALIB_HAND_EYE_ANDREFF)});
-  methods.push_back({"OpenCV DANIILIDIS", OpenCvMethod(cv::CALIB_HAND_EYE_DANIILIDIS)});
-#endif
+  for (MethodEntry& m : OpenCvMethods()) methods.push_back(std::move(m));
 
   for (const Scenario& scenario : Scenarios()) {
     const int n_trials = scenario.run.stops >= 100 ? std::min(trials, 20) : trials;
-    noise = {scenario.run.robot_rotation_noise_deg, scenario.run.robot_translation_noise_m,
-             scenario.run.camera_rotation_noise_deg, scenario.run.camera_translation_noise_m};
+    noise = ScenarioNoise(scenario.run);
     std::vector<Accumulator> acc(methods.size());
     double crb_rot2 = 0, crb_trans2 = 0;
     for (int trial = 0; trial < n_trials; ++trial) {

@@ -17,6 +17,7 @@ add_library(handeye_solver
   hand_eye.cc
   calibrate.cc
   pose_forms.cc
+  noise_model.cc
   refine.cc
   pose_information.cc
   verification.cc
@@ -24,6 +25,8 @@ add_library(handeye_solver
   four_axis.cc
   axis_manifold.cc
   suggest.cc
+  refine_problem.cc
+  noise_estimation.cc
 )
 target_include_directories(handeye_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP Ceres::ceres

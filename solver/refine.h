@@ -1,11 +1,16 @@
 // Maximum-likelihood refinement of X and Y over the absolute pose pairs (issue 5), started from a
 // closed-form estimate, with a robust stage, per-stop outlier flags and the covariance of X.
 //
-// Measurement model (the one solver/simulation.h draws from): each observed pose is the true pose
-// times a Gaussian error in its own frame, T_obs = T · [Exp(ω), δt] with ω ~ N(0, σ_r² I) (rad) and
-// δt ~ N(0, σ_t² I) (m), independently for the robot pose G_i (σ_r, σ_t of the robot) and the
-// camera pose C_i (those of the camera). The true poses satisfy G_i X C_i = Y (eye-in-hand) or
-// inv(G_i) X C_i = Y (eye-to-hand).
+// Measurement model (solver/noise_model.h; solver/simulation.h draws from it): Gaussian errors on
+// the robot pose G_i (rotation and translation in the flange frame) and on the camera pose C_i
+// (rotation; translation lateral and along the optical axis, in the camera frame). The true poses
+// satisfy G_i X C_i = Y (eye-in-hand) or inv(G_i) X C_i = Y (eye-to-hand).
+//
+// Noise model (issue 13): by default its five σ's are estimated jointly with X and Y by
+// variance-component estimation (solver/noise_estimation.h) from 6 kept stops on; components the
+// user fixed keep their value. A fully fixed model is tested against the residuals (the
+// a-posteriori variance factor) and the uncertainty scaled by that factor when the test rejects it.
+// The residual layout is documented in solver/refine_problem.h.
 //
 // Two forms of the likelihood:
 // - errors-in-variables (default): unknowns X, Y and one latent robot pose per stop; residuals are
@@ -27,19 +32,10 @@
 
 #include "solver/geometry.h"
 #include "solver/motions.h"
+#include "solver/noise_model.h"
 #include "solver/status.h"
 
 namespace handeye {
-
-// Standard deviations per axis of the pose errors. Only their ratios shape the estimate; their
-// overall size is rescaled from the residuals when RefineOptions::estimate_scale is set. The
-// defaults are a typical industrial cell (docs/conventions.md "Simulation scenarios").
-struct NoiseModel {
-  double robot_rotation_deg = 0.02;
-  double robot_translation_m = 0.2e-3;
-  double camera_rotation_deg = 0.1;
-  double camera_translation_m = 0.5e-3;
-};
 
 enum class RefineForm {
   kErrorsInVariables,  // X, Y and latent robot poses: the exact likelihood
@@ -55,9 +51,20 @@ struct FixedAxisTranslation {
 
 struct RefineOptions {
   RefineForm form = RefineForm::kErrorsInVariables;
+  // The start of the estimation, and the value of the components in `noise_fixed`.
   NoiseModel noise;
-  // Multiply the σ of `noise` by a factor estimated from the residuals (robustly in the robust
-  // stage, by χ²/dof over the kept stops at the end). Off: `noise` is taken as exact.
+  NoiseFlags noise_fixed{};  // components the user fixed (indexed by NoiseComponent)
+  // Estimate the components not fixed from the residuals (errors-in-variables form, from
+  // `noise_min_stops` kept stops on). All fixed: the model is the user's, tested by the residuals.
+  // Otherwise (off, too few stops, weighted form): `noise` with an overall scale.
+  bool estimate_noise = true;
+  int noise_min_stops = 6;
+  int max_noise_iterations = 20;
+  double noise_tolerance = 0.01;  // stop when no σ changes by more than this fraction
+  // When the noise is not estimated: multiply the σ of `noise` by a factor from the residuals
+  // (χ²/dof over the kept stops) - always for the defaults, and for a fully fixed model only when
+  // the χ² test rejects it. Off: `noise` is taken as exact. The robust
+  // stage always scales its Cauchy loss robustly.
   bool estimate_scale = true;
   // A Cauchy-loss stage before the final least squares, then per-stop outlier flags.
   bool robust = true;
@@ -85,6 +92,10 @@ struct PoseUncertainty {
   Eigen::Vector3d translation_std_m() const;
   double rotation_total_rad() const;   // sqrt of the trace of the rotation block: RMS angle
   double translation_total_m() const;  // sqrt of the trace of the translation block
+  // Radius that holds the rotation (translation) error with probability 0.95: the χ² quantile of
+  // the 3-D Gaussian (Satterthwaite's scaled χ² for unequal axes). Per axis, 95 % is 1.96 σ.
+  double rotation_radius95_rad() const;
+  double translation_radius95_m() const;
 };
 
 struct StopFit {
@@ -93,12 +104,38 @@ struct StopFit {
   bool outlier = false;
 };
 
+// The noise model the final fit used.
+struct NoiseFit {
+  NoiseModel model;        // σ's of the final fit, before any variance factor
+  bool estimated = false;  // some components were estimated from the data
+  NoiseFlags estimated_components{};
+  NoiseFlags fixed_components{};  // the user's
+  bool robot_translation_held =
+      false;                   // not separable from camera translation (noise_estimation.h)
+  bool rotation_tied = false;  // robot rotation σ estimated in the prior's ratio to the camera's
+  bool depth_tied = false;     // camera depth σ estimated in the prior's ratio to the lateral σ
+  // A-posteriori variance factor σ0²: squared whitened residuals over their redundancy (≈ 1 when
+  // the model fits).
+  double variance_factor = 1.0;
+  bool scaled = false;  // uncertainty and outlier test scaled by variance_factor
+  // Estimated model: the variances of X's rotation and translation multiplied by these Student-t
+  // factors ν/(ν-2), ν the Satterthwaite degrees of freedom of the estimated σ's they rest on.
+  double inflation_rotation = 1.0, inflation_translation = 1.0;
+  // Lag-1 correlation of consecutive stops' whitened residuals (order given). When significant
+  // (z > 2.576), the variances are also multiplied by these factors: the Newey–West covariance
+  // over the model's, where larger (1 otherwise).
+  double serial_correlation = 0.0;
+  double serial_inflation_rotation = 1.0, serial_inflation_translation = 1.0;
+  int iterations = 0;  // variance-component iterations
+};
+
 struct Refinement {
   Pose X = Pose::Identity();
   Pose Y = Pose::Identity();
   std::vector<StopFit> stops;  // one per pair, in the order given
   int outlier_count = 0;
-  double noise_scale = 1.0;  // factor applied to NoiseModel's σ
+  double noise_scale = 1.0;  // factor applied to noise.model's σ (√variance_factor when scaled)
+  NoiseFit noise;
   std::optional<PoseUncertainty> uncertainty;
   int iterations = 0;  // all stages together
   bool used_ransac_start = false;

@@ -32,6 +32,30 @@ Pose Perturb(const Pose& T, double rotation_sigma_deg, double translation_sigma_
   return T * MakePose(RotationFromRotationVector(omega), dt);
 }
 
+namespace {
+
+// The camera's error of solver/noise_model.h; isotropic noise draws exactly as Perturb does.
+Pose PerturbCamera(const Pose& C, const RunScenario& scenario, Rng& rng) {
+  if (!scenario.camera_depth_noise_m) {
+    return Perturb(C, scenario.camera_rotation_noise_deg, scenario.camera_translation_noise_m, rng);
+  }
+  std::normal_distribution<double> rot(0.0, DegToRad(scenario.camera_rotation_noise_deg));
+  std::normal_distribution<double> lateral(0.0, scenario.camera_translation_noise_m);
+  std::normal_distribution<double> depth(0.0, *scenario.camera_depth_noise_m);
+  const Eigen::Vector3d omega(rot(rng), rot(rng), rot(rng));
+  const double nx = lateral(rng), ny = lateral(rng), nz = depth(rng);
+  return MakePose(C.linear() * RotationFromRotationVector(omega),
+                  C.translation() + Eigen::Vector3d(nx, ny, nz));
+}
+
+}  // namespace
+
+NoiseModel ScenarioNoise(const RunScenario& s) {
+  return {s.robot_rotation_noise_deg, s.robot_translation_noise_m, s.camera_rotation_noise_deg,
+          s.camera_translation_noise_m,
+          s.camera_depth_noise_m.value_or(s.camera_translation_noise_m)};
+}
+
 SimulatedRun SimulateRun(const RunScenario& scenario, Rng& rng) {
   SimulatedRun run;
   const bool in_hand = scenario.configuration == Configuration::kEyeInHand;
@@ -53,8 +77,7 @@ SimulatedRun SimulateRun(const RunScenario& scenario, Rng& rng) {
     PosePair pair;
     pair.T_base_flange =
         Perturb(G, scenario.robot_rotation_noise_deg, scenario.robot_translation_noise_m, rng);
-    pair.T_cam_target =
-        Perturb(C, scenario.camera_rotation_noise_deg, scenario.camera_translation_noise_m, rng);
+    pair.T_cam_target = PerturbCamera(C, scenario, rng);
     pair.index = k;
     run.pairs.push_back(pair);
   }
@@ -70,6 +93,27 @@ RunScenario RealisticCellScenario(Configuration configuration, int stops) {
   scenario.robot_rotation_noise_deg = 0.02;
   scenario.robot_translation_noise_m = 0.2e-3;
   return scenario;
+}
+
+std::vector<NamedScenario> NoiseModelScenarios(int stops) {
+  const auto cell = [stops](double camera_deg, double camera_m) {
+    RunScenario s = RealisticCellScenario(Configuration::kEyeInHand, stops);
+    s.camera_rotation_noise_deg = camera_deg;
+    s.camera_translation_noise_m = camera_m;
+    return s;
+  };
+  RunScenario robot = cell(0.05, 0.3e-3);
+  robot.robot_rotation_noise_deg = 0.1;
+  robot.robot_translation_noise_m = 1e-3;
+  RunScenario depth = cell(0.05, 0.3e-3);
+  depth.camera_depth_noise_m = 3e-3;
+  return {{"realistic (camera 0.1 deg / 0.5 mm)", cell(0.1, 0.5e-3)},
+          {"translation-noisy camera (0.05 deg / 3 mm)", cell(0.05, 3e-3)},
+          {"rotation-noisy camera (0.5 deg / 0.5 mm)", cell(0.5, 0.5e-3)},
+          {"noisy robot (0.1 deg / 1 mm; camera 0.05 deg / 0.3 mm)", robot},
+          {"camera depth noise (0.05 deg, 0.3 mm lateral, 3 mm depth)", depth},
+          {"eye-to-hand (camera 0.1 deg / 0.5 mm)",
+           RealisticCellScenario(Configuration::kEyeToHand, stops)}};
 }
 
 PaperMotions SimulatePaperMotions(int motion_count, double noise_level_d, Rng& rng) {

@@ -2,11 +2,14 @@
 // Lengths in metres, angles as the names say. Deterministic for a given generator state.
 #pragma once
 
+#include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "solver/geometry.h"
 #include "solver/motions.h"
+#include "solver/noise_model.h"
 
 namespace handeye {
 
@@ -29,11 +32,16 @@ struct RunScenario {
   int stops = 15;
   double max_tilt_deg = 40.0;         // flange orientations spread up to this angle around a mean
   double translation_range_m = 0.15;  // flange positions spread per axis
-  double camera_rotation_noise_deg = 0.0;  // σ per axis on C_i
-  double camera_translation_noise_m = 0.0;
+  double camera_rotation_noise_deg = 0.0;   // σ per axis on C_i
+  double camera_translation_noise_m = 0.0;  // lateral (camera x, y); also depth unless set below
+  // σ along the camera's +z (solver/noise_model.h); unset: the lateral σ (isotropic noise).
+  std::optional<double> camera_depth_noise_m;
   double robot_rotation_noise_deg = 0.0;  // σ per axis on G_i
   double robot_translation_noise_m = 0.0;
 };
+
+// The σ's a scenario draws with, as the refinement's noise model.
+NoiseModel ScenarioNoise(const RunScenario& scenario);
 
 struct SimulatedRun {
   Pose X;  // ground truth (T_flange_cam eye-in-hand, T_base_cam eye-to-hand)
@@ -46,6 +54,16 @@ SimulatedRun SimulateRun(const RunScenario& scenario, Rng& rng);
 // The realistic cell of docs/conventions.md "Simulation scenarios": camera noise 0.1° / 0.5 mm,
 // robot noise 0.02° / 0.2 mm per axis.
 RunScenario RealisticCellScenario(Configuration configuration, int stops = 15);
+
+// The cells of issue 13, 15 stops, robot 0.02° / 0.2 mm per axis unless said: the realistic cell
+// (camera 0.1° / 0.5 mm), translation-noisy camera (0.05° / 3 mm), rotation-noisy camera
+// (0.5° / 0.5 mm), noisy robot (0.1° / 1 mm, camera 0.05° / 0.3 mm), camera depth noise (0.05°,
+// 0.3 mm lateral, 3 mm along +z) and the realistic cell eye-to-hand.
+struct NamedScenario {
+  std::string name;
+  RunScenario run;
+};
+std::vector<NamedScenario> NoiseModelScenarios(int stops = 15);
 
 // The paper's protocol (docs/conventions.md "Simulation scenarios"): N motions B_i with random
 // axes, rotation angle up to 30°, translation up to 50 mm per axis; A_i = X B_i inv(X); Gaussian

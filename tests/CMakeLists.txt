@@ -66,6 +66,8 @@ handeye_add_test(refine_test refine_test.cc LIBS handeye_api nlohmann_json::nloh
 handeye_add_test(verification_test verification_test.cc)
 handeye_add_test(guided_calibration_test guided_calibration_test.cc SLOW)
 handeye_add_test(suggest_command_test suggest_command_test.cc LIBS handeye_cli)
+handeye_add_test(noise_model_test noise_model_test.cc LIBS handeye_api)
+handeye_add_test(noise_acceptance_test noise_acceptance_test.cc SLOW)
 # The daemon: integration tests that start the real handeyed (HANDEYE_BINARY_DIR/server/handeyed).
 # They talk HTTP with cpp-httplib's client (the imported target is per directory, so found here too).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)

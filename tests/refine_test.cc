@@ -33,10 +33,7 @@ RunScenario Realistic(Configuration configuration, int stops = 15) {
   return RealisticCellScenario(configuration, stops);
 }
 
-NoiseModel NoiseOf(const RunScenario& s) {
-  return {s.robot_rotation_noise_deg, s.robot_translation_noise_m, s.camera_rotation_noise_deg,
-          s.camera_translation_noise_m};
-}
+NoiseModel NoiseOf(const RunScenario& s) { return ScenarioNoise(s); }
 
 // IDQ (closed form) on all pairs, with Ŷ.
 struct ClosedForm {
@@ -246,23 +243,28 @@ INSTANTIATE_TEST_SUITE_P(Both, RefineConfig,
                          ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
                          testing::ConfigurationName());
 
-TEST(Refine, ThirtyStopsTiming) {
+// Estimating the noise model costs a bounded multiple of the fixed-model refinement, measured in
+// the same run (issue 13: at most 3x in bench/accuracy; 5x here for a loaded CI machine).
+TEST(Refine, NoiseEstimationCostIsBoundedByTheFixedModel) {
   Rng rng(42);
   const RunScenario scenario = Realistic(Configuration::kEyeInHand, 30);
   const SimulatedRun run = SimulateRun(scenario, rng);
   const ClosedForm start = Idq(run.pairs, scenario.configuration);
-  double best_ms = 1e9;
+  RefineOptions fixed;
+  fixed.estimate_noise = false;
+  double best_auto = 1e9, best_fixed = 1e9;
   for (int repeat = 0; repeat < 5; ++repeat) {
-    const Result<Refinement> r = Refine(run.pairs, scenario.configuration, start.X, start.Y);
-    ASSERT_TRUE(r.ok());
-    best_ms = std::min(best_ms, r->duration_ms);
+    const Result<Refinement> a = Refine(run.pairs, scenario.configuration, start.X, start.Y);
+    const Result<Refinement> f = Refine(run.pairs, scenario.configuration, start.X, start.Y, fixed);
+    ASSERT_TRUE(a.ok() && f.ok());
+    EXPECT_TRUE(a->noise.estimated);
+    EXPECT_FALSE(f->noise.estimated);
+    best_auto = std::min(best_auto, a->duration_ms);
+    best_fixed = std::min(best_fixed, f->duration_ms);
   }
-  std::printf("  30 stops: refinement (robust stage, final stage, covariance) %.2f ms\n", best_ms);
-  // A guard against a gross regression only: speed is measured in bench/. About 10 ms alone, 121 ms
-  // measured on two cores at load 16 (seven builds at once); 1 s holds there with room.
-#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
-  EXPECT_LT(best_ms, 1000.0);
-#endif
+  std::printf("  30 stops: refinement %.2f ms with the noise estimated, %.2f ms fixed (%.2fx)\n",
+              best_auto, best_fixed, best_auto / best_fixed);
+  EXPECT_LT(best_auto, 5.0 * best_fixed);
 }
 
 // ---------------------------------------------------------------- the pipeline and the document
