@@ -6,6 +6,7 @@ add_library(handeye_api
   calibration_json.cc
   constraints_json.cc
   guidance_json.cc
+  noise_json.cc
   json_text.cc
 )
 target_include_directories(handeye_api PUBLIC ${PROJECT_SOURCE_DIR})

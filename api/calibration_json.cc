@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "api/dataset_json.h"
+#include "api/noise_json.h"
 #include "api/pose_json.h"
 
 namespace handeye {
@@ -53,6 +54,7 @@ json ResidualsJson(const Calibration& c, LengthUnit unit, const std::vector<std:
 // Standard deviations of X (refine.h's error coordinates) in degrees and the session's unit.
 // Four-axis data without a constraint: X's translation along the axis is not determined, so every
 // translation figure that has a component along it is null (unknown, not a large number).
+// Beside them, the radius holding the error with probability 0.95 (per axis, 95 % is 1.96 σ).
 json UncertaintyJson(const Calibration& c, LengthUnit unit) {
   if (!c.refinement || !c.refinement->uncertainty) return nullptr;
   const PoseUncertainty& u = *c.refinement->uncertainty;
@@ -68,6 +70,8 @@ json UncertaintyJson(const Calibration& c, LengthUnit unit) {
       {"y", component(1)},
       {"z", component(2)},
       {"total", o.complete ? json(u.translation_total_m() / MetresPer(unit)) : json(nullptr)},
+      {"radius_95",
+       o.complete ? json(u.translation_radius95_m() / MetresPer(unit)) : json(nullptr)},
       {"unit", LengthUnitName(unit)}};
   if (o.one_axis) {
     const Eigen::Matrix3d block = u.covariance.block<3, 3>(3, 3);
@@ -81,7 +85,8 @@ json UncertaintyJson(const Calibration& c, LengthUnit unit) {
            {{"x", RadToDeg(r.x())},
             {"y", RadToDeg(r.y())},
             {"z", RadToDeg(r.z())},
-            {"total", RadToDeg(u.rotation_total_rad())}}},
+            {"total", RadToDeg(u.rotation_total_rad())},
+            {"radius_95", RadToDeg(u.rotation_radius95_rad())}}},
           {"translation", std::move(translation)}};
 }
 
@@ -162,6 +167,7 @@ json CalibrationToJson(const Calibration& c, LengthUnit unit, const std::vector<
           {"estimates", std::move(estimates)},
           {"observability", ObservabilityJson(c, unit)},
           {"uncertainty", UncertaintyJson(c, unit)},
+          {"noise_model", NoiseModelJson(c, unit)},
           {"duration_ms", c.duration_ms}};
 }
 

@@ -26,9 +26,9 @@ Result<T> ParseStringField(const json& j, const std::string& path, const char* k
 Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& options) {
   if (!doc.is_object()) return TypeError("", "dataset object", doc);
   for (const auto& [key, value] : doc.items()) {
-    static const char* const kKnown[] = {"configuration", "units",      "pairing",
-                                         "pairs",         "name",       "description",
-                                         "reference_X",   "constraints"};
+    static const char* const kKnown[] = {"configuration", "units",       "pairing",
+                                         "pairs",         "name",        "description",
+                                         "reference_X",   "constraints", "noise"};
     bool known = false;
     for (const char* name : kKnown) known = known || key == name;
     if (!known) {
@@ -62,6 +62,11 @@ Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& o
     auto constraint = ParseConstraints(doc["constraints"], "/constraints", dataset.units.length);
     if (!constraint) return constraint.error();
     dataset.constraint = *constraint;
+  }
+  if (doc.contains("noise")) {
+    auto noise = ParseNoiseJson(doc["noise"], "/noise", dataset.units.length);
+    if (!noise) return noise.error();
+    dataset.noise = *noise;
   }
 
   if (!doc.contains("pairs")) return Error::InvalidInput("/pairs", "is required");

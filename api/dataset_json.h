@@ -4,6 +4,7 @@
 //   {"configuration": "eye_in_hand"|"eye_to_hand",
 //    "units": {"length": "m"|"mm", "angle": "rad"|"deg"},     optional
 //    "pairing": "all"|"consecutive",                          optional, default "all"
+//    "noise": "auto"|{"camera": {...}, "robot": {...}},       optional (api/noise_json.h)
 //    "pairs": [{"robot": POSE, "camera": POSE, "id"?: string, "timestamp"?: string|number}, ...],
 //    "constraints"?: {"x_translation_along_axis"|"y_translation_along_axis": v}   four-axis data
 //                                                             (api/constraints_json.h)
@@ -18,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "api/noise_json.h"
 #include "api/pose_json.h"
 #include "api/units.h"
 #include "solver/four_axis.h"
@@ -33,6 +35,7 @@ struct Dataset {
   std::vector<PosePair> pairs;   // in document order; PosePair::index = position; metres
   std::vector<std::string> ids;  // one per pair; "" when the pair has no "id"
   AxisConstraint constraint;     // metres; kNone when the document has none
+  NoiseSpec noise;               // "auto" unless the document fixes components
 };
 
 // "eye_in_hand" / "eye_to_hand" and "all" / "consecutive". Errors have an empty path.

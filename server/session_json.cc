@@ -59,7 +59,18 @@ std::optional<Error> ReadAngle(const json& object, const std::string& path, cons
 std::optional<Error> ReadSolverSettings(const json& solver, const std::string& path,
                                         storage::SolverSettings* out) {
   if (!solver.is_object()) return TypeError(path, "object", solver);
-  if (auto e = UnknownKey(solver, path, {"method", "translation_norm", "refine"})) return e;
+  if (auto e = UnknownKey(solver, path, {"method", "translation_norm", "refine", "noise"}))
+    return e;
+  if (solver.contains("noise")) {
+    // Validated here, kept as given (the session's unit) and read at solve time.
+    const Result<NoiseSpec> noise =
+        ParseNoiseJson(solver["noise"], path + "/noise", LengthUnit::kMetre);
+    if (!noise) return noise.error();
+    json options = json::parse(out->options_json, nullptr, false);
+    if (!options.is_object()) options = json::object();
+    options["noise"] = NoiseSpecToJson(*noise, LengthUnit::kMetre);
+    out->options_json = options.dump();
+  }
   if (auto e = ReadString(solver, path, "method", &out->method)) return e;
   if (!ParseMethod(out->method)) {
     return Invalid(path + "/method",
@@ -110,6 +121,13 @@ AxisConstraint ConstraintOf(const storage::SolverSettings& settings,
   const Result<AxisConstraint> constraint =
       ParseConstraints(ConstraintsJsonOf(settings), "/constraints", UnitOf(length_unit));
   return constraint ? *constraint : AxisConstraint{};
+}
+
+NoiseSpec SolverNoise(const storage::SolverSettings& settings, LengthUnit unit) {
+  const json options = json::parse(settings.options_json, nullptr, false);
+  if (!options.is_object() || !options.contains("noise")) return {};
+  const Result<NoiseSpec> noise = ParseNoiseJson(options["noise"], "/noise", unit);
+  return noise ? *noise : NoiseSpec{};
 }
 
 Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
@@ -193,7 +211,9 @@ json SessionToJson(const storage::Session& s, const SessionStatus& status) {
               {"solver",
                {{"method", s.spec.solver.method},
                 {"translation_norm", s.spec.solver.translation_norm},
-                {"refine", s.spec.solver.refine}}},
+                {"refine", s.spec.solver.refine},
+                {"noise", NoiseSpecToJson(SolverNoise(s.spec.solver, LengthUnit::kMetre),
+                                          LengthUnit::kMetre)}}},
               {"auto_solve",
                {{"enabled", s.spec.auto_solve.enabled},
                 {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/noise_json.h"
 #include "server/drift.h"
 #include "solver/degeneracy.h"
 #include "solver/four_axis.h"
@@ -18,7 +19,7 @@ namespace handeye::server {
 // options_json as {"constraints": {...}}.
 Result<storage::SessionSpec> ParseSessionSpec(const nlohmann::json& body);
 
-// The body of POST /v1/sessions/{id}/solve: {"method"?, "translation_norm"?, "refine"?,
+// The body of POST /v1/sessions/{id}/solve: {"method"?, "translation_norm"?, "refine"?, "noise"?,
 // "constraints"?}, with the session's settings as defaults; `length_unit` is the session's.
 Result<storage::SolverSettings> ParseSolveRequest(const nlohmann::json& body,
                                                   const storage::SolverSettings& defaults,
@@ -29,6 +30,10 @@ Result<storage::SolverSettings> ParseSolveRequest(const nlohmann::json& body,
 nlohmann::json ConstraintsJsonOf(const storage::SolverSettings& settings);
 AxisConstraint ConstraintOf(const storage::SolverSettings& settings,
                             const std::string& length_unit);
+
+// The noise setting kept in SolverSettings::options_json ({"noise": ...}, lengths in the session's
+// unit; "auto" when absent), read in `unit`.
+NoiseSpec SolverNoise(const storage::SolverSettings& settings, LengthUnit unit);
 
 // What GET /v1/sessions/{id} adds to the stored session: counts and readiness.
 struct SessionStatus {

@@ -44,6 +44,8 @@ CalibrationOptions OptionsFor(const storage::Session& session,
   options.max_all_pairs_motions = kMaxAllPairsMotions;
   options.refine = settings.refine;
   options.axis_constraint = ConstraintOf(settings, session.spec.length_unit);
+  const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
+  ApplyNoiseSpec(SolverNoise(settings, unit ? *unit : LengthUnit::kMetre), options.refinement);
   return options;
 }
 
@@ -91,11 +93,14 @@ storage::StoreResult<SolveOutcome> SolveAndRecord(
     storage::NewSolve solve;
     solve.trigger = trigger;
     solve.method = chosen.method;
-    solve.options_json = json{{"method", chosen.method},
-                              {"translation_norm", chosen.translation_norm},
-                              {"refine", chosen.refine},
-                              {"constraints", ConstraintsJsonOf(chosen)}}
-                             .dump();
+    solve.options_json =
+        json{
+            {"method", chosen.method},
+            {"translation_norm", chosen.translation_norm},
+            {"refine", chosen.refine},
+            {"constraints", ConstraintsJsonOf(chosen)},
+            {"noise", NoiseSpecToJson(SolverNoise(chosen, LengthUnit::kMetre), LengthUnit::kMetre)}}
+            .dump();
     solve.calibration_json =
         outcome.calibration.dump(-1, ' ', false, json::error_handler_t::replace);
     solve.new_state = SessionState::kSolved;

@@ -68,6 +68,7 @@ handeye_add_test(guided_calibration_test guided_calibration_test.cc SLOW)
 handeye_add_test(suggest_command_test suggest_command_test.cc LIBS handeye_cli)
 handeye_add_test(noise_model_test noise_model_test.cc LIBS handeye_api)
 handeye_add_test(noise_acceptance_test noise_acceptance_test.cc SLOW)
+handeye_add_test(noise_json_test noise_json_test.cc LIBS handeye_cli)
 # The daemon: integration tests that start the real handeyed (HANDEYE_BINARY_DIR/server/handeyed).
 # They talk HTTP with cpp-httplib's client (the imported target is per directory, so found here too).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)

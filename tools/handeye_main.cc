@@ -36,6 +36,20 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
   solve->add_flag("--refine,!--no-refine", options.refine,
                   "Maximum-likelihood refinement after the closed form, with outlier flags and "
                   "uncertainty (default; --no-refine serves the closed form)");
+  const char* noise_help =
+      " (fixes this noise σ per axis; unset: the document's \"noise\", else estimated from the "
+      "data)";
+  solve->add_option("--camera-rotation-deg", options.camera_rotation_deg,
+                    std::string("Camera rotation σ in degrees") + noise_help);
+  solve->add_option(
+      "--camera-translation", options.camera_translation,
+      std::string("Camera lateral translation σ, document's length unit") + noise_help);
+  solve->add_option("--camera-translation-depth", options.camera_translation_depth,
+                    std::string("Camera translation σ along its optical axis (+z)") + noise_help);
+  solve->add_option("--robot-rotation-deg", options.robot_rotation_deg,
+                    std::string("Robot rotation σ in degrees") + noise_help);
+  solve->add_option("--robot-translation", options.robot_translation,
+                    std::string("Robot translation σ, document's length unit") + noise_help);
   solve->add_flag("--normalize", options.normalize_quaternions,
                   "Accept and normalise quaternions whose norm is not 1");
   solve->add_flag("--compact{-1}", options.indent, "Print the document on one line");

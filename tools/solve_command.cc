@@ -1,5 +1,6 @@
 #include "tools/solve_command.h"
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -7,6 +8,7 @@
 
 #include "api/calibration_json.h"
 #include "api/dataset_json.h"
+#include "api/noise_json.h"
 #include "solver/calibrate.h"
 
 namespace handeye {
@@ -63,6 +65,29 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
     calibration_options.axis_constraint = {AxisConstraint::Kind::kYAlongAxis,
                                            *options.y_translation_along_axis * metres};
   }
+  NoiseSpec noise = dataset->noise;
+  const auto fix = [&](const std::optional<double>& value, NoiseComponent component,
+                       const char* flag) {
+    if (!value) return true;
+    const double sigma =
+        IsRotation(component) ? DegToRad(*value) : *value * MetresPer(dataset->units.length);
+    if (!(std::isfinite(sigma) && sigma > 0)) {
+      err << "handeye solve: invalid input: --" << flag << ": must be a positive number\n";
+      return false;
+    }
+    SetNoiseSigma(noise.values, component, sigma);
+    noise.fixed[static_cast<std::size_t>(component)] = true;
+    return true;
+  };
+  if (!fix(options.camera_rotation_deg, NoiseComponent::kCameraRotation, "camera-rotation-deg") ||
+      !fix(options.camera_translation, NoiseComponent::kCameraTranslation, "camera-translation") ||
+      !fix(options.camera_translation_depth, NoiseComponent::kCameraDepth,
+           "camera-translation-depth") ||
+      !fix(options.robot_rotation_deg, NoiseComponent::kRobotRotation, "robot-rotation-deg") ||
+      !fix(options.robot_translation, NoiseComponent::kRobotTranslation, "robot-translation")) {
+    return kExitBadInput;
+  }
+  ApplyNoiseSpec(noise, calibration_options.refinement);
   Result<Calibration> calibration = Calibrate(dataset->pairs, calibration_options);
   if (!calibration) {
     const Error& e = calibration.error();

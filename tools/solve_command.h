@@ -20,6 +20,10 @@ struct SolveCommandOptions {
   TranslationNorm translation_norm = TranslationNorm::kLinf;
   std::optional<Pairing> pairing;  // overrides the document's
   bool refine = true;              // maximum-likelihood refinement after the closed form
+  // Noise components to fix (api/noise_json.h), overriding the document's; degrees and the
+  // document's length unit. Unset: the document's, else estimated.
+  std::optional<double> camera_rotation_deg, camera_translation, camera_translation_depth;
+  std::optional<double> robot_rotation_deg, robot_translation;
   bool normalize_quaternions = false;
   // Four-axis data: override the document's `constraints`, in its length unit (at most one).
   std::optional<double> x_translation_along_axis;
