@@ -1674,6 +1674,9 @@ components:
           type: boolean
           default: false
           description: Refine by nonlinear least squares over all pose residuals (gives `uncertainty`).
+        noise:
+          allOf: [{$ref: '#/components/schemas/NoiseSetting'}]
+          default: auto
     AutoSolveSettings:
       type: object
       additionalProperties: false
@@ -1838,11 +1841,12 @@ components:
           $ref: '#/components/schemas/Pairing'
         solver:
           type: object
-          required: [method, translation_norm, refine]
+          required: [method, translation_norm, refine, noise]
           properties:
             method: {$ref: '#/components/schemas/Method'}
             translation_norm: {$ref: '#/components/schemas/TranslationNorm'}
             refine: {type: boolean}
+            noise: {$ref: '#/components/schemas/NoiseSetting'}
         constraints:
           $ref: '#/components/schemas/Constraints'
         auto_solve:
@@ -1964,6 +1968,9 @@ components:
         method: {$ref: '#/components/schemas/Method'}
         translation_norm: {$ref: '#/components/schemas/TranslationNorm'}
         refine: {type: boolean}
+        noise:
+          allOf: [{$ref: '#/components/schemas/NoiseSetting'}]
+          description: Replaces the session's noise setting for this solve.
         constraints:
           allOf: [{$ref: '#/components/schemas/Constraints'}]
           description: Replaces the session's constraints for this solve (`{}` removes them).
@@ -2164,28 +2171,93 @@ components:
         translation component; `total` is the square root of the trace (the RMS size of the expected
         error). Four-axis data without a constraint: every translation figure with a component
         along the undetermined axis is null (unknown), as is `total`; four-axis data add
-        `along_axis` (null without a constraint) and `orthogonal_to_axis`.
+        `along_axis` (null without a constraint) and `orthogonal_to_axis`. `radius_95` is the
+        radius that holds the error with probability 0.95 (per axis, 95 % is 1.96 σ). The figures
+        come from the noise model in `noise_model`, including the uncertainty of its estimated σ's
+        and serially correlated stops (README, Methods).
       required: [rotation_deg, translation]
       properties:
         rotation_deg:
           type: object
-          required: [x, y, z, total]
+          required: [x, y, z, total, radius_95]
           properties:
             x: {type: number}
             y: {type: number}
             z: {type: number}
             total: {type: number}
+            radius_95: {type: number}
         translation:
           type: object
-          required: [x, y, z, total, unit]
+          required: [x, y, z, total, radius_95, unit]
           properties:
             x: {type: [number, 'null']}
             y: {type: [number, 'null']}
             z: {type: [number, 'null']}
             total: {type: [number, 'null']}
+            radius_95: {type: [number, 'null']}
             along_axis: {type: [number, 'null']}
             orthogonal_to_axis: {type: number}
             unit: {$ref: '#/components/schemas/LengthUnit'}
+    NoiseSetting:
+      description: >-
+        The noise model of the refinement (issue 13). `auto` (the default): every σ estimated from
+        the data from 6 stops on. An object fixes the components given (σ per axis; degrees, and
+        lengths in the session's unit) and estimates the others; all five given: a fixed model,
+        tested against the residuals.
+      oneOf:
+        - type: string
+          enum: [auto]
+        - type: object
+          additionalProperties: false
+          properties:
+            camera:
+              type: object
+              additionalProperties: false
+              properties:
+                rotation_deg: {type: number, exclusiveMinimum: 0}
+                translation: {type: number, exclusiveMinimum: 0, description: lateral (camera x, y)}
+                translation_depth: {type: number, exclusiveMinimum: 0, description: along the camera's +z}
+            robot:
+              type: object
+              additionalProperties: false
+              properties:
+                rotation_deg: {type: number, exclusiveMinimum: 0}
+                translation: {type: number, exclusiveMinimum: 0}
+    NoiseModel:
+      type: object
+      description: >-
+        The σ's the refinement used; `estimated` when some came from the data; the components
+        estimated and fixed; `notes` say which combination was estimated where components are not
+        separable (robot translation from camera translation) or were tied; `variance_factor` is
+        the a-posteriori σ0² (≈ 1 when the model fits) and `uncertainty_scaled` whether the
+        uncertainty was multiplied by it (a fixed or default model the residuals reject).
+      required: [estimated, camera, robot, estimated_components, fixed_components, notes,
+                 variance_factor, uncertainty_scaled, serial_correlation]
+      properties:
+        estimated: {type: boolean}
+        camera:
+          type: object
+          required: [rotation_deg, translation, translation_depth, unit]
+          properties:
+            rotation_deg: {type: number}
+            translation: {type: number}
+            translation_depth: {type: number}
+            unit: {$ref: '#/components/schemas/LengthUnit'}
+        robot:
+          type: object
+          required: [rotation_deg, translation, unit]
+          properties:
+            rotation_deg: {type: number}
+            translation: {type: number}
+            unit: {$ref: '#/components/schemas/LengthUnit'}
+        estimated_components: {type: array, items: {type: string}}
+        fixed_components: {type: array, items: {type: string}}
+        notes: {type: array, items: {type: string}}
+        variance_factor: {type: number}
+        uncertainty_scaled: {type: boolean}
+        serial_correlation:
+          type: number
+          description: Lag-1 correlation of consecutive stops' whitened residuals.
     Calibration:
       type: object
       description: >-
@@ -2206,6 +2278,7 @@ components:
         - estimates
         - observability
         - uncertainty
+        - noise_model
         - duration_ms
       properties:
         method:
@@ -2253,6 +2326,11 @@ components:
           description: Present as an object when refinement ran, else null.
           oneOf:
             - $ref: '#/components/schemas/Uncertainty'
+            - type: 'null'
+        noise_model:
+          description: Present as an object when refinement ran, else null.
+          oneOf:
+            - $ref: '#/components/schemas/NoiseModel'
             - type: 'null'
         duration_ms:
           type: number

@@ -3,6 +3,7 @@
 // 13), with the true σ's fixed (the oracle), and by OpenCV's methods. Per method: RMS error of X
 // over the Cramér–Rao bound of the true noise, RMS over trials of error / reported σ (totals), and
 // the refinement's time.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -57,9 +58,43 @@ void PrintRow(const std::string& name, const Tally& t, double crb_rot, double cr
   }
 }
 
+// The refinement's time with the noise estimated over the fixed default model's (before issue 13),
+// interleaved on the same runs of the realistic cell; best of three per run, summed.
+void PrintCost(int stops, int runs) {
+  double auto_ms = 0, fixed_ms = 0;
+  for (int run_index = 0; run_index < runs; ++run_index) {
+    Rng rng(140000 + static_cast<unsigned>(run_index));
+    const SimulatedRun run = SimulateRun(NoiseModelScenarios(stops)[0].run, rng);
+    CalibrationOptions options;
+    options.refine = false;
+    const Result<Calibration> start = Calibrate(run.pairs, options);
+    if (!start) continue;
+    RefineOptions fixed;
+    fixed.estimate_noise = false;
+    double best_auto = 1e9, best_fixed = 1e9;
+    for (int repeat = 0; repeat < 3; ++repeat) {
+      const Result<Refinement> a =
+          Refine(run.pairs, Configuration::kEyeInHand, start->estimate.X, start->Y);
+      const Result<Refinement> f =
+          Refine(run.pairs, Configuration::kEyeInHand, start->estimate.X, start->Y, fixed);
+      if (a) best_auto = std::min(best_auto, a->duration_ms);
+      if (f) best_fixed = std::min(best_fixed, f->duration_ms);
+    }
+    auto_ms += best_auto;
+    fixed_ms += best_fixed;
+  }
+  std::printf("| %d | %.2f | %.2f | %.2f |\n", stops, auto_ms / runs, fixed_ms / runs,
+              auto_ms / fixed_ms);
+}
+
 }  // namespace
 
 void RunNoiseModelScenarios(int trials) {
+  std::printf(
+      "\n## Refinement cost, realistic cell (ms per refinement, best of 3, mean over 10 runs)\n\n"
+      "| stops | noise estimated | fixed default model | ratio |\n|---:|---:|---:|---:|\n");
+  PrintCost(15, 10);
+  PrintCost(60, 10);
   const std::vector<MethodEntry> opencv = OpenCvMethods();
   for (const NamedScenario& scenario : NoiseModelScenarios()) {
     const NoiseModel truth = ScenarioNoise(scenario.run);
