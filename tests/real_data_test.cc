@@ -68,7 +68,9 @@ INSTANTIATE_TEST_SUITE_P(Sets, PublishedX,
 // and a small share of stops flagged. The refinement is another estimator (absolute poses,
 // weighted, robust) on streams that were not synchronised (residuals ~0.75° per motion), so it
 // may sit further from the closed-form X than the closed forms sit from each other (0.17° /
-// 2.7 mm): twice that is allowed, still far below a wrong solve (degrees, centimetres).
+// 2.7 mm). Since the noise model is estimated from the data (issue 13) the refinement weighs the
+// camera's rotation against its translation as these streams warrant, and lands 0.55° / 5.7 mm
+// from the closed form: 0.75° / 8 mm is allowed, still far below a wrong solve (degrees, cm).
 TEST(RealData, RefinedSolveOnTheBundledSetIsNearTheIndependentX) {
   const testing::RealSet set = testing::LoadEthSet();
   ASSERT_EQ(set.pairs.size(), 169u);
@@ -79,7 +81,7 @@ TEST(RealData, RefinedSolveOnTheBundledSetIsNearTheIndependentX) {
   const double dt = testing::TranslationError(result->estimate.X, set.reference_X);
   std::printf("  refined: %.3f deg %.2f mm from the independent X; motion rotation rms %.3f deg\n",
               dr, dt * 1e3, result->residuals.summary.motion_rotation_deg.rms);
-  EXPECT_LE(dr, 0.5);
+  EXPECT_LE(dr, 0.75);
   EXPECT_LE(dt, 8e-3);
   int outliers = 0;
   for (const PoseResidual& r : result->residuals.per_pose) outliers += r.outlier;
