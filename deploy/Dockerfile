@@ -36,6 +36,7 @@ RUN apt-get update \
       libspdlog1.10 \
       libspqr2 \
       libsqlite3-0 \
+      libssl3 \
       curl \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --system --gid 10001 handeye \
