@@ -16,23 +16,6 @@
 namespace handeye {
 namespace {
 
-struct Rms {
-  double sum = 0;
-  int n = 0;
-  void Add(double squared) {
-    sum += squared;
-    ++n;
-  }
-  double Value() const { return std::sqrt(sum / std::max(n, 1)); }
-};
-
-double RotationErrorRad(const Pose& a, const Pose& b) {
-  return RotationDistance(a.linear(), b.linear());
-}
-double TranslationErrorM(const Pose& a, const Pose& b) {
-  return (a.translation() - b.translation()).norm();
-}
-
 // The best of our closed forms; OpenCV's Tsai, Park and Daniilidis equal ours to 1e-15
 // (opencv_crosscheck_test), bench/accuracy compares with all five of OpenCV's where installed.
 Pose BestClosedForm(const std::vector<PosePair>& pairs, Configuration configuration,
@@ -47,8 +30,8 @@ Pose BestClosedForm(const std::vector<PosePair>& pairs, Configuration configurat
     options.refine = false;
     const Result<Calibration> c = Calibrate(pairs, options);
     if (!c) continue;
-    const double e =
-        rotation ? RotationErrorRad(c->estimate.X, truth) : TranslationErrorM(c->estimate.X, truth);
+    const double e = rotation ? testing::RotationError(c->estimate.X, truth)
+                              : testing::TranslationError(c->estimate.X, truth);
     if (e < best) {
       best = e;
       out = c->estimate.X;
@@ -65,9 +48,10 @@ TEST_P(NoiseScenario, ServedXIsAtTheBoundAndItsSigmaIsHonest) {
   const NamedScenario scenario = NoiseModelScenarios()[static_cast<std::size_t>(GetParam())];
   const NoiseModel truth = ScenarioNoise(scenario.run);
   const Configuration configuration = scenario.run.configuration;
-  Rms served_rot, served_trans, crb_rot, crb_trans, z_rot, z_trans, oracle_rot, oracle_trans;
+  testing::Rms served_rot, served_trans, crb_rot, crb_trans, z_rot, z_trans, oracle_rot,
+      oracle_trans;
   // Per trial the best closed form in each (an optimistic stand-in for "the best method").
-  Rms closed_rot, closed_trans;
+  testing::Rms closed_rot, closed_trans;
   constexpr int kTrials = 100;
   for (int trial = 0; trial < kTrials; ++trial) {
     Rng rng(250000 + static_cast<unsigned>(trial));
@@ -82,8 +66,8 @@ TEST_P(NoiseScenario, ServedXIsAtTheBoundAndItsSigmaIsHonest) {
     ASSERT_TRUE(c->refinement && c->refinement->uncertainty);
     EXPECT_TRUE(c->refinement->noise.estimated);
     const PoseUncertainty& u = *c->refinement->uncertainty;
-    const double er = RotationErrorRad(c->estimate.X, run.X);
-    const double et = TranslationErrorM(c->estimate.X, run.X);
+    const double er = testing::RotationError(c->estimate.X, run.X);
+    const double et = testing::TranslationError(c->estimate.X, run.X);
     served_rot.Add(er * er);
     served_trans.Add(et * et);
     z_rot.Add(er * er / std::pow(u.rotation_total_rad(), 2));
@@ -92,12 +76,13 @@ TEST_P(NoiseScenario, ServedXIsAtTheBoundAndItsSigmaIsHonest) {
     options.refinement.noise_fixed.fill(true);
     const Result<Calibration> oracle = Calibrate(run.pairs, options);
     ASSERT_TRUE(oracle.ok());
-    oracle_rot.Add(std::pow(RotationErrorRad(oracle->estimate.X, run.X), 2));
-    oracle_trans.Add(std::pow(TranslationErrorM(oracle->estimate.X, run.X), 2));
+    oracle_rot.Add(std::pow(testing::RotationError(oracle->estimate.X, run.X), 2));
+    oracle_trans.Add(std::pow(testing::TranslationError(oracle->estimate.X, run.X), 2));
     closed_rot.Add(std::pow(
-        RotationErrorRad(BestClosedForm(run.pairs, configuration, run.X, true), run.X), 2));
+        testing::RotationError(BestClosedForm(run.pairs, configuration, run.X, true), run.X), 2));
     closed_trans.Add(std::pow(
-        TranslationErrorM(BestClosedForm(run.pairs, configuration, run.X, false), run.X), 2));
+        testing::TranslationError(BestClosedForm(run.pairs, configuration, run.X, false), run.X),
+        2));
   }
   const double rot_ratio = served_rot.Value() / crb_rot.Value();
   const double trans_ratio = served_trans.Value() / crb_trans.Value();

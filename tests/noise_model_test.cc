@@ -20,23 +20,6 @@
 namespace handeye {
 namespace {
 
-struct Rms {
-  double sum = 0;
-  int n = 0;
-  void Add(double squared) {
-    sum += squared;
-    ++n;
-  }
-  double Value() const { return std::sqrt(sum / std::max(n, 1)); }
-};
-
-double RotationErrorRad(const Pose& a, const Pose& b) {
-  return RotationDistance(a.linear(), b.linear());
-}
-double TranslationErrorM(const Pose& a, const Pose& b) {
-  return (a.translation() - b.translation()).norm();
-}
-
 // ---------------------------------------------------------------- the estimated model
 
 // Both configurations: the σ's the data determine come back.
@@ -103,7 +86,7 @@ TEST(NoiseModel, FewerThanSixStopsUseTheDefaults) {
 TEST(NoiseModel, AWrongFixedModelIsScaledByTheVarianceFactor) {
   const RunScenario scenario = NoiseModelScenarios()[0].run;  // camera 0.1° / 0.5 mm
   int right_scaled = 0, wrong_scaled = 0;
-  Rms z_trans;
+  testing::Rms z_trans;
   constexpr int kTrials = 20;
   for (int trial = 0; trial < kTrials; ++trial) {
     Rng rng(4000 + static_cast<unsigned>(trial));
@@ -123,7 +106,7 @@ TEST(NoiseModel, AWrongFixedModelIsScaledByTheVarianceFactor) {
     right_scaled += right->refinement->noise.scaled ? 1 : 0;
     wrong_scaled += wrong->refinement->noise.scaled ? 1 : 0;
     EXPECT_GT(wrong->refinement->noise.variance_factor, 5.0);
-    const double et = TranslationErrorM(wrong->estimate.X, run.X);
+    const double et = testing::TranslationError(wrong->estimate.X, run.X);
     z_trans.Add(et * et / std::pow(wrong->refinement->uncertainty->translation_total_m(), 2));
   }
   EXPECT_LE(right_scaled, 2);  // a 99 % test
@@ -166,8 +149,8 @@ TEST(NoiseModelRealData, EthHalvesAgreeWithinTheirReportedUncertainty) {
   const Result<Calibration> a = Calibrate(first, options), b = Calibrate(second, options);
   ASSERT_TRUE(a.ok() && b.ok());
   const PoseUncertainty &ua = *a->refinement->uncertainty, &ub = *b->refinement->uncertainty;
-  const double dr = RotationErrorRad(a->estimate.X, b->estimate.X);
-  const double dt = TranslationErrorM(a->estimate.X, b->estimate.X);
+  const double dr = testing::RotationError(a->estimate.X, b->estimate.X);
+  const double dt = testing::TranslationError(a->estimate.X, b->estimate.X);
   const double sr = std::hypot(ua.rotation_total_rad(), ub.rotation_total_rad());
   const double st = std::hypot(ua.translation_total_m(), ub.translation_total_m());
   const NoiseModel& n = a->refinement->noise.model;

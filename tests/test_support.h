@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -33,6 +35,17 @@ inline double RotationError(const Pose& estimate, const Pose& truth) {
 inline double TranslationError(const Pose& estimate, const Pose& truth) {
   return (estimate.translation() - truth.translation()).norm();
 }
+
+// Root mean square of the squared values added (0 when none were).
+struct Rms {
+  double sum = 0;
+  int n = 0;
+  void Add(double squared) {
+    sum += squared;
+    ++n;
+  }
+  double Value() const { return std::sqrt(sum / std::max(n, 1)); }
+};
 
 inline ::testing::AssertionResult PosesNear(const Pose& estimate, const Pose& truth,
                                             double rotation_tol_rad, double translation_tol_m) {
