@@ -326,4 +326,23 @@ class Daemon {
   pid_t pid_ = -1;
 };
 
+// One daemon for a whole test suite, for tests that neither crash nor restart it (durability
+// normal: a test suite's data need not survive a power cut). Base is ::testing::Test or a
+// ::testing::TestWithParam<T>.
+template <typename Base = ::testing::Test>
+class SharedDaemonTest : public Base {
+ protected:
+  static void SetUpTestSuite() {
+    daemon_ = std::make_unique<Daemon>();
+    ASSERT_TRUE(daemon_->Start({"--durability", "normal"}));
+  }
+  static void TearDownTestSuite() {
+    EXPECT_EQ(daemon_->Stop(SIGTERM), 0) << daemon_->Log();
+    daemon_.reset();
+  }
+  void SetUp() override { ASSERT_TRUE(daemon_ && daemon_->running()); }
+
+  static inline std::unique_ptr<Daemon> daemon_;
+};
+
 }  // namespace handeye::testing

@@ -24,18 +24,8 @@ const char* ConfigurationJsonName(Configuration c) {
   return c == Configuration::kEyeInHand ? "eye_in_hand" : "eye_to_hand";
 }
 
-class DaemonFlowTest : public ::testing::Test {
+class DaemonFlowTest : public SharedDaemonTest<> {
  protected:
-  static void SetUpTestSuite() {
-    daemon_ = std::make_unique<Daemon>();
-    ASSERT_TRUE(daemon_->Start({"--durability", "normal"}));
-  }
-  static void TearDownTestSuite() {
-    EXPECT_EQ(daemon_->Stop(SIGTERM), 0) << daemon_->Log();
-    daemon_.reset();
-  }
-  void SetUp() override { ASSERT_TRUE(daemon_ && daemon_->running()); }
-
   static std::string NewSession(Configuration configuration, json extra = json::object()) {
     json body = {{"name", "flow"},
                  {"configuration", ConfigurationJsonName(configuration)},
@@ -58,10 +48,7 @@ class DaemonFlowTest : public ::testing::Test {
   static int PoseCount(const std::string& id) {
     return daemon_->Get(Path(id)).doc.value("pose_count", -1);
   }
-
-  static std::unique_ptr<Daemon> daemon_;
 };
-std::unique_ptr<Daemon> DaemonFlowTest::daemon_;
 
 // ---- the full flow, every pose form, both configurations ----
 

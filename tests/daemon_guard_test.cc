@@ -15,18 +15,8 @@
 namespace handeye::testing {
 namespace {
 
-class DaemonGuardTest : public ::testing::Test {
+class DaemonGuardTest : public SharedDaemonTest<> {
  protected:
-  static void SetUpTestSuite() {
-    daemon_ = std::make_unique<Daemon>();
-    ASSERT_TRUE(daemon_->Start({"--durability", "normal"}));
-  }
-  static void TearDownTestSuite() {
-    EXPECT_EQ(daemon_->Stop(SIGTERM), 0) << daemon_->Log();
-    daemon_.reset();
-  }
-  void SetUp() override { ASSERT_TRUE(daemon_ && daemon_->running()); }
-
   static std::string Port() { return std::to_string(daemon_->port()); }
   static HttpReply GetWithHost(const std::string& path, const std::string& host) {
     return daemon_->Get(path, {{"Host", host}});
@@ -34,10 +24,7 @@ class DaemonGuardTest : public ::testing::Test {
   static json ValidCamera() {
     return {{"translation", {0.0, 0.0, 0.4}}, {"quaternion_wxyz", {1.0, 0.0, 0.0, 0.0}}};
   }
-
-  static std::unique_ptr<Daemon> daemon_;
 };
-std::unique_ptr<Daemon> DaemonGuardTest::daemon_;
 
 TEST_F(DaemonGuardTest, HostThatIsNotTheDaemonsIs421) {
   for (const std::string& host :

@@ -11,23 +11,14 @@
 namespace handeye::testing {
 namespace {
 
-class DaemonGuidanceTest : public ::testing::TestWithParam<Configuration> {
+class DaemonGuidanceTest : public SharedDaemonTest<::testing::TestWithParam<Configuration>> {
  protected:
-  static void SetUpTestSuite() {
-    daemon_ = std::make_unique<Daemon>();
-    ASSERT_TRUE(daemon_->Start({"--durability", "normal"}));
-  }
-  static void TearDownTestSuite() {
-    EXPECT_EQ(daemon_->Stop(SIGTERM), 0) << daemon_->Log();
-    daemon_.reset();
-  }
   static std::string Path(const std::string& id, const std::string& rest = "") {
     return "/v1/sessions/" + id + rest;
   }
   static const char* ConfigurationJson(Configuration c) {
     return c == Configuration::kEyeInHand ? "eye_in_hand" : "eye_to_hand";
   }
-  static inline std::unique_ptr<Daemon> daemon_;
 };
 
 TEST_P(DaemonGuidanceTest, SettingsAreValidatedAndShown) {
