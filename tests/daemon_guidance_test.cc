@@ -2,7 +2,9 @@
 // listed, never solved on) and the drift state with its /metrics gauge, in both configurations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+#include <vector>
 
 #include "daemon_fixture.h"
 #include "guided_cell.h"
@@ -119,7 +121,9 @@ TEST_P(DaemonGuidanceTest, SuggestionsLeadToTheTarget) {
                               {"target", {{"rotation_deg", 0.08}, {"translation", 0.8}}}});
   EXPECT_TRUE(daemon_->Get(Path(id, "/suggestions")).IsProblem(409));
   EXPECT_TRUE(daemon_->Get(Path(id, "/suggestions?count=11")).IsProblem(400));
+  std::vector<double> distances_m;  // camera to target at each posted stop
   const auto post = [&](const PosePair& pair) {
+    distances_m.push_back(pair.T_cam_target.translation().norm());
     return daemon_->Post(Path(id, "/poses"), PairJson(pair, PoseForm::kMillimetreDegree));
   };
   ASSERT_EQ(post(cell.Measure(cell.RandomViewRobot(), 0)).status, 201);
@@ -167,12 +171,17 @@ TEST_P(DaemonGuidanceTest, SuggestionsLeadToTheTarget) {
 
   // The controller's own candidates: ranked, out-of-view ones left out.
   json candidates = json::array();
-  ViewSettings central;  // well inside the view, whatever the median distance of the stops
+  // Well inside the view: near the axis, at the median distance of the stops (the centre of the
+  // default distance window; the stops, and so their median, follow the session's suggestions).
+  ViewSettings central;
   central.max_off_axis_deg = 5;
   central.max_tilt_deg = 10;
+  std::nth_element(distances_m.begin(), distances_m.begin() + distances_m.size() / 2,
+                   distances_m.end());
+  const double median_m = distances_m[distances_m.size() / 2];
   const auto near_robot = [&] {
     return RobotForCamera(cell.configuration, cell.X, cell.Y,
-                          SampleView(central, {0.4, 0.41}, 0.0, 1, cell.rng));
+                          SampleView(central, {median_m, median_m * 1.01}, 0.0, 1, cell.rng));
   };
   Pose far = near_robot();
   far.translation() += Eigen::Vector3d(0, 0, 2.0);  // 2 m away: the target out of range
