@@ -1,6 +1,7 @@
 # The paper's simulation experiments (docs/conventions.md "Simulation scenarios") and the SVG plot
 # writer they use; called by `handeye simulate paper`.
-add_library(handeye_paper_experiments paper_experiments.cc scara_experiment.cc svg_plot.cc)
+add_library(handeye_paper_experiments paper_experiments.cc scara_experiment.cc
+                                      experiment_output.cc svg_plot.cc)
 target_include_directories(handeye_paper_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_paper_experiments PUBLIC handeye_solver PRIVATE handeye_warnings)
 

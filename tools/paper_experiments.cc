@@ -7,12 +7,14 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <ostream>
 #include <system_error>
 
 #include "solver/calibrate.h"
 #include "solver/hand_eye.h"
 #include "solver/simulation.h"
+#include "tools/experiment_output.h"
 #include "tools/svg_plot.h"
 
 namespace handeye {
@@ -214,17 +216,10 @@ std::vector<PaperCellStats> ComputePaperExperiments(int trials, std::uint64_t se
 }
 
 int RunPaperExperiments(const PaperExperimentOptions& options, std::ostream& log) {
-  if (options.trials < 1) {
-    log << "error: --trials must be at least 1 (got " << options.trials << ")\n";
-    return 2;
+  if (const std::optional<int> refused = PrepareExperiment(options.trials, options.out_dir, log)) {
+    return *refused;
   }
   const std::filesystem::path dir(options.out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    log << "error: cannot create " << dir.string() << ": " << ec.message() << "\n";
-    return 1;
-  }
   const std::vector<PaperCellStats> cells = ComputePaperExperiments(options.trials, options.seed);
 
   log << "Paper simulation protocol (docs/conventions.md, Simulation scenarios), seed "

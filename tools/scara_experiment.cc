@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <ostream>
 #include <system_error>
 
 #include "solver/calibrate.h"
 #include "solver/scara_simulation.h"
+#include "tools/experiment_output.h"
 #include "tools/svg_plot.h"
 
 namespace handeye {
@@ -129,17 +131,10 @@ std::vector<ScaraCell> ComputeScaraExperiment(int trials, std::uint64_t seed) {
 }
 
 int RunScaraExperiment(const ScaraExperimentOptions& options, std::ostream& log) {
-  if (options.trials < 1) {
-    log << "error: --trials must be at least 1 (got " << options.trials << ")\n";
-    return 2;
+  if (const std::optional<int> refused = PrepareExperiment(options.trials, options.out_dir, log)) {
+    return *refused;
   }
   const std::filesystem::path dir(options.out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    log << "error: cannot create " << dir.string() << ": " << ec.message() << "\n";
-    return 1;
-  }
   const std::vector<ScaraCell> cells = ComputeScaraExperiment(options.trials, options.seed);
   std::string csv =
       "configuration,constraint,stops,trials,failures,rotation_rms_deg,rotation_bound_deg,"
