@@ -274,12 +274,19 @@ paths:
           counts the others); lines are numbered from 1 counting blank ones, which are skipped;
           error paths are relative to the line's pair (`/robot/quaternion`). The status is `201` when
           at least one line was stored or acknowledged, `422` (with the same body) when every line
-          was rejected. A storage error mid-stream answers with its problem; lines of earlier chunks
-          stay stored.
+          was rejected. A storage error, a conflict or a full session mid-stream answers with its
+          problem (with `accepted`, `duplicates` and the `lines` so far); lines of earlier chunks
+          stay stored, none of the chunk that failed, and the rest of the stream is not read.
 
         A pair whose `id` the session already holds (or which repeats an `id` earlier in the same
-        request) is acknowledged as a duplicate with the index it already has, and is not stored
-        again. `201` means the stored pairs are durable. Once the session is ready and auto-solve is
+        request) with the same content (both canonical matrices equal within 1e-12, and the stored
+        pair not excluded) is acknowledged as a duplicate with the index it already has, and is not
+        stored again. The same `id` with different content (a controller whose stop counter
+        restarted) is `409` `conflict`: nothing of the batch is stored, and the problem names the
+        pair (`batch_index`, `id`, `line` for NDJSON) and what it collides with (`stored_index`, or
+        `earlier_batch_index`). A batch that would take the session past `max_pairs_per_session`
+        pairs (20,000 by default; duplicates do not count) is `409` `session-full` and stores
+        nothing. `201` means the stored pairs are durable. Once the session is ready and auto-solve is
         enabled, an accepted batch schedules a background solve; the response never waits for it.
       security:
         - bearerAuth: [write]
@@ -340,6 +347,8 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
+        '409':
+          $ref: '#/components/responses/PairConflictOrSessionFull'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '421':
@@ -451,7 +460,11 @@ paths:
         field of the body (an empty body or `{}` uses the session's settings), stores the result in
         the history (trigger `manual`) and returns the calibration document. Degenerate data (too few
         usable motions, rotations about one axis) answer `409` with the reason; the attempt is
-        recorded in the session's `state` and `state_reason`.
+        recorded in the session's `state` and `state_reason`. The solve records the session
+        revision it read the pairs at: when the pairs changed while it ran (a pair excluded, new
+        stops), the document is answered and kept in the history with `"stale": true`, never
+        becomes the latest calibration, and the session is solved again on its current pairs. A
+        solve that cannot be stored (`507`) leaves the session `failed` with the reason.
       security:
         - bearerAuth: [write]
       requestBody:
@@ -1089,6 +1102,41 @@ components:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
+    PairConflictOrSessionFull:
+      description: >-
+        Nothing of the request was stored. `conflict`: a pair's `id` is already taken by a pair of
+        different content (stored, or earlier in the same batch); `batch_index` and `id` name the
+        pair, `errors[0].path` its `id` field, `stored_index` or `earlier_batch_index` the other
+        one. `session-full`: the session would hold more than `max_pairs_per_session` pairs.
+        NDJSON: the problem also holds `accepted`, `duplicates` and `lines` for earlier chunks.
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            conflict:
+              value:
+                type: https://handeye.dev/problems/conflict
+                title: Conflict
+                status: 409
+                detail: >-
+                  pair 2 of the batch: id 'stop-1' is taken: stored pair 1 has this id with a
+                  different pose (robot matrices differ by up to 0.278, camera matrices by up to
+                  0.289); send a new id for a new stop. Nothing of the batch was stored.
+                errors:
+                  - path: /pairs/2/id
+                    message: "id 'stop-1' is taken: stored pair 1 has this id with a different pose (...)"
+                batch_index: 2
+                id: stop-1
+                stored_index: 1
+            session-full:
+              value:
+                type: https://handeye.dev/problems/session-full
+                title: Session full
+                status: 409
+                detail: >-
+                  session 'jtwhkb7tasnji2rk' holds 20000 pairs: 3 more would pass the limit of
+                  20000 (max_pairs_per_session); nothing of this request was stored
     InsufficientStorage:
       description: The database's disk is full; nothing was stored. Retry once space is freed.
       content:
@@ -1120,9 +1168,9 @@ components:
             `https://handeye.dev/problems/<slug>`; clients should match on the slug: `bad-json`,
             `bad-request`, `unauthorized`, `forbidden`, `not-found`, `method-not-allowed`,
             `not-ready`, `payload-too-large`, `unsupported-media-type`, `invalid-input`,
-            `storage-full`, `storage-unavailable`, `read-only`, `solve-failed`,
-            `header-fields-too-large`, `uri-too-long`, `not-implemented`, `request-timeout`,
-            `misdirected-request`, `cross-origin`, `too-many-connections`, ...
+            `storage-full`, `storage-unavailable`, `read-only`, `solve-failed`, `conflict`,
+            `session-full`, `header-fields-too-large`, `uri-too-long`, `not-implemented`,
+            `request-timeout`, `misdirected-request`, `cross-origin`, `too-many-connections`, ...
           examples: [https://handeye.dev/problems/not-ready]
         title:
           type: string
@@ -1486,8 +1534,10 @@ components:
           type: string
           minLength: 1
           description: >-
-            The client's key for this stop, unique within the session. A pair whose id the session
-            already holds is acknowledged as a duplicate and not stored twice.
+            The client's key for this stop, unique within the session, at most 256 bytes (UTF-8;
+            `422` beyond). A pair whose id the session already holds with the same poses is
+            acknowledged as a duplicate and not stored twice; with other poses it is a `409`
+            `conflict`.
         timestamp:
           type: [string, number]
           description: The client's time of the stop (kept as given; not interpreted).
@@ -1787,8 +1837,9 @@ components:
         `collecting`: not enough usable motions yet; `ready`: solvable, not solved yet; `solving`: a
         solve runs; `solved`: the latest solve succeeded; `degenerate`: the motions cannot determine
         X (e.g. all rotations about one axis and the robot moved in only one horizontal direction;
-        `state_reason` says what to do); `failed`: the latest
-        solve failed for another reason.
+        `state_reason` says what to do); `failed`: the latest solve failed for another reason
+        (`state_reason` says which, e.g. it could not be stored on a full disk). A session is never
+        left `solving` without a solve running (after a restart, the catch-up solves it again).
     Readiness:
       type: object
       required: [ready, reason]
@@ -1997,6 +2048,15 @@ components:
         created_at:
           type: string
           format: date-time
+        read_revision:
+          type: integer
+          minimum: 0
+          description: The session revision the solve read its pairs at (0 for solves stored before schema version 4).
+        stale:
+          type: boolean
+          description: >-
+            The session's pairs changed while the solve ran: kept in the history, never the
+            latest calibration (the session was solved again).
         X:
           $ref: '#/components/schemas/Transform'
         pose_count:
@@ -2335,6 +2395,15 @@ components:
         duration_ms:
           type: number
           minimum: 0
+        solve_number:
+          type: integer
+          minimum: 1
+          description: In the answer of `POST /v1/sessions/{id}/solve`, the solve's number in the history.
+        stale:
+          type: boolean
+          description: >-
+            In the answer of `POST /v1/sessions/{id}/solve`: the pairs changed while it ran, so it is
+            not the latest calibration (the session is solved again).
 
     # ---------------------------------------------------------------- operations
     Health:

@@ -23,6 +23,7 @@ add_library(handeye_server
   idle_connections.cc
   request_guard.cc
   metrics.cc
+  pair_refusals.cc
   routes.cc
   session_json.cc
   session_solver.cc

@@ -84,6 +84,8 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
         config->solve_settle_ms = value.get<int>();
       else if (key == "solve_max_delay_ms")
         config->solve_max_delay_ms = value.get<int>();
+      else if (key == "max_pairs_per_session")
+        config->max_pairs_per_session = value.get<std::int64_t>();
       else if (key == "body_limit_bytes")
         config->body_limit_bytes = value.get<std::size_t>();
       else if (key == "read_timeout_s")
@@ -196,6 +198,7 @@ std::string ValidateServerConfig(const ServerConfig& config) {
   if (config.solve_settle_ms < 0 || config.solve_max_delay_ms < 0) {
     return "solve delays must not be negative";
   }
+  if (config.max_pairs_per_session < 1) return "max_pairs_per_session must be at least 1";
   if (config.header_timeout_s < 1 || config.request_timeout_s < 1) {
     return "header and request timeouts must be at least 1 s";
   }
@@ -232,7 +235,7 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
   app.add_option("--config", config.config_file,
                  "JSON config file (keys: listen, db, "
                  "log_format, log_level, threads, solver_threads, solve_settle_ms, "
-                 "solve_max_delay_ms, body_limit_bytes, "
+                 "solve_max_delay_ms, max_pairs_per_session, body_limit_bytes, "
                  "read_timeout_s, header_timeout_s, request_timeout_s, write_timeout_s, "
                  "keep_alive_max, max_connections_per_client, allowed_hosts, durability, "
                  "insecure, tls_cert, "
@@ -263,6 +266,11 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
                  "Auto-solve: longest wait in milliseconds while poses keep arriving")
       ->envname("HANDEYE_SOLVE_MAX_DELAY_MS")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-pairs-per-session", config.max_pairs_per_session,
+                 "Pose pairs a session may hold (409 session-full beyond)")
+      ->envname("HANDEYE_MAX_PAIRS_PER_SESSION")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--body-limit", config.body_limit_bytes,
                  "Largest request body in bytes (413 beyond)")

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -28,6 +29,7 @@ struct ServerConfig {
   int solver_threads = 1;  // background solve workers
   int solve_settle_ms = 100;     // an auto-solve waits this long after the latest pose...
   int solve_max_delay_ms = 800;  // ...but no longer than this after the first one waiting
+  std::int64_t max_pairs_per_session = 20000;  // 409 session-full beyond
   std::size_t body_limit_bytes = 8u << 20;
   int read_timeout_s = 10;     // per wait for request bytes (cpp-httplib's read timeout)
   int header_timeout_s = 10;   // request line and headers, from their first byte (408 after)

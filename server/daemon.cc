@@ -63,6 +63,10 @@ void DaemonContext::BackgroundSolve(const std::string& session_id) {
   }
   metrics.RecordSolve("auto", std::string(storage::SessionStateName(outcome->state)),
                       outcome->seconds);
+  if (outcome->stale) {  // the pairs changed while it ran: once more, on the current ones
+    spdlog::info("session {}: pairs changed during the solve: solving again", session_id);
+    scheduler.Schedule(session_id);
+  }
   spdlog::info("session {}: auto solve {} in {:.1f} ms", session_id,
                storage::SessionStateName(outcome->state), outcome->seconds * 1e3);
 }
@@ -81,6 +85,22 @@ bool DaemonContext::HasNoPairs(const storage::Session& session) {
 }
 
 void DaemonContext::StartCatchUpAfterRestart() {
+  // Every start says what it found (one read of the session rows, no pairs), so that an operator
+  // sees a database that came up short.
+  std::int64_t sessions = 0, pairs = 0;
+  std::string cursor;
+  for (;;) {
+    auto page = store->ListSessions(storage::kMaxPageSize, cursor);
+    if (!page) break;
+    for (const storage::Session& session : page->items) {
+      ++sessions;
+      pairs += session.pair_count;
+    }
+    if (!page->next_cursor) break;
+    cursor = *page->next_cursor;
+  }
+  spdlog::info("start: database {} holds {} sessions and {} pose pairs", config.db_path, sessions,
+               pairs);
   catch_up_ = std::thread([this] { CatchUpAfterRestart(); });
 }
 

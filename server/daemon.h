@@ -33,7 +33,8 @@ struct DaemonContext {
   // At start: a crash may have come between storing pairs and solving them (a session left
   // `solving`, pairs stored after its last solve or readiness check). Every session that is not
   // solved on all its included pairs is evaluated again, found by a thread of its own so that
-  // the daemon listens at once whatever the size of the database.
+  // the daemon listens at once whatever the size of the database. First logs how many sessions and
+  // pairs the database holds.
   void StartCatchUpAfterRestart();
 
  private:

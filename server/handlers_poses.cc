@@ -1,10 +1,12 @@
 #include <cstring>
+#include <functional>
 
 #include "api/dataset_json.h"
 #include "api/json_text.h"
 #include "api/pose_json.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
+#include "server/pair_refusals.h"
 #include "server/session_json.h"
 #include "server/solved_model.h"
 
@@ -24,6 +26,11 @@ Result<storage::NewPair> ToNewPair(const json& pair, const Units& units, const s
   std::string id;
   Result<PosePair> parsed = ParsePairJson(pair, units, path, 0, &id);
   if (!parsed) return parsed.error();
+  if (id.size() > storage::kMaxClientIdBytes) {
+    return Error::InvalidInput(path + "/id", "at most " +
+                                                 std::to_string(storage::kMaxClientIdBytes) +
+                                                 " bytes, got " + std::to_string(id.size()));
+  }
   storage::NewPair out;
   if (!id.empty()) out.client_id = id;
   out.received_json = pair.dump(-1, ' ', false, json::error_handler_t::replace);
@@ -57,13 +64,19 @@ void DiscardBody(const DaemonContext& ctx, const Request& req,
   if (!read) CloseAfterResponse(res);
 }
 
-// Stores a validated batch; writes the storage failure and returns nullopt on error.
-std::optional<storage::AppendOutcome> Append(DaemonContext& ctx, const std::string& id,
-                                             const std::vector<storage::NewPair>& pairs,
-                                             Response& res) {
+// Stores a validated batch; writes the storage failure or the conflict (`locate` gives where the
+// pair at a batch position came from) and returns nullopt when nothing was stored.
+std::optional<storage::AppendOutcome> Append(
+    DaemonContext& ctx, const std::string& id, const std::vector<storage::NewPair>& pairs,
+    Response& res, const std::function<PairLocation(std::size_t)>& locate) {
   auto outcome = ctx.store->AppendPairs(id, pairs);
   if (!outcome) {
     WriteStorageError(res, outcome.status());
+    return std::nullopt;
+  }
+  if (const std::optional<storage::PairConflict>& conflict = outcome->conflict) {
+    WritePairConflict(res, *conflict, locate(conflict->position),
+                      locate(conflict->earlier_position));
     return std::nullopt;
   }
   ctx.metrics.RecordPosesStored(static_cast<std::size_t>(outcome->accepted));
@@ -106,7 +119,10 @@ void PostPosesJson(DaemonContext& ctx, const storage::Session& session, const js
                         errors);
   }
   if (!errors.empty()) return WriteValidationErrors(res, errors);  // atomic: nothing stored
-  const std::optional<storage::AppendOutcome> outcome = Append(ctx, session.id, pairs, res);
+  const auto locate = [batch](std::size_t k) -> PairLocation {
+    return {{"path", batch ? "/pairs/" + std::to_string(k) : std::string()}};
+  };
+  const std::optional<storage::AppendOutcome> outcome = Append(ctx, session.id, pairs, res, locate);
   if (!outcome) return;
   json indices = json::array();
   for (const auto& item : outcome->items) indices.push_back(item.index);
@@ -132,7 +148,11 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session, const 
 
   auto flush = [&](std::vector<storage::NewPair>& batch, std::vector<std::size_t>& slots) {
     if (batch.empty()) return true;
-    const std::optional<storage::AppendOutcome> outcome = Append(ctx, session.id, batch, res);
+    const auto locate = [&](std::size_t k) -> PairLocation {
+      return {{"path", ""}, {"line", results[slots[k]]["line"]}};
+    };
+    const std::optional<storage::AppendOutcome> outcome =
+        Append(ctx, session.id, batch, res, locate);
     if (!outcome) return false;
     for (std::size_t k = 0; k < slots.size(); ++k) {
       results[slots[k]]["index"] = outcome->items[k].index;
@@ -193,24 +213,30 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session, const 
     if (std::memchr(data, '\n', length) != nullptr && !take_lines(false)) failed = true;
     return !failed;
   });
-  if (failed) return;  // the storage error is written; earlier chunks stay stored
-  if (too_large) {
-    // Lines of earlier chunks are stored: say which, so that the client resends only the rest.
-    WriteBodyTooLarge(res, ctx.config.body_limit_bytes);
+  // After a problem: the lines of earlier chunks are stored; say which, so that the client
+  // resends only the rest. The rest of the stream is not read. (cpp-httplib sets 400 when the
+  // content reader stops early: the problem's own status is restored.)
+  const auto with_lines_so_far = [&] {
     json problem = json::parse(res.body);
+    res.status = problem.value("status", res.status);
     problem["accepted"] = accepted;
     problem["duplicates"] = duplicates;
     problem["lines"] = results;
     if (unlisted > 0) problem["rejected_unlisted"] = unlisted;
     res.set_content(problem.dump(-1, ' ', false, json::error_handler_t::replace), kProblemJson);
-    return CloseAfterResponse(res);  // the rest of the stream is not read
+    CloseAfterResponse(res);
+  };
+  if (failed) return with_lines_so_far();  // a conflict, a full session or a storage error
+  if (too_large) {
+    WriteBodyTooLarge(res, ctx.config.body_limit_bytes);
+    return with_lines_so_far();
   }
   if (!read) {
     WriteProblem(res, 400, "bad-request", "Bad request",
                  "the body ended early or its chunked framing is malformed");
     return CloseAfterResponse(res);
   }
-  if (!take_lines(true)) return;
+  if (!take_lines(true)) return with_lines_so_far();
   const int status = accepted + duplicates == 0 && rejected > 0 ? 422 : 201;
   json outcome = {{"accepted", accepted},
                   {"duplicates", duplicates},

@@ -29,6 +29,9 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   if (!settings) return WriteValidationError(res, settings.error());
   auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
   if (!outcome) return WriteStorageError(res, outcome.status());
+  // Its pairs changed while it ran: the document (marked stale) is not the latest calibration,
+  // and the session is evaluated again on its current pairs.
+  if (outcome->stale) ctx.OnPairsChanged(session->id);
   ctx.metrics.RecordSolve("manual", std::string(storage::SessionStateName(outcome->state)),
                           outcome->seconds);
   if (outcome->state != storage::SessionState::kSolved) {

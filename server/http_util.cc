@@ -74,6 +74,9 @@ void WriteStorageError(httplib::Response& res, const storage::Status& status) {
       return WriteProblem(res, 503, "storage-unavailable", "Storage unavailable", status.message());
     case StorageError::kInvalid:
       return WriteProblem(res, 400, "bad-request", "Bad request", status.message());
+    case StorageError::kSessionFull:
+      return WriteProblem(res, 409, "session-full", "Session full",
+                          status.message() + "; nothing of this request was stored");
     case StorageError::kCorrupt:
     case StorageError::kOk:
       break;

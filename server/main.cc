@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
                                                             : handeye::storage::Durability::kFull;
   // Reads are short, so 16 connections (each with its page cache) serve many more HTTP workers.
   store_options.reader_connections = std::min(config->threads, 16);
+  store_options.max_pairs_per_session = config->max_pairs_per_session;
   const std::filesystem::path db_dir = std::filesystem::path(config->db_path).parent_path();
   if (!db_dir.empty()) {
     std::error_code ignored;

@@ -274,7 +274,9 @@ json SolveSummaryJson(const storage::SolveRecord& solve) {
   json summary = {{"number", solve.number},
                   {"trigger", storage::SolveTriggerName(solve.trigger)},
                   {"method", solve.method},
-                  {"created_at", FormatTime(solve.created_at_ms)}};
+                  {"created_at", FormatTime(solve.created_at_ms)},
+                  {"read_revision", solve.read_revision},
+                  {"stale", solve.stale}};
   const json doc = json::parse(solve.calibration_json, nullptr, false);
   if (doc.is_object()) {
     for (const char* key : {"X", "pose_count", "motions_used", "translation_norm", "duration_ms"}) {

@@ -1,6 +1,10 @@
 #include "server/session_solver.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
+#include <cstdlib>
+#include <thread>
 
 #include "api/calibration_json.h"
 #include "api/units.h"
@@ -10,9 +14,6 @@ namespace handeye::server {
 
 using nlohmann::json;
 using storage::SessionState;
-
-// About 320 stops of all pairs: beyond, sessions solve on consecutive pairs (memory and time).
-constexpr std::size_t kMaxAllPairsMotions = 50000;
 
 SolverInput ToSolverInput(const std::vector<storage::PairRecord>& records) {
   SolverInput input;
@@ -41,7 +42,7 @@ CalibrationOptions OptionsFor(const storage::Session& session,
                                  : TranslationNorm::kLinf;
   options.thresholds.min_rotation_deg = session.spec.auto_solve.min_rotation_deg;
   options.thresholds.min_axis_angle_deg = session.spec.auto_solve.min_axis_angle_deg;
-  options.max_all_pairs_motions = kMaxAllPairsMotions;
+  options.max_all_pairs_motions = kDefaultMaxAllPairsMotions;
   options.refine = settings.refine;
   options.axis_constraint = ConstraintOf(settings, session.spec.length_unit);
   const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
@@ -77,42 +78,99 @@ SolveOutcome SolveSession(const storage::Session& session, const SolverInput& in
   return outcome;
 }
 
+namespace {
+
+// A test hook (issue 11 item 4): HANDEYE_TEST_MANUAL_SOLVE_PAUSE_MS makes every manual solve wait
+// this long after reading its pairs (and say so in the log), so that a test can change them
+// meanwhile, deterministically. Unset (always, outside tests): no pause.
+void TestPauseAfterRead(storage::SolveTrigger trigger, const storage::Session& session) {
+  static const long pause_ms = [] {
+    const char* value = std::getenv("HANDEYE_TEST_MANUAL_SOLVE_PAUSE_MS");
+    return value != nullptr ? std::strtol(value, nullptr, 10) : 0L;
+  }();
+  if (trigger != storage::SolveTrigger::kManual || pause_ms <= 0) return;
+  spdlog::warn("test hook: manual solve of session {} read revision {}; pausing {} ms", session.id,
+               session.revision, pause_ms);
+  std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
+}
+
+// Leaves `solving` for `failed` with the reason; returns `status` (the failure to report).
+storage::Status RecordFailure(storage::Store& store, const std::string& id,
+                              const std::string& reason, storage::Status status) {
+  auto recorded = store.UpdateSessionState(id, SessionState::kFailed, reason, std::nullopt);
+  if (!recorded && !recorded.status().IsNotFound()) {
+    // Still `solving` in the database; a restart's catch-up takes it up again.
+    spdlog::error("session {}: cannot record the failed solve ({}): {}", id, reason,
+                  recorded.status().ToString());
+  }
+  return status;
+}
+
+std::string OptionsJson(const storage::SolverSettings& chosen) {
+  return json{
+      {"method", chosen.method},
+      {"translation_norm", chosen.translation_norm},
+      {"refine", chosen.refine},
+      {"constraints", ConstraintsJsonOf(chosen)},
+      {"noise", NoiseSpecToJson(SolverNoise(chosen, LengthUnit::kMetre), LengthUnit::kMetre)}}
+      .dump();
+}
+
+}  // namespace
+
 storage::StoreResult<SolveOutcome> SolveAndRecord(
     storage::Store& store, const std::string& id, storage::SolveTrigger trigger,
     const std::optional<storage::SolverSettings>& settings) {
-  auto session = store.GetSession(id);
-  if (!session) return session.status();
   auto marked = store.UpdateSessionState(id, SessionState::kSolving, "", std::nullopt);
   if (!marked) return marked.status();
-  auto pairs = store.GetPairs(id);
-  if (!pairs) return pairs.status();
-
-  const storage::SolverSettings chosen = settings.value_or(session->spec.solver);
-  SolveOutcome outcome = SolveSession(*session, ToSolverInput(*pairs), chosen);
+  // From here on, every path takes the session out of `solving`.
+  auto read = store.GetSessionPairs(id);  // the pairs and the revision they are at, one snapshot
+  if (!read) {
+    return RecordFailure(store, id, "the pairs could not be read: " + read.status().ToString(),
+                         read.status());
+  }
+  const storage::Session& session = read->session;
+  TestPauseAfterRead(trigger, session);
+  const storage::SolverSettings chosen = settings.value_or(session.spec.solver);
+  SolveOutcome outcome;
+  try {
+    outcome = SolveSession(session, ToSolverInput(read->pairs), chosen);
+  } catch (const std::exception& e) {  // std::bad_alloc on a huge session, a JSON error
+    outcome.state = SessionState::kFailed;
+    outcome.reason = std::string("the solve stopped: ") + e.what();
+  }
   if (outcome.state == SessionState::kSolved) {
     storage::NewSolve solve;
     solve.trigger = trigger;
     solve.method = chosen.method;
-    solve.options_json =
-        json{
-            {"method", chosen.method},
-            {"translation_norm", chosen.translation_norm},
-            {"refine", chosen.refine},
-            {"constraints", ConstraintsJsonOf(chosen)},
-            {"noise", NoiseSpecToJson(SolverNoise(chosen, LengthUnit::kMetre), LengthUnit::kMetre)}}
-            .dump();
+    solve.options_json = OptionsJson(chosen);
     solve.calibration_json =
         outcome.calibration.dump(-1, ' ', false, json::error_handler_t::replace);
     solve.new_state = SessionState::kSolved;
+    solve.read_revision = session.revision;
     auto stored = store.AddSolve(id, solve);
-    if (!stored) return stored.status();
+    if (!stored) {
+      return RecordFailure(store, id,
+                           "the solve could not be stored: " + stored.status().ToString(),
+                           stored.status());
+    }
     outcome.calibration["solve_number"] = stored->number;
-  } else {
-    // Degenerate data wait for more stops: the session keeps collecting, with the reason.
-    const SessionState state =
-        outcome.state == SessionState::kDegenerate ? SessionState::kDegenerate : outcome.state;
-    auto updated = store.UpdateSessionState(id, state, outcome.reason, std::nullopt);
-    if (!updated) return updated.status();
+    outcome.stale = stored->stale;
+    if (outcome.stale) outcome.calibration["stale"] = true;
+    return outcome;
+  }
+  // Degenerate or failed: the session's state says why, unless the session changed meanwhile
+  // (then the verdict may be stale: the session is evaluated again).
+  auto updated = store.UpdateSessionState(id, outcome.state, outcome.reason, session.revision);
+  if (updated.status().IsConflict()) {
+    outcome.stale = true;
+    updated = store.UpdateSessionState(id, SessionState::kReady,
+                                       "the session changed while it was solved", std::nullopt);
+  }
+  if (!updated) {
+    return RecordFailure(store, id,
+                         "the solve's outcome could not be stored: " + updated.status().ToString(),
+                         updated.status());
   }
   return outcome;
 }

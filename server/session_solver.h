@@ -33,13 +33,20 @@ struct SolveOutcome {
   std::string reason;          // for degenerate / failed
   nlohmann::json calibration;  // the document when solved, else null
   double seconds = 0.0;
+  // The session's pairs changed while it ran: a solved outcome is kept in the history as stale
+  // (never the latest calibration), and the caller must have the session solved again.
+  bool stale = false;
 };
 SolveOutcome SolveSession(const storage::Session& session, const SolverInput& input,
                           const storage::SolverSettings& settings);
 
 // Runs a solve on the store's current data and records it: a solved outcome is stored as a solve
-// (with the session's new state in the same transaction), a degenerate or failed one as the
-// session's state and reason. Returns the outcome, or the storage failure.
+// (with the session's new state in the same transaction, and the revision its pairs were read at,
+// so that the store marks it stale when they changed meanwhile), a degenerate or failed one as the
+// session's state and reason. Returns the outcome, or the storage failure. Whatever happens after
+// the session is marked `solving`, it does not stay so: a failure to read, solve or store leaves
+// it `failed` with the reason in `state_reason` (when even that cannot be written, a restart's
+// catch-up solves it again).
 storage::StoreResult<SolveOutcome> SolveAndRecord(
     storage::Store& store, const std::string& id, storage::SolveTrigger trigger,
     const std::optional<storage::SolverSettings>& settings);

@@ -17,6 +17,11 @@
 
 namespace handeye {
 
+// The cap on all-pairs motions that the daemon and `handeye solve` both apply (about 320 stops):
+// beyond it a session or dataset is solved on consecutive pairs, since all pairs grow
+// quadratically in time and memory (3,000 stops: 4.5 million motions, minutes and gigabytes).
+inline constexpr std::size_t kDefaultMaxAllPairsMotions = 50000;
+
 struct CalibrationOptions {
   Configuration configuration = Configuration::kEyeInHand;
   Pairing pairing = Pairing::kAll;

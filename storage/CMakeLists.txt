@@ -5,6 +5,7 @@ find_package(SQLiteCpp REQUIRED)
 
 add_library(handeye_storage
   connection.cc
+  database_files.cc
   records.cc
   rows.cc
   schema.cc

@@ -69,6 +69,8 @@ const char* StorageErrorName(StorageError code) {
       return "io";
     case StorageError::kInvalid:
       return "invalid";
+    case StorageError::kSessionFull:
+      return "session_full";
   }
   return "unknown";
 }

@@ -77,11 +77,19 @@ struct Session {
   std::int64_t revision = 0;
 };
 
+// A pair's client id is at most this many bytes (the API refuses longer ones with 422).
+inline constexpr std::size_t kMaxClientIdBytes = 256;
+
+// Two poses of one pair are the same content when every entry of both canonical matrices agrees
+// within this (and the exclusion flag is the same): a resent pair, not a different stop.
+inline constexpr double kSamePoseTolerance = 1e-12;
+
 // One pair as handed to AppendPairs.
 struct NewPair {
-  std::optional<std::string> client_id;  // the client's key; unique within a session when present
-  std::string received_json;             // the pair exactly as received (a JSON object)
-  Pose T_base_flange;                    // canonical, metres; every entry finite
+  // The client's key, at most kMaxClientIdBytes; unique within a session when present.
+  std::optional<std::string> client_id;
+  std::string received_json;  // the pair exactly as received (a JSON object)
+  Pose T_base_flange;         // canonical, metres; every entry finite
   Pose T_cam_target;
 };
 
@@ -95,7 +103,18 @@ struct PairRecord {
   std::int64_t received_at_ms = 0;
 };
 
-// The outcome of one AppendPairs batch, pair by pair in the order given.
+// A pair of a batch whose client id is already taken by a pair of different content: stored
+// before (index >= 0), or earlier in the same batch (index -1, `earlier_position` names it).
+struct PairConflict {
+  std::size_t position = 0;  // in the batch, 0-based
+  std::string client_id;
+  std::int64_t index = -1;
+  std::size_t earlier_position = 0;
+  std::string reason;  // for a person: which content differs
+};
+
+// The outcome of one AppendPairs batch, pair by pair in the order given. With `conflict` set,
+// nothing of the batch was stored and `items` is empty.
 struct AppendOutcome {
   struct Item {
     std::int64_t index = 0;  // the index assigned, or for a duplicate the index its id already has
@@ -105,6 +124,7 @@ struct AppendOutcome {
   int accepted = 0;           // pairs stored by this call
   int duplicates = 0;         // pairs acknowledged but not stored
   std::int64_t revision = 0;  // the session's revision after the batch
+  std::optional<PairConflict> conflict;
 };
 
 // A solve to record; the store assigns its number and time.
@@ -113,9 +133,13 @@ struct NewSolve {
   std::string method;               // "idq", ...
   std::string options_json = "{}";  // the options the solve ran with, a JSON object
   std::string calibration_json;     // schema Calibration in api/openapi.yaml
-  // When set, the session's state and reason are updated in the same transaction.
+  // When set, the session's state and reason are updated in the same transaction (unless the
+  // solve is stale, see Store::AddSolve).
   std::optional<SessionState> new_state;
   std::string new_state_reason;
+  // The session revision the solve read its pairs at (SessionPairs::session.revision); unset:
+  // unknown, never stale.
+  std::optional<std::int64_t> read_revision;
 };
 
 struct SolveRecord {
@@ -125,6 +149,17 @@ struct SolveRecord {
   std::string options_json;
   std::string calibration_json;
   std::int64_t created_at_ms = 0;
+  std::int64_t read_revision = 0;  // the session revision its pairs were read at (0: unknown)
+  // The session's pairs changed between that revision and the solve's storing: kept in the history,
+  // never the latest calibration.
+  bool stale = false;
+};
+
+// A session and all its pairs (excluded ones included, in index order), read in one snapshot:
+// `session.revision` is the revision these pairs are at.
+struct SessionPairs {
+  Session session;
+  std::vector<PairRecord> pairs;
 };
 
 // A verification (issue 15): a pose pair measured after a solve and tested against the X and Y of

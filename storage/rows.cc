@@ -65,7 +65,7 @@ const char* const kSessionColumns =
 const char* const kPairColumns =
     "idx, client_id, received, t_base_flange, t_cam_target, excluded, received_at_ms";
 const char* const kSolveColumns =
-    "number, solve_trigger, method, options, calibration, created_at_ms";
+    "number, solve_trigger, method, options, calibration, created_at_ms, read_revision, stale";
 
 Session ReadSession(const SQLite::Statement& row) {
   Session s;
@@ -115,7 +115,18 @@ SolveRecord ReadSolve(const SQLite::Statement& row) {
   s.options_json = row.getColumn(3).getString();
   s.calibration_json = row.getColumn(4).getString();
   s.created_at_ms = row.getColumn(5).getInt64();
+  s.read_revision = row.getColumn(6).getInt64();
+  s.stale = row.getColumn(7).getInt() != 0;
   return s;
+}
+
+std::optional<Session> LoadSession(Connection& db, const std::string& id) {
+  static const std::string kSql =
+      std::string("SELECT ") + kSessionColumns + " FROM sessions WHERE id = ?";
+  CachedStatement query = db.Prepare(kSql);
+  query->bind(1, id);
+  if (!query->executeStep()) return std::nullopt;
+  return ReadSession(*query);
 }
 
 std::optional<std::int64_t> FindSessionSeq(Connection& db, const std::string& id) {

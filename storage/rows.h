@@ -29,6 +29,8 @@ Session ReadSession(const SQLite::Statement& row);
 PairRecord ReadPair(const SQLite::Statement& row);
 SolveRecord ReadSolve(const SQLite::Statement& row);
 
+// The session with public id `id`, if there is one.
+std::optional<Session> LoadSession(Connection& db, const std::string& id);
 // The integer key of the session with public id `id`, if there is one.
 std::optional<std::int64_t> FindSessionSeq(Connection& db, const std::string& id);
 

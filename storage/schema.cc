@@ -83,7 +83,17 @@ CREATE TABLE verifications (
 ) WITHOUT ROWID;
 )sql";
 
-constexpr std::array<std::string_view, kSchemaVersion> kMigrations = {kV1, kV2, kV3};
+// Version 4: stale solves (issue 11). `pairs_revision` is the session revision at which its pairs
+// last changed (appended, excluded or included again); a solve keeps the revision it read its
+// pairs at, and is `stale` when the pairs changed before it was stored. Existing rows: 0, not
+// stale.
+constexpr std::string_view kV4 = R"sql(
+ALTER TABLE sessions ADD COLUMN pairs_revision INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE solves ADD COLUMN read_revision INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE solves ADD COLUMN stale INTEGER NOT NULL DEFAULT 0 CHECK (stale IN (0, 1));
+)sql";
+
+constexpr std::array<std::string_view, kSchemaVersion> kMigrations = {kV1, kV2, kV3, kV4};
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 #include <SQLiteCpp/Statement.h>
 
 #include <limits>
+#include <string_view>
 #include <unordered_map>
 
 #include "storage/connection.h"
@@ -16,15 +17,16 @@ struct SessionCounters {
   std::int64_t seq = 0;
   std::int64_t pair_count = 0;
   std::int64_t solve_count = 0;
+  std::int64_t pairs_revision = 0;  // the revision at which the pairs last changed
 };
 
 std::optional<SessionCounters> FindCounters(Connection& db, const std::string& id) {
   CachedStatement query =
-      db.Prepare("SELECT seq, pair_count, solve_count FROM sessions WHERE id = ?");
+      db.Prepare("SELECT seq, pair_count, solve_count, pairs_revision FROM sessions WHERE id = ?");
   query->bind(1, id);
   if (!query->executeStep()) return std::nullopt;
   return SessionCounters{query->getColumn(0).getInt64(), query->getColumn(1).getInt64(),
-                         query->getColumn(2).getInt64()};
+                         query->getColumn(2).getInt64(), query->getColumn(3).getInt64()};
 }
 
 // Marks the session changed: one more revision, updated now. Returns the new revision.
@@ -43,6 +45,14 @@ std::int64_t Revision(Connection& db, std::int64_t seq) {
   query->bind(1, seq);
   query->executeStep();
   return query->getColumn(0).getInt64();
+}
+
+// Records that the session's pairs changed at `revision` (solves that read an older one are stale).
+void MarkPairsChanged(Connection& db, std::int64_t seq, std::int64_t revision) {
+  CachedStatement update = db.Prepare("UPDATE sessions SET pairs_revision = ? WHERE seq = ?");
+  update->bind(1, revision);
+  update->bind(2, seq);
+  update->exec();
 }
 
 Status NoSession(const std::string& id) { return Status::NotFound("no session '" + id + "'"); }
@@ -71,6 +81,79 @@ Page<T> CollectPage(SQLite::Statement& query, int limit, T (*read)(const SQLite:
   return page;
 }
 
+// What a pair of a batch repeats: a stored pair (its index), an earlier pair of the batch (its
+// position), or nothing; or the conflict when its id is taken by different content.
+struct Repeat {
+  std::int64_t stored_index = -1;
+  std::optional<std::size_t> earlier_position;
+  std::optional<PairConflict> conflict;
+};
+
+double LargestDifference(const Pose& a, const Pose& b) {
+  return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff();
+}
+
+// "" when the two are the same content (AppendPairs), else how they differ.
+std::string ContentDifference(const Pose& robot_a, const Pose& camera_a, const Pose& robot_b,
+                              const Pose& camera_b, bool b_excluded) {
+  const double robot = LargestDifference(robot_a, robot_b);
+  const double camera = LargestDifference(camera_a, camera_b);
+  // Written so that a NaN difference counts as different.
+  if (!(robot <= kSamePoseTolerance) || !(camera <= kSamePoseTolerance)) {
+    return "a different pose (robot matrices differ by up to " + std::to_string(robot) +
+           ", camera matrices by up to " + std::to_string(camera) + ")";
+  }
+  if (b_excluded) return "the same poses, but the stored pair is excluded";
+  return "";
+}
+
+std::vector<Repeat> FindRepeats(Connection& db, std::int64_t session_seq,
+                                const std::vector<NewPair>& pairs) {
+  CachedStatement lookup = db.Prepare(
+      "SELECT idx, t_base_flange, t_cam_target, excluded FROM pairs "
+      "WHERE session_seq = ? AND client_id = ?");
+  std::vector<Repeat> repeats(pairs.size());
+  std::unordered_map<std::string_view, std::size_t> first;  // client id -> first position
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const NewPair& pair = pairs[i];
+    if (!pair.client_id) continue;
+    Repeat& repeat = repeats[i];
+    if (auto seen = first.find(*pair.client_id); seen != first.end()) {
+      const NewPair& earlier = pairs[seen->second];
+      const std::string difference =
+          ContentDifference(pair.T_base_flange, pair.T_cam_target, earlier.T_base_flange,
+                            earlier.T_cam_target, /*b_excluded=*/false);
+      if (!difference.empty()) {
+        repeat.conflict = PairConflict{i, *pair.client_id, -1, seen->second,
+                                       "pair " + std::to_string(seen->second) +
+                                           " of the batch has this id with " + difference};
+        return repeats;
+      }
+      repeat.earlier_position = seen->second;
+      continue;
+    }
+    first.emplace(*pair.client_id, i);
+    lookup->reset();
+    lookup->bind(1, session_seq);
+    lookup->bindNoCopy(2, *pair.client_id);
+    if (!lookup->executeStep()) continue;
+    const std::int64_t index = lookup->getColumn(0).getInt64();
+    const SQLite::Column robot = lookup->getColumn(1);
+    const SQLite::Column camera = lookup->getColumn(2);
+    const std::string difference = ContentDifference(
+        pair.T_base_flange, pair.T_cam_target, DecodePose(robot.getBlob(), robot.getBytes()),
+        DecodePose(camera.getBlob(), camera.getBytes()), lookup->getColumn(3).getInt() != 0);
+    if (!difference.empty()) {
+      repeat.conflict =
+          PairConflict{i, *pair.client_id, index, 0,
+                       "stored pair " + std::to_string(index) + " has this id with " + difference};
+      return repeats;
+    }
+    repeat.stored_index = index;
+  }
+  return repeats;
+}
+
 }  // namespace
 
 // --- Pose pairs ----------------------------------------------------------------------------------
@@ -80,34 +163,49 @@ StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_i
   return Write("append pairs", [&](Connection& db) -> StoreResult<AppendOutcome> {
     const std::optional<SessionCounters> session = FindCounters(db, session_id);
     if (!session) return NoSession(session_id);
-    CachedStatement lookup =
-        db.Prepare("SELECT idx FROM pairs WHERE session_seq = ? AND client_id = ?");
+    const auto where = [](std::size_t i) { return "pair " + std::to_string(i) + " of the batch"; };
+    // First pass, before anything is written: what each pair repeats, and whether one conflicts.
+    const std::vector<Repeat> repeats = FindRepeats(db, session->seq, pairs);
+    AppendOutcome outcome;
+    std::int64_t fresh = 0;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const NewPair& pair = pairs[i];
+      if (!pair.T_base_flange.matrix().allFinite() || !pair.T_cam_target.matrix().allFinite()) {
+        return Status::Invalid(where(i) + ": pose has a non-finite entry");
+      }
+      if (pair.client_id && pair.client_id->size() > kMaxClientIdBytes) {
+        return Status::Invalid(where(i) + ": id of " + std::to_string(pair.client_id->size()) +
+                               " bytes, at most " + std::to_string(kMaxClientIdBytes));
+      }
+      if (repeats[i].conflict) {
+        outcome.conflict = repeats[i].conflict;
+        outcome.revision = Revision(db, session->seq);
+        return outcome;  // nothing written
+      }
+      if (repeats[i].stored_index < 0 && !repeats[i].earlier_position) ++fresh;
+    }
+    const std::int64_t limit = options_.max_pairs_per_session;
+    if (limit > 0 && session->pair_count + fresh > limit) {
+      return Status::SessionFull(
+          "session '" + session_id + "' holds " + std::to_string(session->pair_count) +
+          " pairs: " + std::to_string(fresh) + " more would pass the limit of " +
+          std::to_string(limit) + " (max_pairs_per_session)");
+    }
     CachedStatement insert = db.Prepare(R"sql(
         INSERT INTO pairs (session_seq, idx, client_id, received, t_base_flange, t_cam_target,
           received_at_ms) VALUES (?, ?, ?, ?, ?, ?, ?))sql");
     const std::int64_t now = NowMs();
-    const auto where = [](std::size_t i) { return "pair " + std::to_string(i) + " of the batch"; };
-    std::unordered_map<std::string, std::int64_t> batch_ids;  // client id -> index in this batch
-    AppendOutcome outcome;
     outcome.items.reserve(pairs.size());
     std::int64_t next_index = session->pair_count;
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       const NewPair& pair = pairs[i];
-      if (pair.client_id) {
-        if (auto seen = batch_ids.find(*pair.client_id); seen != batch_ids.end()) {
-          outcome.items.push_back({seen->second, true});
-          continue;
-        }
-        lookup->reset();
-        lookup->bind(1, session->seq);
-        lookup->bindNoCopy(2, *pair.client_id);
-        if (lookup->executeStep()) {
-          outcome.items.push_back({lookup->getColumn(0).getInt64(), true});
-          continue;
-        }
+      if (repeats[i].earlier_position) {
+        outcome.items.push_back({outcome.items[*repeats[i].earlier_position].index, true});
+        continue;
       }
-      if (!pair.T_base_flange.matrix().allFinite() || !pair.T_cam_target.matrix().allFinite()) {
-        return Status::Invalid(where(i) + ": pose has a non-finite entry");  // rolls the batch back
+      if (repeats[i].stored_index >= 0) {
+        outcome.items.push_back({repeats[i].stored_index, true});
+        continue;
       }
       const std::string robot = EncodePose(pair.T_base_flange);
       const std::string camera = EncodePose(pair.T_cam_target);
@@ -125,10 +223,9 @@ StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_i
       insert->bind(7, now);
       try {
         insert->exec();
-      } catch (const std::exception& e) {  // e.g. received_json is not a JSON object
-        return StatusFromException(e, where(i));
+      } catch (const std::exception& e) {         // e.g. received_json is not a JSON object
+        return StatusFromException(e, where(i));  // rolls the batch back
       }
-      if (pair.client_id && pairs.size() > 1) batch_ids.emplace(*pair.client_id, next_index);
       outcome.items.push_back({next_index, false});
       ++next_index;
       ++outcome.accepted;
@@ -146,6 +243,7 @@ StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_i
     count->bind(3, session->seq);
     count->executeStep();
     outcome.revision = count->getColumn(0).getInt64();
+    MarkPairsChanged(db, session->seq, outcome.revision);
     return outcome;
   });
 }
@@ -168,17 +266,34 @@ StoreResult<Page<PairRecord>> SqliteStore::ListPairs(const std::string& session_
   });
 }
 
+namespace {
+
+std::vector<PairRecord> ReadAllPairs(Connection& db, std::int64_t seq) {
+  static const std::string kSql =
+      std::string("SELECT ") + kPairColumns + " FROM pairs WHERE session_seq = ? ORDER BY idx";
+  CachedStatement query = db.Prepare(kSql);
+  query->bind(1, seq);
+  std::vector<PairRecord> pairs;
+  while (query->executeStep()) pairs.push_back(ReadPair(*query));
+  return pairs;
+}
+
+}  // namespace
+
 StoreResult<std::vector<PairRecord>> SqliteStore::GetPairs(const std::string& session_id) {
   return Read("get pairs", [&](Connection& db) -> StoreResult<std::vector<PairRecord>> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
-    static const std::string kSql =
-        std::string("SELECT ") + kPairColumns + " FROM pairs WHERE session_seq = ? ORDER BY idx";
-    CachedStatement query = db.Prepare(kSql);
-    query->bind(1, *seq);
-    std::vector<PairRecord> pairs;
-    while (query->executeStep()) pairs.push_back(ReadPair(*query));
-    return pairs;
+    return ReadAllPairs(db, *seq);
+  });
+}
+
+StoreResult<SessionPairs> SqliteStore::GetSessionPairs(const std::string& session_id) {
+  return Read("get session pairs", [&](Connection& db) -> StoreResult<SessionPairs> {
+    const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
+    std::optional<Session> session = LoadSession(db, session_id);
+    if (!seq || !session) return NoSession(session_id);
+    return SessionPairs{std::move(*session), ReadAllPairs(db, *seq)};
   });
 }
 
@@ -203,7 +318,7 @@ StoreResult<PairRecord> SqliteStore::SetExcluded(const std::string& session_id, 
     update->bind(2, *seq);
     update->bind(3, index);
     update->exec();
-    Touch(db, *seq);
+    MarkPairsChanged(db, *seq, Touch(db, *seq));
     pair.excluded = excluded;
     return pair;
   });
@@ -218,9 +333,11 @@ StoreResult<SolveRecord> SqliteStore::AddSolve(const std::string& session_id,
     if (!session) return NoSession(session_id);
     SolveRecord record{session->solve_count + 1, solve.trigger,          solve.method,
                        solve.options_json,       solve.calibration_json, NowMs()};
+    record.read_revision = solve.read_revision.value_or(0);
+    record.stale = solve.read_revision && *solve.read_revision < session->pairs_revision;
     CachedStatement insert = db.Prepare(R"sql(
         INSERT INTO solves (session_seq, number, solve_trigger, method, options, calibration,
-          created_at_ms) VALUES (?, ?, ?, ?, ?, ?, ?))sql");
+          created_at_ms, read_revision, stale) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?))sql");
     insert->bind(1, session->seq);
     insert->bind(2, record.number);
     insert->bind(3, std::string(SolveTriggerName(record.trigger)));
@@ -228,12 +345,21 @@ StoreResult<SolveRecord> SqliteStore::AddSolve(const std::string& session_id,
     insert->bindNoCopy(5, record.options_json);
     insert->bindNoCopy(6, record.calibration_json);
     insert->bind(7, record.created_at_ms);
+    insert->bind(8, record.read_revision);
+    insert->bind(9, record.stale ? 1 : 0);
     insert->exec();
     CachedStatement count = db.Prepare("UPDATE sessions SET solve_count = ? WHERE seq = ?");
     count->bind(1, record.number);
     count->bind(2, session->seq);
     count->exec();
-    if (solve.new_state) {
+    if (record.stale) {
+      CachedStatement state = db.Prepare(R"sql(
+          UPDATE sessions SET state = 'ready', state_reason = ? WHERE seq = ? AND state = 'solving')sql");
+      state->bind(1, "the pairs changed while solve " + std::to_string(record.number) +
+                         " ran (it read revision " + std::to_string(record.read_revision) + ")");
+      state->bind(2, session->seq);
+      state->exec();
+    } else if (solve.new_state) {
       CachedStatement state =
           db.Prepare("UPDATE sessions SET state = ?, state_reason = ? WHERE seq = ?");
       state->bind(1, std::string(SessionStateName(*solve.new_state)));
@@ -288,7 +414,7 @@ StoreResult<std::optional<SolveRecord>> SqliteStore::LatestSolve(const std::stri
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
     static const std::string kSql = std::string("SELECT ") + kSolveColumns +
-                                    " FROM solves WHERE session_seq = ? "
+                                    " FROM solves WHERE session_seq = ? AND stale = 0 "
                                     "ORDER BY number DESC LIMIT 1";
     CachedStatement query = db.Prepare(kSql);
     query->bind(1, *seq);

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "storage/connection.h"
+#include "storage/database_files.h"
 #include "storage/rows.h"
 #include "storage/schema.h"
 #include "storage/sqlite_store_access.h"
@@ -26,15 +27,6 @@ std::string NewSessionId() {
   std::string id(16, 'a');
   for (char& c : id) c = kAlphabet[random() % 32];
   return id;
-}
-
-std::optional<Session> LoadSession(Connection& c, const std::string& id) {
-  static const std::string kSql =
-      std::string("SELECT ") + kSessionColumns + " FROM sessions WHERE id = ?";
-  CachedStatement query = c.Prepare(kSql);
-  query->bind(1, id);
-  if (!query->executeStep()) return std::nullopt;
-  return ReadSession(*query);
 }
 
 Status NoSession(const std::string& id) { return Status::NotFound("no session '" + id + "'"); }
@@ -97,6 +89,9 @@ std::unique_ptr<Connection> SqliteStore::Connect(bool reader) const {
 }
 
 Status SqliteStore::Open() {
+  // Before SQLite sees the files: it would discard a -wal beside a missing or empty database.
+  if (Status files = CheckWalBesideDatabase(path_); !files.ok()) return files;
+  const bool had_wal = HasWal(path_);
   return Guarded("open " + path_, [&]() -> Status {
     writer_ = Connect(/*reader=*/false);
     SQLite::Database& db = writer_->db();
@@ -106,6 +101,15 @@ Status SqliteStore::Open() {
       if (check != "ok") return Status::Corrupt(path_ + ": quick_check: " + check);
     } else {
       SchemaVersion(db);
+    }
+    // A log that belonged to a database with a schema, beside one without (its header or the
+    // frames holding the schema damaged): starting would create an empty database over it.
+    if (had_wal && SchemaVersion(db) == 0 &&
+        db.execAndGet("SELECT count(*) FROM sqlite_master").getInt64() == 0) {
+      return Status::Corrupt(path_ + " has no schema but " + path_ +
+                             "-wal is beside it: the log is damaged or belongs to another "
+                             "database; restore " +
+                             path_ + " from a backup");
     }
     if (options_.read_only) {
       if (SchemaVersion(db) != kSchemaVersion) {
@@ -342,6 +346,7 @@ StoreResult<Session> SqliteStore::UpdateSessionState(
 // --- Operations ----------------------------------------------------------------------------------
 
 Status SqliteStore::BackupTo(const std::string& path) {
+  if (Status target = CheckBackupTarget(path_, path); !target.ok()) return target;
   const std::string partial = path + ".partial";
   Status status = Guarded("backup to " + path, [&]() -> Status {
     std::filesystem::remove(partial);

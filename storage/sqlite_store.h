@@ -89,6 +89,7 @@ class SqliteStore final : public Store {
   StoreResult<Page<PairRecord>> ListPairs(const std::string& session_id, int limit,
                                           const std::string& cursor) override;
   StoreResult<std::vector<PairRecord>> GetPairs(const std::string& session_id) override;
+  StoreResult<SessionPairs> GetSessionPairs(const std::string& session_id) override;
   StoreResult<PairRecord> SetExcluded(const std::string& session_id, std::int64_t index,
                                       bool excluded) override;
 

@@ -12,14 +12,15 @@ namespace handeye::storage {
 // What went wrong, by what the caller can do about it.
 enum class StorageError {
   kOk = 0,
-  kNotFound,   // no such session, pair index or solve number
-  kConflict,   // the session changed since the revision the caller named
-  kDuplicate,  // a unique key already exists (not used for pair ids: those are reported per pair)
-  kCorrupt,    // the file is not a database, fails `PRAGMA quick_check`, or holds a bad row
-  kReadOnly,   // the database cannot be written (opened read-only, or the file or medium is)
-  kFull,       // the disk or the configured page quota is full (SQLITE_FULL; HTTP 507)
-  kIo,         // the file cannot be opened, read or written, or stayed locked past the timeout
-  kInvalid,    // the caller's argument is malformed (bad cursor, non-finite pose, bad JSON text)
+  kNotFound,     // no such session, pair index or solve number
+  kConflict,     // the session changed since the revision the caller named
+  kDuplicate,    // a unique key already exists (not used for pair ids: those are reported per pair)
+  kCorrupt,      // the file is not a database, fails `PRAGMA quick_check`, or holds a bad row
+  kReadOnly,     // the database cannot be written (opened read-only, or the file or medium is)
+  kFull,         // the disk or the configured page quota is full (SQLITE_FULL; HTTP 507)
+  kIo,           // the file cannot be opened, read or written, or stayed locked past the timeout
+  kInvalid,      // the caller's argument is malformed (bad cursor, non-finite pose, bad JSON text)
+  kSessionFull,  // the session holds StoreOptions::max_pairs_per_session pairs (HTTP 409)
 };
 
 // "not_found", "full", ...: stable names for logs and metrics labels.
@@ -50,6 +51,9 @@ class Status {
   static Status Invalid(std::string message) {
     return {StorageError::kInvalid, std::move(message)};
   }
+  static Status SessionFull(std::string message) {
+    return {StorageError::kSessionFull, std::move(message)};
+  }
 
   bool ok() const { return code_ == StorageError::kOk; }
   StorageError code() const { return code_; }
@@ -61,6 +65,7 @@ class Status {
   bool IsFull() const { return code_ == StorageError::kFull; }
   bool IsIo() const { return code_ == StorageError::kIo; }
   bool IsInvalid() const { return code_ == StorageError::kInvalid; }
+  bool IsSessionFull() const { return code_ == StorageError::kSessionFull; }
 
   // "ok", or "<category>: <message>".
   std::string ToString() const;

@@ -51,30 +51,45 @@ class Store {
   // --- Pose pairs
 
   // Stores a batch atomically, in order, with the next dense indices. A pair whose client id the
-  // session already holds, or which repeats an id earlier in the batch, is reported as a duplicate
-  // with the existing index and not stored again. A pair with a non-finite pose or a received_json
-  // that is not a JSON object fails the whole batch with kInvalid (the message names its position).
+  // session already holds, or which repeats an id earlier in the batch, with the same content (both
+  // canonical poses within kSamePoseTolerance entry by entry, and the stored pair not excluded,
+  // since a new pair never is) is reported as a duplicate with the existing index and not stored
+  // again. With different content it is a conflict: nothing of the batch is stored and the
+  // outcome's `conflict` names the first such pair (the result is still ok: nothing failed).
+  // Fails the whole batch with kInvalid (the message names its position) for a pair with a
+  // non-finite pose, a client id over kMaxClientIdBytes or a received_json that is not a JSON
+  // object, and with kSessionFull when its new (non-duplicate) pairs would take the session past
+  // StoreOptions::max_pairs_per_session. The checks and the count are made inside the write
+  // transaction, so concurrent batches cannot pass the limit together.
   virtual StoreResult<AppendOutcome> AppendPairs(const std::string& session_id,
                                                  const std::vector<NewPair>& pairs) = 0;
   // In index order.
   virtual StoreResult<Page<PairRecord>> ListPairs(const std::string& session_id, int limit,
                                                   const std::string& cursor) = 0;
-  // Every pair, excluded ones included, in index order: the input of a solve.
+  // Every pair, excluded ones included, in index order.
   virtual StoreResult<std::vector<PairRecord>> GetPairs(const std::string& session_id) = 0;
+  // The session and every pair in one snapshot: the input of a solve, with the revision it is at.
+  virtual StoreResult<SessionPairs> GetSessionPairs(const std::string& session_id) = 0;
   // Marks a pair in or out of solves; the revision grows only when the flag changes.
   virtual StoreResult<PairRecord> SetExcluded(const std::string& session_id, std::int64_t index,
                                               bool excluded) = 0;
 
   // --- Solves
 
-  // Appends a solve with the next number (and the state change it carries, if any).
+  // Appends a solve with the next number (and the state change it carries, if any). Stale solves
+  // (issue 11): the store keeps, per session, the revision at which its pairs last changed (a batch
+  // with new pairs, an exclusion flag changed). A solve whose `read_revision` is older than that is
+  // stored with `stale` set, checked in the transaction that stores it: its `new_state` is not
+  // applied; instead a session left `solving` goes to `ready` with a reason saying its pairs
+  // changed, and any other state is kept. The caller solves again.
   virtual StoreResult<SolveRecord> AddSolve(const std::string& session_id,
                                             const NewSolve& solve) = 0;
   virtual StoreResult<SolveRecord> GetSolve(const std::string& session_id, std::int64_t number) = 0;
-  // Newest first.
+  // Newest first, stale ones included.
   virtual StoreResult<Page<SolveRecord>> ListSolves(const std::string& session_id, int limit,
                                                     const std::string& cursor) = 0;
-  // The newest solve, or std::nullopt when the session has none.
+  // The newest solve that is not stale (the latest calibration), or std::nullopt when there is
+  // none.
   virtual StoreResult<std::optional<SolveRecord>> LatestSolve(const std::string& session_id) = 0;
 
   // --- Verifications (issue 15)
@@ -96,7 +111,9 @@ class Store {
 
   // Writes a consistent copy of the whole database to `path` while writers go on (SQLite's online
   // backup API). The copy appears at `path` atomically (written beside it, then renamed); an
-  // existing file there is replaced.
+  // existing file there is replaced. A `path` that is (or whose temporary `path.partial` is) the
+  // database itself or one of its files (SQLite: -wal, -shm), by name, symlink or hard link, is
+  // refused with kInvalid before anything is written.
   virtual Status BackupTo(const std::string& path) = 0;
   // Ok when the database answers a query (for /readyz).
   virtual Status Ping() = 0;
@@ -126,12 +143,16 @@ struct StoreOptions {
   // Upper bound on the database size in pages (PRAGMA max_page_count); 0 keeps SQLite's. Writes
   // that would pass it fail with kFull, like a full disk.
   std::int64_t max_page_count = 0;
+  // Pairs a session may hold (AppendPairs fails with kSessionFull beyond); 0: no limit.
+  std::int64_t max_pairs_per_session = 0;
 };
 
 // Opens (creating if allowed) the SQLite database at `path`, applies forward schema migrations,
 // each in its own transaction, and checks the file's integrity. Errors: kIo (cannot open or write),
-// kCorrupt (not a database, fails quick_check), kReadOnly (cannot be written, or needs a migration
-// while opened read-only), kInvalid (its schema is newer than this program knows).
+// kCorrupt (not a database; fails quick_check; a -wal beside a missing, empty or schema-less
+// database, i.e. the log of a lost database, which SQLite would silently discard), kReadOnly
+// (cannot be written, or needs a migration while opened read-only), kInvalid (its schema is newer
+// than this program knows).
 StoreResult<std::unique_ptr<Store>> OpenSqliteStore(const std::string& path,
                                                     const StoreOptions& options = {});
 

@@ -60,6 +60,8 @@ target_link_libraries(storage_crash_child PRIVATE handeye_storage handeye_test_s
                       handeye_warnings)
 handeye_add_test(storage_crash_test storage_crash_test.cc LIBS handeye_storage)
 add_dependencies(storage_crash_test storage_crash_child)
+handeye_add_test(storage_integrity_test storage_integrity_test.cc LIBS handeye_storage CONCURRENCY)
+handeye_add_test(storage_files_test storage_files_test.cc LIBS handeye_storage)
 handeye_add_test(storage_backup_test storage_backup_test.cc LIBS handeye_backup_command)
 handeye_add_test(openapi_test openapi_test.cc LIBS handeye_openapi)
 handeye_add_test(refine_test refine_test.cc LIBS handeye_api nlohmann_json::nlohmann_json)
@@ -94,6 +96,7 @@ handeye_add_daemon_test(daemon_idle_connections_test CONCURRENCY)
 handeye_add_daemon_test(daemon_tls_test CONCURRENCY)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(daemon_tls_test PRIVATE OpenSSL::SSL)
+handeye_add_daemon_test(daemon_integrity_test CONCURRENCY)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm
@@ -117,3 +120,6 @@ set_tests_properties(dockerfile_lint_test PROPERTIES TIMEOUT 180)
 # Every Markdown document (and docs/conventions.md section) a source file cites is in the repository.
 add_test(NAME doc_references_test
          COMMAND ${PROJECT_SOURCE_DIR}/deploy/check-doc-refs.sh ${PROJECT_SOURCE_DIR})
+
+# SolveAndRecord (server/session_solver.h) on a real store, without HTTP.
+handeye_add_test(session_solver_test session_solver_test.cc LIBS handeye_server)

@@ -135,6 +135,27 @@ INSTANTIATE_TEST_SUITE_P(BothConfigurations, EveryForm,
                          ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
                          testing::ConfigurationName());
 
+// The daemon's cap on all-pairs motions (issue 11 item 9): 330 stops would form 54,285 motions
+// (3,000 stops: 4.5 million, minutes and gigabytes); the CLI solves on consecutive pairs, as the
+// daemon does, and says so.
+TEST(SolveCommand, ManyStopsAreSolvedOnConsecutivePairsLikeTheDaemon) {
+  Rng rng(8);
+  RunScenario scenario;
+  scenario.stops = 330;
+  const SimulatedRun run = SimulateRun(scenario, rng);
+  SolveCommandOptions options;
+  options.refine = false;
+  options.translation_norm = TranslationNorm::kL2;
+  const CommandRun result =
+      RunSolve(DatasetDocument(run, Configuration::kEyeInHand, Matrix).dump(), options);
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_EQ(result.document["motion_count"], 329);
+  EXPECT_NE(result.document["diagnostics"]["warnings"].dump().find("consecutive pairs"),
+            std::string::npos)
+      << result.document["diagnostics"]["warnings"];
+  EXPECT_TRUE(testing::PosesNear(PoseFromDocument(result.document["X"]), run.X, 1e-8, 1e-8));
+}
+
 TEST(SolveCommand, OutputLengthsFollowTheDocumentUnit) {
   Rng rng(4);
   const SimulatedRun run = SimulateRun({}, rng);

@@ -102,7 +102,7 @@ TEST_F(Sessions, DeleteRemovesSessionPairsAndSolves) {
   const std::string kept = NewSessionId();
   ASSERT_OK(store_->AppendPairs(doomed, SampleBatch(0, 3, "p")));
   ASSERT_OK(store_->AppendPairs(kept, SampleBatch(0, 2, "p")));
-  ASSERT_OK(store_->AddSolve(doomed, {SolveTrigger::kAuto, "idq", "{}", "{}", {}, ""}));
+  ASSERT_OK(store_->AddSolve(doomed, {SolveTrigger::kAuto, "idq", "{}", "{}", {}, "", {}}));
   ASSERT_OK(store_->DeleteSession(doomed));
   EXPECT_TRUE(store_->GetSession(doomed).status().IsNotFound());
   EXPECT_TRUE(store_->GetPairs(doomed).status().IsNotFound());
@@ -292,7 +292,8 @@ TEST_F(Solves, HistoryIsNumberedAndListedNewestFirst) {
                    R"({"refine": false})",
                    R"({"pose_count": )" + std::to_string(n) + "}",
                    {},
-                   ""};
+                   "",
+                   {}};
     const StoreResult<SolveRecord> added = store_->AddSolve(id, solve);
     ASSERT_OK(added);
     EXPECT_EQ(added->number, n);
@@ -319,14 +320,14 @@ TEST_F(Solves, HistoryIsNumberedAndListedNewestFirst) {
 
 TEST_F(Solves, ASolveCarriesItsStateChangeInTheSameTransaction) {
   const std::string id = NewSessionId();
-  NewSolve solve{SolveTrigger::kAuto, "idq", "{}", "{}", SessionState::kSolved, "rms 0.1 deg"};
+  NewSolve solve{SolveTrigger::kAuto, "idq", "{}", "{}", SessionState::kSolved, "rms 0.1 deg", {}};
   ASSERT_OK(store_->AddSolve(id, solve));
   const Session session = Get(id);
   EXPECT_EQ(session.state, SessionState::kSolved);
   EXPECT_EQ(session.state_reason, "rms 0.1 deg");
   EXPECT_EQ(session.revision, 2);
   // A calibration that is not JSON is refused, and takes the state change down with it.
-  solve = {SolveTrigger::kAuto, "idq", "{}", "{not json", SessionState::kFailed, "x"};
+  solve = {SolveTrigger::kAuto, "idq", "{}", "{not json", SessionState::kFailed, "x", {}};
   EXPECT_TRUE(store_->AddSolve(id, solve).status().IsInvalid());
   EXPECT_EQ(Get(id).state, SessionState::kSolved);
   EXPECT_EQ(Get(id).solve_count, 1);

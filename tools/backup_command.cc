@@ -2,11 +2,17 @@
 
 #include <ostream>
 
+#include "storage/database_files.h"
 #include "storage/store.h"
 
 namespace handeye {
 
 int RunBackupCommand(const std::string& db, const std::string& out, std::ostream& err) {
+  // Checked before opening: even a read-only open may create the -wal and -shm.
+  if (storage::Status target = storage::CheckBackupTarget(db, out); !target.ok()) {
+    err << "handeye backup: " << target.message() << "\n";
+    return 2;
+  }
   storage::StoreOptions options;
   options.create_if_missing = false;
   options.read_only = true;
