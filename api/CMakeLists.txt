@@ -2,6 +2,9 @@
 add_library(handeye_api
   units.cc
   pose_json.cc
+  pose_repairs.cc
+  frames.cc
+  calibration_export.cc
   dataset_json.cc
   calibration_json.cc
   constraints_json.cc

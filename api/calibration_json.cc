@@ -138,6 +138,27 @@ Result<TranslationNorm> ParseTranslationNorm(std::string_view name) {
       "", "unknown translation norm '" + std::string(name) + "' (expected linf or l2)");
 }
 
+void DropMotionResiduals(json& document) {
+  if (document.contains("residuals") && document["residuals"].is_object()) {
+    document["residuals"].erase("per_motion");
+  }
+}
+
+json LeanCalibrationJson(std::string_view document_text) {
+  // Discards the value of every "per_motion" key of the residuals (depth 2) while parsing.
+  const json::parser_callback_t skip_motions = [](int depth, json::parse_event_t event,
+                                                  json& parsed) {
+    return !(event == json::parse_event_t::key && depth == 2 && parsed == "per_motion");
+  };
+  return json::parse(document_text, skip_motions, false);
+}
+
+void AddPoseRepairs(json& document, const PoseRepairs& repairs) {
+  json& diagnostics = document["diagnostics"];
+  diagnostics["repaired_poses"] = PoseRepairsJson(repairs);
+  if (repairs.count > 0) diagnostics["warnings"].push_back(PoseRepairWarning(repairs));
+}
+
 json ResidualSummaryToJson(const ResidualSummary& summary, LengthUnit unit) {
   return {{"rotation_deg", SummaryJson(summary.motion_rotation_deg, 1.0)},
           {"translation", LengthSummaryJson(summary.motion_translation_m, unit)},

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "api/pose_repairs.h"
 #include "api/units.h"
 #include "solver/calibrate.h"
 
@@ -19,6 +20,17 @@ Result<TranslationNorm> ParseTranslationNorm(std::string_view name);
 // `ids[k]` is the client id of the pair with arrival index k ("" or missing: none).
 nlohmann::json CalibrationToJson(const Calibration& calibration, LengthUnit unit,
                                  const std::vector<std::string>& ids = {});
+
+// The calibration document leaves the per-motion residuals ("residuals.per_motion", one row per
+// motion: 13 732 rows, 1.2 MB for the bundled 169-stop example) out unless asked for; the per-pose
+// residuals stay. DropMotionResiduals removes them from a document; LeanCalibrationText parses a
+// stored document's text without them (their rows are never built).
+void DropMotionResiduals(nlohmann::json& document);
+nlohmann::json LeanCalibrationJson(std::string_view document_text);
+
+// Adds the intake's repairs to a calibration document: "diagnostics.repaired_poses" {count,
+// max_deviation} and, when any pose was repaired, a line in "diagnostics.warnings".
+void AddPoseRepairs(nlohmann::json& document, const PoseRepairs& repairs);
 
 // {"rotation_deg": {"rms","mean","max"}, "translation": {"rms","mean","max","unit"}, ...}: the
 // summary of one estimate's residuals (motion and pose figures).

@@ -28,7 +28,8 @@ Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& o
   for (const auto& [key, value] : doc.items()) {
     static const char* const kKnown[] = {"configuration", "units",       "pairing",
                                          "pairs",         "name",        "description",
-                                         "reference_X",   "constraints", "noise"};
+                                         "reference_X",   "constraints", "noise",
+                                         "frames"};
     bool known = false;
     for (const char* name : kKnown) known = known || key == name;
     if (!known) {
@@ -68,6 +69,11 @@ Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& o
     if (!noise) return noise.error();
     dataset.noise = *noise;
   }
+  if (doc.contains("frames")) {
+    auto frames = ParseFrames(doc["frames"], "/frames");
+    if (!frames) return frames.error();
+    dataset.frames = *frames;
+  }
 
   if (!doc.contains("pairs")) return Error::InvalidInput("/pairs", "is required");
   const json& pairs = doc["pairs"];
@@ -76,7 +82,8 @@ Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& o
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const std::string path = JsonPointerChild("/pairs", i);
     std::string id;
-    auto pair = ParsePairJson(pairs[i], dataset.units, path, static_cast<int>(i), &id, options);
+    auto pair = ParsePairJson(pairs[i], dataset.units, path, static_cast<int>(i), &id, options,
+                              &dataset.repairs);
     if (!pair) return pair.error();
     if (!id.empty()) {
       const auto [it, inserted] = first_with_id.emplace(id, i);
@@ -139,7 +146,7 @@ Result<Units> ParseUnits(const nlohmann::json& j, const std::string& path) {
 
 Result<PosePair> ParsePairJson(const nlohmann::json& pair, const Units& units,
                                const std::string& path, int index, std::string* id_out,
-                               const PoseParseOptions& options) {
+                               const PoseParseOptions& options, PoseRepairs* repairs) {
   if (id_out) id_out->clear();
   if (!pair.is_object()) return TypeError(path, "pair object {\"robot\", \"camera\"}", pair);
   for (const auto& [key, value] : pair.items()) {
@@ -152,7 +159,7 @@ Result<PosePair> ParsePairJson(const nlohmann::json& pair, const Units& units,
   for (const char* side : {"robot", "camera"}) {
     const std::string side_path = JsonPointerChild(path, side);
     if (!pair.contains(side)) return Error::InvalidInput(side_path, "is required");
-    auto pose = ParsePose(pair[side], units, side_path, options);
+    auto pose = ParsePose(pair[side], units, side_path, options, repairs);
     if (!pose) return pose.error();
     (std::string_view(side) == "robot" ? out.T_base_flange : out.T_cam_target) = *pose;
   }

@@ -5,6 +5,7 @@
 //    "units": {"length": "m"|"mm", "angle": "rad"|"deg"},     optional
 //    "pairing": "all"|"consecutive",                          optional, default "all"
 //    "noise": "auto"|{"camera": {...}, "robot": {...}},       optional (api/noise_json.h)
+//    "frames": {"base", "flange", "camera", "target"},        optional, for exports (api/frames.h)
 //    "pairs": [{"robot": POSE, "camera": POSE, "id"?: string, "timestamp"?: string|number}, ...],
 //    "constraints"?: {"x_translation_along_axis"|"y_translation_along_axis": v}   four-axis data
 //                                                             (api/constraints_json.h)
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "api/noise_json.h"
+#include "api/frames.h"
 #include "api/pose_json.h"
 #include "api/units.h"
 #include "solver/four_axis.h"
@@ -36,6 +38,8 @@ struct Dataset {
   std::vector<std::string> ids;  // one per pair; "" when the pair has no "id"
   AxisConstraint constraint;     // metres; kNone when the document has none
   NoiseSpec noise;               // "auto" unless the document fixes components
+  PoseRepairs repairs;           // the rotations intake projected (api/pose_repairs.h)
+  Frames frames;                 // the cell's frame names, for exports
 };
 
 // "eye_in_hand" / "eye_to_hand" and "all" / "consecutive". Errors have an empty path.
@@ -49,10 +53,11 @@ Result<Units> ParseUnits(const nlohmann::json& j, const std::string& path);
 
 // One pair object at `path`; `index` becomes PosePair::index. The "id" (a non-empty string) goes to
 // *id_out if given ("" when absent); "timestamp" (string or finite number) is validated and
-// dropped. Unknown fields are rejected.
+// dropped. Unknown fields are rejected. Repaired rotations are recorded in *repairs (when given).
 Result<PosePair> ParsePairJson(const nlohmann::json& pair, const Units& units,
                                const std::string& path, int index, std::string* id_out,
-                               const PoseParseOptions& options = {});
+                               const PoseParseOptions& options = {},
+                               PoseRepairs* repairs = nullptr);
 
 // The whole document. Ids must be unique within it.
 Result<Dataset> ParseDataset(const nlohmann::json& doc, const PoseParseOptions& options = {});

@@ -40,9 +40,14 @@ info:
       `length_unit` / `angle_unit` override them; vendor formats fix their own units. Output lengths
       are in the session's length unit (every length-carrying object says which); output angles are
       in degrees where the field name ends in `_deg`, radians otherwise (`rotation_vector`).
-    - Input validation: finite numbers only; a matrix must be orthonormal with determinant +1 within
-      1e-6 and last row `[0,0,0,1]` (it is rejected, never silently re-orthonormalised); a
-      quaternion's norm must be within 1e-6 of 1; arrays must have the right length. Every error
+    - Input validation: finite numbers only; a matrix's rotation block must have max |RᵀR − I| within
+      the pose tolerance (the daemon's `pose_tolerance`, default 1e-3) and a positive determinant,
+      and its last row `[0,0,0,1]` within it; a quaternion's norm must be within the tolerance of 1.
+      Within it, controllers' rounded rotations are projected onto the nearest rotation (a matrix's
+      polar factor, by SVD; a quaternion normalised), and the repair is reported: the session's and
+      the calibration document's `diagnostics.repaired_poses` {count, max_deviation} and a line in
+      `diagnostics.warnings`. Beyond it the pair is refused (422); arrays must have the right
+      length. Every error
       names the JSON pointer (RFC 6901) of the offending field in `errors[].path`, e.g.
       `/pairs/3/robot/matrix/1/2`.
 
@@ -455,12 +460,16 @@ paths:
       tags: [solves]
       operationId: solveSession
       summary: Solve now (synchronously)
+      parameters:
+        - $ref: '#/components/parameters/IncludeMotions'
       description: >-
         Solves the session's non-excluded pairs with the session's solver settings, overridden by any
         field of the body (an empty body or `{}` uses the session's settings), stores the result in
         the history (trigger `manual`) and returns the calibration document. Degenerate data (too few
-        usable motions, rotations about one axis) answer `409` with the reason; the attempt is
-        recorded in the session's `state` and `state_reason`. The solve records the session
+        usable motions, rotations about one axis) answer `409` with the reason; so do inconsistent
+        data (`type` ending in `inconsistent`: robot and camera translations in different length
+        units, judged by the motions' screw pitches); the attempt is recorded in the session's
+        `state` and `state_reason`. The solve records the session
         revision it read the pairs at: when the pairs changed while it ran (a pair excluded, new
         stops), the document is answered and kept in the history with `"stale": true`, never
         becomes the latest calibration, and the session is solved again on its current pairs. A
@@ -514,10 +523,30 @@ paths:
     get:
       tags: [solves]
       operationId: getCalibration
-      summary: The latest calibration document
+      summary: The latest calibration document, or an export of it
+      parameters:
+        - $ref: '#/components/parameters/IncludeMotions'
+        - name: format
+          in: query
+          required: false
+          description: >-
+            `json` (default): the calibration document. `opencv`: OpenCV FileStorage YAML
+            (`%YAML:1.0`) with `X`, `Y` (4x4 `!!opencv-matrix`, dt `d`), `R_X`, `t_X` (the
+            document's length unit), `configuration`, `length_unit`, `parent_frame`, `child_frame`,
+            `rotation_rms_deg`, `translation_rms`. `ros`: YAML with `parent_frame`, `child_frame`,
+            `translation {x, y, z}` (metres), `rotation {x, y, z, w}` and the equivalent
+            `ros2 run tf2_ros static_transform_publisher` line as a comment. `urdf`: a robot with
+            the fixed joint from X's parent frame to the camera, `origin xyz` in metres and `rpy`
+            (fixed-axis roll, pitch, yaw) in radians. `summary`: a few lines for a person. Numbers
+            in the machine formats have 17 significant digits; frame names are the session's
+            `frames`. Any other value answers `400`.
+          schema:
+            type: string
+            enum: [json, opencv, ros, urdf, summary]
+            default: json
       responses:
         '200':
-          description: The calibration document of the session's latest solve.
+          description: The calibration document of the session's latest solve, or its export.
           headers:
             ETag:
               $ref: '#/components/headers/ETag'
@@ -525,6 +554,18 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Calibration'
+            application/yaml:
+              schema:
+                type: string
+              example: "parent_frame: tool0\nchild_frame: camera_optical_frame\n..."
+            application/xml:
+              schema:
+                type: string
+            text/plain:
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '403':
@@ -580,6 +621,8 @@ paths:
       tags: [solves]
       operationId: getSolve
       summary: One solve of the history
+      parameters:
+        - $ref: '#/components/parameters/IncludeMotions'
       responses:
         '200':
           description: The solve with its options and full calibration document.
@@ -948,6 +991,17 @@ components:
         minimum: 1
         maximum: 1000
         default: 100
+    IncludeMotions:
+      name: include
+      in: query
+      required: false
+      description: >-
+        `motions` adds the per-motion residuals (`residuals.per_motion`, one row per motion: 13 732
+        rows, 1.2 MB for a 169-stop run), left out by default; the per-stop residuals are always
+        there. Any other value answers `400`.
+      schema:
+        type: string
+        enum: [motions]
     Cursor:
       name: cursor
       in: query
@@ -1271,9 +1325,10 @@ components:
     MatrixPose:
       type: object
       description: >-
-        A 4x4 matrix. Its rotation block must be orthonormal with determinant +1 within 1e-6 and its
-        last row `[0,0,0,1]` (within 1e-6); it is never re-orthonormalised. `translation` must not be
-        given (the last column is the translation).
+        A 4x4 matrix. Its rotation block must have max |RᵀR − I| within the pose tolerance (default
+        1e-3) and a positive determinant, its last row `[0,0,0,1]` within it; the rotation served is
+        the block's polar factor (the nearest rotation), and a repair is reported in the
+        diagnostics. `translation` must not be given (the last column is the translation).
       required: [matrix]
       additionalProperties: false
       properties:
@@ -1284,7 +1339,9 @@ components:
         - matrix: [[1, 0, 0, 0.4], [0, -1, 0, -0.1], [0, 0, -1, 0.3], [0, 0, 0, 1]]
     QuaternionPose:
       type: object
-      description: Translation and a Hamilton unit quaternion as an object (norm within 1e-6 of 1).
+      description: >-
+        Translation and a Hamilton unit quaternion as an object (norm within the pose tolerance,
+        default 1e-3, of 1; normalised).
       required: [translation, quaternion]
       additionalProperties: false
       properties:
@@ -1766,6 +1823,8 @@ components:
         pairing:
           allOf: [{$ref: '#/components/schemas/Pairing'}]
           default: all
+        frames:
+          $ref: '#/components/schemas/Frames'
         solver:
           $ref: '#/components/schemas/SolverSettings'
         auto_solve:
@@ -1830,16 +1889,33 @@ components:
           maxItems: 3
         reason: {type: string}
         constraint: {$ref: '#/components/schemas/Constraints'}
+    Frames:
+      type: object
+      additionalProperties: false
+      description: >-
+        The cell's frame names, for the exports (`?format=ros|urdf|opencv`): X is flange -> camera
+        eye-in-hand, base -> camera eye-to-hand. 1 to 100 characters without white space, quotes,
+        backslashes, `<`, `>` or `&`; absent keys keep their defaults. The calibration document
+        carries the frames of its solve.
+      properties:
+        base: {type: string, default: base_link}
+        flange: {type: string, default: tool0}
+        camera: {type: string, default: camera_optical_frame}
+        target: {type: string, default: target}
     SessionState:
       type: string
-      enum: [collecting, ready, solving, solved, degenerate, failed]
+      enum: [collecting, ready, solving, solved, degenerate, failed, inconsistent]
       description: >-
         `collecting`: not enough usable motions yet; `ready`: solvable, not solved yet; `solving`: a
         solve runs; `solved`: the latest solve succeeded; `degenerate`: the motions cannot determine
         X (e.g. all rotations about one axis and the robot moved in only one horizontal direction;
         `state_reason` says what to do); `failed`: the latest solve failed for another reason
         (`state_reason` says which, e.g. it could not be stored on a full disk). A session is never
-        left `solving` without a solve running (after a restart, the catch-up solves it again).
+        left `solving` without a solve running (after a restart, the catch-up solves it again);
+        `inconsistent`: the solve was refused because robot and camera disagree on the length unit
+        (the median ratio of the motions' screw pitches is near 10, 100 or 1000 or an inverse;
+        `state_reason` names the likely mistake, e.g. "camera translations look like millimetres
+        while the robot's are metres: declare units.length").
     Readiness:
       type: object
       required: [ready, reason]
@@ -1890,6 +1966,8 @@ components:
             angle: {$ref: '#/components/schemas/AngleUnit'}
         pairing:
           $ref: '#/components/schemas/Pairing'
+        frames:
+          $ref: '#/components/schemas/Frames'
         solver:
           type: object
           required: [method, translation_norm, refine, noise]
@@ -1982,9 +2060,20 @@ components:
         conditioning: {type: number}
         max_axis_angle_deg: {type: number}
         translation_rank_sv: {type: number}
+        repaired_poses: {$ref: '#/components/schemas/PoseRepairs'}
         warnings:
           type: array
           items: {type: string}
+    PoseRepairs:
+      type: object
+      required: [count, max_deviation]
+      description: >-
+        The included poses whose rotation intake projected onto the nearest rotation (deviations
+        above 1e-9), and the largest deviation: max |RᵀR − I| of a matrix, | ‖q‖ − 1 | of a
+        quaternion.
+      properties:
+        count: {type: integer, minimum: 0}
+        max_deviation: {type: number, minimum: 0}
     SessionBrief:
       type: object
       description: The short status a pose post answers with; `GET /v1/sessions/{id}` has the full one.
@@ -2158,7 +2247,7 @@ components:
       allOf:
         - $ref: '#/components/schemas/ResidualSummary'
         - type: object
-          required: [linf, per_pose, per_motion]
+          required: [linf, per_pose]
           properties:
             linf:
               type: [number, 'null']
@@ -2170,6 +2259,7 @@ components:
               items: {$ref: '#/components/schemas/PoseResidual'}
             per_motion:
               type: array
+              description: Only with `?include=motions` (`handeye solve --include motions`).
               items: {$ref: '#/components/schemas/MotionResidual'}
     PoseResidual:
       type: object
@@ -2215,6 +2305,7 @@ components:
         usable_motion_count:
           type: integer
           minimum: 0
+        repaired_poses: {$ref: '#/components/schemas/PoseRepairs'}
         warnings:
           type: array
           items: {type: string}
@@ -2382,6 +2473,8 @@ components:
             $ref: '#/components/schemas/Estimate'
         observability:
           $ref: '#/components/schemas/Observability'
+        frames:
+          $ref: '#/components/schemas/Frames'
         uncertainty:
           description: Present as an object when refinement ran, else null.
           oneOf:

@@ -117,21 +117,23 @@ Result<Eigen::Vector3d> ReadVector3(const json& j, const std::string& path) {
 }
 
 // Unit quaternion (w, x, y, z) from raw components, or an error at `path` if it is not unit length
-// (or, with normalize_quaternion, zero).
+// within the tolerance (or, with normalize_quaternion, zero). *deviation = | |q| - 1 |.
 Result<QuatWxyz> UnitQuaternion(const QuatWxyz& q, const std::string& path,
-                                const PoseParseOptions& options) {
+                                const PoseParseOptions& options, double* deviation) {
   const double norm = q.norm();
   if (options.normalize_quaternion) {
     if (norm < 1e-12) return Error::InvalidInput(path, "quaternion has zero length");
-  } else if (std::abs(norm - 1.0) > options.tolerance) {
+  } else if (!(std::abs(norm - 1.0) <= options.tolerance)) {
     return Error::InvalidInput(path, "quaternion is not unit length: norm " + Num(norm) +
-                                         ", must be within " + Num(options.tolerance) + " of 1");
+                                         ", must be within " + Num(options.tolerance) +
+                                         " of 1 (the pose tolerance)");
   }
+  *deviation = std::abs(norm - 1.0);
   return QuatWxyz(q / norm);
 }
 
 Result<Eigen::Matrix3d> ParseQuaternionObject(const json& j, const std::string& path,
-                                              const PoseParseOptions& options) {
+                                              const PoseParseOptions& options, double* deviation) {
   if (!j.is_object()) return TypeError(path, "object {\"w\", \"x\", \"y\", \"z\"}", j);
   constexpr std::array<const char*, 4> kKeys = {"w", "x", "y", "z"};
   if (auto e = CheckFields(j, path, kKeys)) return *e;
@@ -143,20 +145,21 @@ Result<Eigen::Matrix3d> ParseQuaternionObject(const json& j, const std::string& 
     if (!v) return v.error();
     q(i) = *v;
   }
-  auto unit = UnitQuaternion(q, path, options);
+  auto unit = UnitQuaternion(q, path, options, deviation);
   if (!unit) return unit.error();
   return RotationFromQuat(*unit);
 }
 
 // quaternion_wxyz or quaternion_xyzw (scalar_first says which).
 Result<Eigen::Matrix3d> ParseQuaternionArray(const json& j, const std::string& path,
-                                             bool scalar_first, const PoseParseOptions& options) {
+                                             bool scalar_first, const PoseParseOptions& options,
+                                             double* deviation) {
   auto v = ReadNumbers(j, path, 4);
   if (!v) return v.error();
   const std::vector<double>& c = *v;
   const QuatWxyz q =
       scalar_first ? QuatWxyz(c[0], c[1], c[2], c[3]) : QuatWxyz(c[3], c[0], c[1], c[2]);
-  auto unit = UnitQuaternion(q, path, options);
+  auto unit = UnitQuaternion(q, path, options, deviation);
   if (!unit) return unit.error();
   return RotationFromQuat(*unit);
 }
@@ -185,9 +188,10 @@ Result<Eigen::Matrix3d> ParseEuler(const json& j, const std::string& path, Angle
   return RotationFromEuler(*sequence, radians);
 }
 
-// {"matrix": 4x4}: translation in `length_unit`. Checked, never re-orthonormalised.
+// {"matrix": 4x4}: translation in `length_unit`. A rotation block within the tolerance of
+// orthonormal, with det > 0, is replaced by its polar factor; *deviation = max |RᵀR - I|.
 Result<Pose> ParseMatrix(const json& j, const std::string& path, LengthUnit length_unit,
-                         const PoseParseOptions& options) {
+                         const PoseParseOptions& options, double* deviation) {
   if (!j.is_array()) return TypeError(path, "array of 4 rows", j);
   if (j.size() != 4) {
     return Error::InvalidInput(path, "expected 4 rows, got " + std::to_string(j.size()));
@@ -200,25 +204,33 @@ Result<Pose> ParseMatrix(const json& j, const std::string& path, LengthUnit leng
   }
   for (int c = 0; c < 4; ++c) {
     const double expected = c == 3 ? 1.0 : 0.0;
-    if (std::abs(M(3, c) - expected) > options.tolerance) {
+    if (!(std::abs(M(3, c) - expected) <= options.tolerance)) {
       return Error::InvalidInput(JsonPointerChild(JsonPointerChild(path, 3), c),
                                  "last row must be [0, 0, 0, 1], got " + Num(M(3, c)) + " here");
     }
   }
   const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  std::string why;
-  if (!IsRotationMatrix(R, options.tolerance, &why)) {
-    return Error::InvalidInput(path, "matrix is not a rigid transform: " + why +
-                                         " (matrices are checked, never re-orthonormalised)");
+  const double orthonormality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(orthonormality <= options.tolerance)) {
+    return Error::InvalidInput(
+        path, "matrix is not a rigid transform: max |RᵀR - I| = " + Num(orthonormality) +
+                  ", must be at most " + Num(options.tolerance) + " (the pose tolerance)");
   }
-  return PoseWithinReach(R, M.topRightCorner<3, 1>() * MetresPer(length_unit), [&](int r) {
-    return JsonPointerChild(JsonPointerChild(path, static_cast<std::size_t>(r)), 3);
-  });
+  if (!(R.determinant() > 0)) {
+    return Error::InvalidInput(path, "matrix is not a rigid transform: det R = " +
+                                         Num(R.determinant()) + " (a reflection, not a rotation)");
+  }
+  *deviation = orthonormality;
+  return PoseWithinReach(
+      ProjectToRotation(R), M.topRightCorner<3, 1>() * MetresPer(length_unit), [&](int r) {
+        return JsonPointerChild(JsonPointerChild(path, static_cast<std::size_t>(r)), 3);
+      });
 }
 
 // {"format", "values"}: the vendor fixes the units, so nothing else may be given.
 Result<Pose> ParseVendorPose(const json& j, const std::string& path,
-                             const PoseParseOptions& options) {
+                             const PoseParseOptions& options, double* deviation) {
   for (const auto& [key, value] : j.items()) {
     if (key == "format" || key == "values") continue;
     return Error::InvalidInput(JsonPointerChild(path, key),
@@ -241,7 +253,7 @@ Result<Pose> ParseVendorPose(const json& j, const std::string& path,
   };
   if (*format == VendorFormat::kAbb) {
     const std::vector<double>& v = *values;
-    auto q = UnitQuaternion(QuatWxyz(v[3], v[4], v[5], v[6]), values_path, options);
+    auto q = UnitQuaternion(QuatWxyz(v[3], v[4], v[5], v[6]), values_path, options, deviation);
     if (!q) return q.error();
     return PoseWithinReach(RotationFromQuat(*q), Eigen::Vector3d(v[0], v[1], v[2]) * 1e-3,
                            value_path);
@@ -258,10 +270,12 @@ Result<Pose> ParseVendorPose(const json& j, const std::string& path,
 }
 
 Result<Pose> ParsePoseUnchecked(const json& j, const Units& defaults, const std::string& path,
-                                const PoseParseOptions& options) {
+                                const PoseParseOptions& options, double* deviation) {
   if (!j.is_object()) return TypeError(path, "pose object", j);
   if (auto e = CheckFields(j, path, kPoseFields)) return *e;
-  if (j.contains("format") || j.contains("values")) return ParseVendorPose(j, path, options);
+  if (j.contains("format") || j.contains("values")) {
+    return ParseVendorPose(j, path, options, deviation);
+  }
 
   Units units = defaults;
   if (j.contains("length_unit")) {
@@ -307,7 +321,7 @@ Result<Pose> ParsePoseUnchecked(const json& j, const Units& defaults, const std:
                                  "must not be given with 'matrix' (the matrix's "
                                  "last column is the translation)");
     }
-    return ParseMatrix(j["matrix"], rotation_path, units.length, options);
+    return ParseMatrix(j["matrix"], rotation_path, units.length, options, deviation);
   }
 
   if (!j.contains("translation")) {
@@ -319,9 +333,9 @@ Result<Pose> ParsePoseUnchecked(const json& j, const Units& defaults, const std:
   const json& r = j[rotation];
   Result<Eigen::Matrix3d> R = Eigen::Matrix3d(Eigen::Matrix3d::Identity());
   if (rotation == "quaternion") {
-    R = ParseQuaternionObject(r, rotation_path, options);
+    R = ParseQuaternionObject(r, rotation_path, options, deviation);
   } else if (rotation == "quaternion_wxyz" || rotation == "quaternion_xyzw") {
-    R = ParseQuaternionArray(r, rotation_path, rotation == "quaternion_wxyz", options);
+    R = ParseQuaternionArray(r, rotation_path, rotation == "quaternion_wxyz", options, deviation);
   } else if (rotation == "rotation_vector") {
     auto v = ReadVector3(r, rotation_path);
     if (!v) return v.error();
@@ -369,9 +383,12 @@ Error TypeError(const std::string& path, std::string_view what, const nlohmann::
 }
 
 Result<Pose> ParsePose(const nlohmann::json& j, const Units& defaults, const std::string& path,
-                       const PoseParseOptions& options) {
+                       const PoseParseOptions& options, PoseRepairs* repairs) {
   try {
-    return ParsePoseUnchecked(j, defaults, path, options);
+    double deviation = 0.0;
+    Result<Pose> pose = ParsePoseUnchecked(j, defaults, path, options, &deviation);
+    if (pose && repairs) repairs->Record(deviation);
+    return pose;
   } catch (const std::exception& e) {  // should not happen: every access above is type-checked
     return Error::InvalidInput(path, std::string("invalid pose: ") + e.what());
   }

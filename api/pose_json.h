@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "api/pose_repairs.h"
 #include "api/units.h"
 #include "solver/geometry.h"
 #include "solver/status.h"
@@ -21,8 +22,10 @@ struct PoseParseOptions {
   // Accept a quaternion of any non-zero norm and normalise it (the `normalize` option);
   // otherwise its norm must be within `tolerance` of 1.
   bool normalize_quaternion = false;
-  // For |RᵀR - I|, |det R - 1|, the matrix's last row and | |q| - 1 |.
-  double tolerance = 1e-6;
+  // The pose tolerance: max |RᵀR - I| of a matrix (whose det must be > 0), its last row's distance
+  // from [0, 0, 0, 1], and | |q| - 1 |. Within it a rotation is projected onto the nearest one
+  // (polar factor; normalisation) and the repair reported (api/pose_repairs.h); beyond, refused.
+  double tolerance = kDefaultPoseTolerance;
 };
 
 // Parse one pose. `defaults` are the session's units; a pose's own "length_unit" / "angle_unit"
@@ -31,9 +34,9 @@ struct PoseParseOptions {
 // and reject both keys. `path` is the JSON pointer of `j` itself ("" for a document root).
 // A translation component beyond 1e4 m after unit conversion is rejected at its own path (no robot
 // cell is 10 km across; such a value is garbage or a unit mix-up). Returns T with its translation
-// in metres.
+// in metres. A repaired rotation is recorded in *repairs (when given).
 Result<Pose> ParsePose(const nlohmann::json& j, const Units& defaults, const std::string& path,
-                       const PoseParseOptions& options = {});
+                       const PoseParseOptions& options = {}, PoseRepairs* repairs = nullptr);
 
 // {"matrix": 4x4 rows, "translation": [x,y,z], "quaternion": {"w","x","y","z"} (w >= 0),
 //  "rotation_vector": [rx,ry,rz] (rad), "length_unit": "m"|"mm"}, lengths in `unit`.

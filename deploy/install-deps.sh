@@ -16,6 +16,7 @@ PACKAGES=(
   coinor-libclp-dev
   libcli11-dev
   curl jq
+  python3 python3-yaml
 )
 # Extra packages (e.g. EXTRA_PACKAGES="chromium wrk") for CI or benchmarks.
 read -r -a EXTRA <<<"${EXTRA_PACKAGES:-}"

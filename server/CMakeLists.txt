@@ -30,8 +30,11 @@ add_library(handeye_server
   solve_scheduler.cc
   status_cache.cc
   tls_session.cc
+  stored_repairs.cc
+  calibration_views.cc
 )
 target_include_directories(handeye_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(handeye_server PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(handeye_server
   PUBLIC handeye_api handeye_storage handeye_openapi PkgConfig::HTTPLIB spdlog::spdlog
          nlohmann_json::nlohmann_json Threads::Threads

@@ -88,6 +88,8 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
         config->max_pairs_per_session = value.get<std::int64_t>();
       else if (key == "body_limit_bytes")
         config->body_limit_bytes = value.get<std::size_t>();
+      else if (key == "pose_tolerance")
+        config->pose_tolerance = value.get<double>();
       else if (key == "read_timeout_s")
         config->read_timeout_s = value.get<int>();
       else if (key == "header_timeout_s")
@@ -199,6 +201,9 @@ std::string ValidateServerConfig(const ServerConfig& config) {
     return "solve delays must not be negative";
   }
   if (config.max_pairs_per_session < 1) return "max_pairs_per_session must be at least 1";
+  if (!(config.pose_tolerance >= 0 && config.pose_tolerance < 0.5)) {
+    return "pose-tolerance must be from 0 to 0.5";
+  }
   if (config.header_timeout_s < 1 || config.request_timeout_s < 1) {
     return "header and request timeouts must be at least 1 s";
   }
@@ -225,6 +230,8 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
       "handeyed: the hand-eye calibration daemon (HTTP API, SQLite sessions, background "
       "solving). Precedence: flags, then HANDEYE_* environment variables, then the JSON "
       "config file, then defaults."};
+  app.set_version_flag("--version", std::string("handeyed ") + HANDEYE_VERSION,
+                       "Print the version and exit");
   std::string listen = config.host + ":" + std::to_string(config.port);
   app.add_option("--listen", listen, "HOST:PORT to listen on")
       ->envname("HANDEYE_LISTEN")
@@ -235,7 +242,7 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
   app.add_option("--config", config.config_file,
                  "JSON config file (keys: listen, db, "
                  "log_format, log_level, threads, solver_threads, solve_settle_ms, "
-                 "solve_max_delay_ms, max_pairs_per_session, body_limit_bytes, "
+                 "solve_max_delay_ms, max_pairs_per_session, body_limit_bytes, pose_tolerance, "
                  "read_timeout_s, header_timeout_s, request_timeout_s, write_timeout_s, "
                  "keep_alive_max, max_connections_per_client, allowed_hosts, durability, "
                  "insecure, tls_cert, "
@@ -275,6 +282,12 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
   app.add_option("--body-limit", config.body_limit_bytes,
                  "Largest request body in bytes (413 beyond)")
       ->envname("HANDEYE_BODY_LIMIT")
+      ->capture_default_str();
+  app.add_option("--pose-tolerance", config.pose_tolerance,
+                 "Largest max |RᵀR - I| of a matrix and | |q| - 1 | of a quaternion accepted "
+                 "(projected onto the nearest rotation and reported; 422 beyond)")
+      ->envname("HANDEYE_POSE_TOLERANCE")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--read-timeout", config.read_timeout_s, "Seconds to wait for a request")
       ->envname("HANDEYE_READ_TIMEOUT")

@@ -31,9 +31,10 @@ struct ServerConfig {
   int solve_max_delay_ms = 800;  // ...but no longer than this after the first one waiting
   std::int64_t max_pairs_per_session = 20000;  // 409 session-full beyond
   std::size_t body_limit_bytes = 8u << 20;
-  int read_timeout_s = 10;     // per wait for request bytes (cpp-httplib's read timeout)
-  int header_timeout_s = 10;   // request line and headers, from their first byte (408 after)
-  int request_timeout_s = 60;  // the whole request, body included (408 after)
+  double pose_tolerance = 1e-3;  // max |RᵀR - I|, | |q| - 1 | repaired at intake (422 beyond)
+  int read_timeout_s = 10;       // per wait for request bytes (cpp-httplib's read timeout)
+  int header_timeout_s = 10;     // request line and headers, from their first byte (408 after)
+  int request_timeout_s = 60;    // the whole request, body included (408 after)
   int write_timeout_s = 10;
   int keep_alive_max = 1000;  // requests per keep-alive connection
   // Open connections from one address (503 beyond): above the 2,000 idle ones a single script

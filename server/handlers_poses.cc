@@ -9,6 +9,7 @@
 #include "server/pair_refusals.h"
 #include "server/session_json.h"
 #include "server/solved_model.h"
+#include "server/stored_repairs.h"
 
 namespace handeye::server {
 
@@ -21,10 +22,18 @@ using nlohmann::json;
 // hundreds of megabytes, built in gigabytes of memory.
 constexpr std::size_t kMaxListedRejections = 100;
 
-// One pair object validated into what the store takes; `path` is its JSON pointer.
-Result<storage::NewPair> ToNewPair(const json& pair, const Units& units, const std::string& path) {
+PoseParseOptions IntakeOptions(const DaemonContext& ctx) {
+  PoseParseOptions options;
+  options.tolerance = ctx.config.pose_tolerance;
+  return options;
+}
+
+// One pair object validated into what the store takes; `path` is its JSON pointer. The store
+// keeps the repaired (projected) rotations; what was repaired is re-read from received_json.
+Result<storage::NewPair> ToNewPair(const json& pair, const Units& units, const std::string& path,
+                                   const PoseParseOptions& options) {
   std::string id;
-  Result<PosePair> parsed = ParsePairJson(pair, units, path, 0, &id);
+  Result<PosePair> parsed = ParsePairJson(pair, units, path, 0, &id, options);
   if (!parsed) return parsed.error();
   if (id.size() > storage::kMaxClientIdBytes) {
     return Error::InvalidInput(path + "/id", "at most " +
@@ -99,7 +108,7 @@ void PostPosesJson(DaemonContext& ctx, const storage::Session& session, const js
   json errors = json::array();
   std::size_t invalid = 0;
   auto add = [&](const json& pair, const std::string& path) {
-    Result<storage::NewPair> parsed = ToNewPair(pair, units, path);
+    Result<storage::NewPair> parsed = ToNewPair(pair, units, path, IntakeOptions(ctx));
     if (parsed) {
       pairs.push_back(std::move(*parsed));
     } else if (++invalid <= kMaxListedRejections) {
@@ -180,7 +189,8 @@ void PostPosesNdjson(DaemonContext& ctx, const storage::Session& session, const 
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines
       const Result<json> pair = ParseJsonText(line);
-      Result<storage::NewPair> parsed = pair ? ToNewPair(*pair, units, "") : pair.error();
+      Result<storage::NewPair> parsed =
+          pair ? ToNewPair(*pair, units, "", IntakeOptions(ctx)) : pair.error();
       if (!parsed) {
         if (static_cast<std::size_t>(++rejected) > kMaxListedRejections) {
           ++unlisted;

@@ -1,3 +1,4 @@
+#include "server/calibration_views.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
 #include "server/session_json.h"
@@ -18,6 +19,8 @@ void WriteNotReady(Response& res, const std::string& reason) {
 void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
   if (!session) return;
+  const std::optional<CalibrationView> view = ReadCalibrationView(req, res, false);
+  if (!view) return;
   json body = nullptr;
   if (!req.body.empty()) {
     const std::optional<json> parsed = ParseJsonBody(req, res);
@@ -37,14 +40,18 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   if (outcome->state != storage::SessionState::kSolved) {
     if (outcome->state == storage::SessionState::kDegenerate)
       return WriteNotReady(res, outcome->reason);
+    if (outcome->state == storage::SessionState::kInconsistent)
+      return WriteProblem(res, 409, "inconsistent", "Inconsistent data", outcome->reason);
     return WriteProblem(res, 500, "solve-failed", "Solve failed", outcome->reason);
   }
-  WriteJson(res, 200, outcome->calibration);
+  WriteCalibration(res, outcome->calibration, *view);
 }
 
 void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
   const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
   if (!session) return;
+  const std::optional<CalibrationView> view = ReadCalibrationView(req, res, true);
+  if (!view) return;
   auto latest = ctx.store->LatestSolve(session->id);
   if (!latest) return WriteStorageError(res, latest.status());
   if (!*latest) {
@@ -56,8 +63,7 @@ void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
     return WriteNotReady(res, reason);
   }
   res.set_header("ETag", "\"" + std::to_string(session->revision) + "\"");
-  res.status = 200;
-  res.set_content((*latest)->calibration_json, kJson);
+  WriteCalibration(res, CalibrationJsonForView((*latest)->calibration_json, *view), *view);
 }
 
 void ListSolves(DaemonContext& ctx, const Request& req, Response& res) {
@@ -78,11 +84,13 @@ void GetSolve(DaemonContext& ctx, const Request& req, Response& res) {
   } catch (const std::exception&) {
     return WriteProblem(res, 404, "not-found", "Not found", "no such solve");
   }
+  const std::optional<CalibrationView> view = ReadCalibrationView(req, res, false);
+  if (!view) return;
   auto solve = ctx.store->GetSolve(req.matches[1], number);
   if (!solve) return WriteStorageError(res, solve.status());
   json doc = SolveSummaryJson(*solve);
   doc["options"] = json::parse(solve->options_json, nullptr, false);
-  doc["calibration"] = json::parse(solve->calibration_json, nullptr, false);
+  doc["calibration"] = CalibrationJsonForView(solve->calibration_json, *view);
   WriteJson(res, 200, doc);
 }
 

@@ -132,10 +132,10 @@ NoiseSpec SolverNoise(const storage::SolverSettings& settings, LengthUnit unit) 
 
 Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   if (!body.is_object()) return TypeError("", "object", body);
-  if (auto e =
-          UnknownKey(body, "",
-                     {"name", "configuration", "units", "pairing", "solver", "auto_solve", "target",
-                      "view", "workspace", "robot_format", "verification_alpha", "constraints"})) {
+  if (auto e = UnknownKey(
+          body, "",
+          {"name", "configuration", "units", "pairing", "solver", "auto_solve", "target", "view",
+           "workspace", "robot_format", "verification_alpha", "constraints", "frames"})) {
     return *e;
   }
   storage::SessionSpec spec;
@@ -166,6 +166,15 @@ Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   }
   if (body.contains("solver")) {
     if (auto e = ReadSolverSettings(body["solver"], "/solver", &spec.solver)) return *e;
+  }
+  if (body.contains("frames")) {
+    Result<Frames> frames = ParseFrames(body["frames"], "/frames");
+    if (!frames) return frames.error();
+    // The frames ride in the free-form solver options, beside the other settings kept there.
+    json options = json::parse(spec.solver.options_json, nullptr, false);
+    if (!options.is_object()) options = json::object();
+    options["frames"] = FramesToJson(*frames);
+    spec.solver.options_json = options.dump();
   }
   if (body.contains("auto_solve")) {
     const json& a = body["auto_solve"];
@@ -203,6 +212,8 @@ Result<storage::SolverSettings> ParseSolveRequest(const json& body,
 
 json SessionToJson(const storage::Session& s, const SessionStatus& status) {
   const Diagnostics& d = status.diagnostics;
+  json warnings = d.warnings;
+  if (status.repairs.count > 0) warnings.push_back(PoseRepairWarning(status.repairs));
   json doc = {{"id", s.id},
               {"name", s.spec.name},
               {"configuration", storage::ConfigurationName(s.spec.configuration)},
@@ -219,6 +230,7 @@ json SessionToJson(const storage::Session& s, const SessionStatus& status) {
                 {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},
                 {"min_axis_angle_deg", s.spec.auto_solve.min_axis_angle_deg}}},
               {"constraints", ConstraintsJsonOf(s.spec.solver)},
+              {"frames", FramesToJson(SessionFrames(s))},
               {"pose_count", status.pose_count},
               {"excluded_count", status.excluded_count},
               {"motion_count", d.motion_count},
@@ -230,7 +242,8 @@ json SessionToJson(const storage::Session& s, const SessionStatus& status) {
                {{"conditioning", d.conditioning},
                 {"max_axis_angle_deg", d.max_axis_angle_deg},
                 {"translation_rank_sv", d.translation_rank_sv},
-                {"warnings", d.warnings}}},
+                {"repaired_poses", PoseRepairsJson(status.repairs)},
+                {"warnings", warnings}}},
               {"latest_solve", status.latest_solve},
               {"solve_count", s.solve_count},
               {"revision", s.revision},
@@ -251,6 +264,10 @@ json SessionToJson(const storage::Session& s, const SessionStatus& status) {
       {"state", DriftStateName(status.drift.state)},
       {"since", status.drift.since_ms ? json(FormatTime(*status.drift.since_ms)) : json(nullptr)}};
   return doc;
+}
+
+Frames SessionFrames(const storage::Session& session) {
+  return FramesOfDocument(json::parse(session.spec.solver.options_json, nullptr, false));
 }
 
 json PairToJson(const storage::PairRecord& pair) {

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "api/noise_json.h"
+#include "api/frames.h"
+#include "api/pose_repairs.h"
 #include "server/drift.h"
 #include "solver/degeneracy.h"
 #include "solver/four_axis.h"
@@ -40,6 +42,7 @@ struct SessionStatus {
   std::int64_t pose_count = 0;  // pairs stored, excluded ones included
   std::int64_t excluded_count = 0;
   Diagnostics diagnostics;      // of the included pairs; .ready / .reason = readiness
+  PoseRepairs repairs;          // of the included pairs at intake
   nlohmann::json latest_solve;  // summary of the newest solve, or null
   Drift drift;                  // from the verifications of the newest solve
   // Progress to the session's target (issue 15): converged, and the stops still needed.
@@ -49,6 +52,10 @@ struct SessionStatus {
 };
 
 nlohmann::json SessionToJson(const storage::Session& session, const SessionStatus& status);
+
+// The session's frame names (for exports), kept as "frames" in its free-form solver options;
+// the defaults when none were given.
+Frames SessionFrames(const storage::Session& session);
 
 // One stored pair: {"index", "id", "robot", "camera", "excluded", "received_at", "canonical"}.
 nlohmann::json PairToJson(const storage::PairRecord& pair);

@@ -9,6 +9,8 @@
 #include "api/calibration_json.h"
 #include "api/units.h"
 #include "server/session_json.h"
+#include "server/solved_model.h"
+#include "server/stored_repairs.h"
 
 namespace handeye::server {
 
@@ -69,9 +71,19 @@ SolveOutcome SolveSession(const storage::Session& session, const SolverInput& in
     outcome.state = SessionState::kSolved;
     outcome.calibration =
         CalibrationToJson(*calibration, unit ? *unit : LengthUnit::kMetre, input.ids);
+    AddPoseRepairs(outcome.calibration, input.repairs);
+    outcome.calibration["frames"] = FramesToJson(SessionFrames(session));
   } else {
-    const bool degenerate = calibration.error().code == ErrorCode::kDegenerate;
-    outcome.state = degenerate ? SessionState::kDegenerate : SessionState::kFailed;
+    switch (calibration.error().code) {
+      case ErrorCode::kDegenerate:
+        outcome.state = SessionState::kDegenerate;
+        break;
+      case ErrorCode::kInconsistent:
+        outcome.state = SessionState::kInconsistent;
+        break;
+      default:
+        outcome.state = SessionState::kFailed;
+    }
     outcome.reason = calibration.error().message;
   }
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -133,8 +145,10 @@ storage::StoreResult<SolveOutcome> SolveAndRecord(
   TestPauseAfterRead(trigger, session);
   const storage::SolverSettings chosen = settings.value_or(session.spec.solver);
   SolveOutcome outcome;
+  SolverInput input = ToSolverInput(read->pairs);
+  input.repairs = StoredPoseRepairs(read->pairs, SessionUnits(session));
   try {
-    outcome = SolveSession(session, ToSolverInput(read->pairs), chosen);
+    outcome = SolveSession(session, input, chosen);
   } catch (const std::exception& e) {  // std::bad_alloc on a huge session, a JSON error
     outcome.state = SessionState::kFailed;
     outcome.reason = std::string("the solve stopped: ") + e.what();

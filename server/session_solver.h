@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "api/pose_repairs.h"
 #include "solver/calibrate.h"
 #include "storage/records.h"
 #include "storage/store.h"
@@ -18,6 +19,7 @@ struct SolverInput {
   std::vector<PosePair> pairs;
   std::vector<std::string> ids;
   std::int64_t excluded = 0;
+  PoseRepairs repairs;  // of the included pairs at intake (server/stored_repairs.h)
 };
 SolverInput ToSolverInput(const std::vector<storage::PairRecord>& records);
 

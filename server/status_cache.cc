@@ -2,6 +2,8 @@
 
 #include "server/session_solver.h"
 #include "server/suggestions.h"
+#include "server/solved_model.h"
+#include "server/stored_repairs.h"
 
 namespace handeye::server {
 
@@ -40,6 +42,7 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Compute(storage::Store& 
   status.pose_count = static_cast<std::int64_t>(pairs->size());
   status.excluded_count = input.excluded;
   status.diagnostics = Readiness(session, input);
+  status.repairs = StoredPoseRepairs(*pairs, SessionUnits(session));
   auto latest = store.LatestSolve(session.id);
   if (!latest) return latest.status();
   status.latest_solve = *latest ? SolveSummaryJson(**latest) : nlohmann::json(nullptr);

@@ -7,6 +7,7 @@
 #include "solver/idq.h"
 #include "solver/park_martin.h"
 #include "solver/tsai_lenz.h"
+#include "solver/units_check.h"
 
 namespace handeye {
 
@@ -88,6 +89,9 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
   calibration.diagnostics = DiagnosePairs(pairs, usable, calibration.motion_count,
                                           options.configuration, options.thresholds);
   if (!calibration.diagnostics.ready) return Error::Degenerate(calibration.diagnostics.reason);
+  if (const UnitsCheck units = CheckUnits(motions); !units.mistake.empty()) {
+    return Error::Inconsistent(units.mistake);
+  }
   const bool one_axis = calibration.diagnostics.one_axis;
   if (!one_axis && options.axis_constraint.kind != AxisConstraint::Kind::kNone) {
     calibration.diagnostics.warnings.push_back(

@@ -76,7 +76,8 @@ struct Calibration {
   double duration_ms = 0.0;
 };
 
-// Fails with kDegenerate (and the diagnostics' reason) when the usable motions cannot determine X.
+// Fails with kDegenerate (and the diagnostics' reason) when the usable motions cannot determine X,
+// with kInconsistent when the screw pitches say a side's length unit is wrong (units_check.h).
 Result<Calibration> Calibrate(std::span<const PosePair> pairs, const CalibrationOptions& options);
 
 // Runs one method on already formed, already filtered motions.

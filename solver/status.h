@@ -13,6 +13,8 @@ enum class ErrorCode {
   kInvalidInput,  // malformed or out-of-range input; `path` names the field (JSON path)
   kDegenerate,    // the data cannot determine X; `message` says what motion is missing
   kNumerical,     // a numerical step failed (e.g. the LP solver did not reach optimality)
+  kInconsistent,  // the two sides cannot describe one rig (e.g. a length-unit mistake); `message`
+                  // names the likely mistake
 };
 
 struct Error {
@@ -29,6 +31,9 @@ struct Error {
   }
   static Error Numerical(std::string message) {
     return {ErrorCode::kNumerical, std::move(message), {}};
+  }
+  static Error Inconsistent(std::string message) {
+    return {ErrorCode::kInconsistent, std::move(message), {}};
   }
   // "path: message", or the message alone when there is no path.
   std::string ToString() const { return path.empty() ? message : path + ": " + message; }

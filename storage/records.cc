@@ -9,8 +9,8 @@ namespace handeye::storage {
 namespace {
 
 // One table per enum: the stored and spoken names, in enumerator order.
-constexpr std::array<std::string_view, 6> kStateNames = {"collecting", "ready",      "solving",
-                                                         "solved",     "degenerate", "failed"};
+constexpr std::array<std::string_view, 7> kStateNames = {
+    "collecting", "ready", "solving", "solved", "degenerate", "failed", "inconsistent"};
 constexpr std::array<std::string_view, 2> kTriggerNames = {"auto", "manual"};
 constexpr std::array<std::string_view, 2> kConfigurationNames = {"eye_in_hand", "eye_to_hand"};
 constexpr std::array<std::string_view, 2> kPairingNames = {"all", "consecutive"};

@@ -22,7 +22,16 @@ namespace handeye::storage {
 
 // Where a session is in its life; set by the daemon, not derived by the store.
 // DO NOT CHANGE THE NAMES: they are stored as text and are part of the HTTP contract.
-enum class SessionState { kCollecting, kReady, kSolving, kSolved, kDegenerate, kFailed };
+// kInconsistent: the solve was refused because the data contradict themselves (a unit mistake).
+enum class SessionState {
+  kCollecting,
+  kReady,
+  kSolving,
+  kSolved,
+  kDegenerate,
+  kFailed,
+  kInconsistent
+};
 
 enum class SolveTrigger { kAuto, kManual };
 

@@ -30,6 +30,7 @@ function(handeye_add_test name)
   target_compile_definitions(${name} PRIVATE
     HANDEYE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     HANDEYE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    HANDEYE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
     HANDEYE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 ${properties})
 endfunction()
@@ -46,11 +47,30 @@ handeye_add_test(pose_json_test pose_json_test.cc LIBS handeye_api)
 handeye_add_test(degeneracy_test degeneracy_test.cc)
 handeye_add_test(four_axis_test four_axis_test.cc LIBS handeye_api)
 handeye_add_test(four_axis_interfaces_test four_axis_interfaces_test.cc LIBS handeye_cli)
+handeye_add_test(units_check_test units_check_test.cc)
 handeye_add_test(paper_experiments_test paper_experiments_test.cc LIBS handeye_paper_experiments)
 handeye_add_test(dataset_json_test dataset_json_test.cc LIBS handeye_api)
 handeye_add_test(real_data_test real_data_test.cc LIBS nlohmann_json::nlohmann_json)
 handeye_add_test(solve_command_test solve_command_test.cc LIBS handeye_cli)
+add_dependencies(solve_command_test handeye)
+target_compile_definitions(solve_command_test PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
 handeye_add_test(opencv_crosscheck_test opencv_crosscheck_test.cc LIBS nlohmann_json::nlohmann_json)
+# The opencv export read by cv::FileStorage, where OpenCV's core module is installed (Debian's
+# libopencv-core-dev; OpenCV is not a dependency: export_readback_test reads it everywhere).
+find_package(OpenCV QUIET COMPONENTS core)
+if(OpenCV_FOUND)
+  set(HANDEYE_OPENCV_CORE_INCLUDE ${OpenCV_INCLUDE_DIRS})
+  set(HANDEYE_OPENCV_CORE_LIBRARY ${OpenCV_LIBS})
+else()
+  find_path(HANDEYE_OPENCV_CORE_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4)
+  find_library(HANDEYE_OPENCV_CORE_LIBRARY opencv_core)
+endif()
+if(HANDEYE_OPENCV_CORE_INCLUDE AND HANDEYE_OPENCV_CORE_LIBRARY)
+  handeye_add_test(opencv_filestorage_test opencv_filestorage_test.cc
+                   LIBS handeye_api ${HANDEYE_OPENCV_CORE_LIBRARY})
+  target_include_directories(opencv_filestorage_test SYSTEM PRIVATE
+                             ${HANDEYE_OPENCV_CORE_INCLUDE})
+endif()
 handeye_add_test(storage_test storage_test.cc LIBS handeye_storage)
 handeye_add_test(storage_open_test storage_open_test.cc LIBS handeye_storage SQLite::SQLite3
                  CONCURRENCY)
@@ -97,6 +117,8 @@ handeye_add_daemon_test(daemon_tls_test CONCURRENCY)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(daemon_tls_test PRIVATE OpenSSL::SSL)
 handeye_add_daemon_test(daemon_integrity_test CONCURRENCY)
+handeye_add_daemon_test(daemon_intake_test)
+target_compile_definitions(daemon_intake_test PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm
@@ -123,3 +145,17 @@ add_test(NAME doc_references_test
 
 # SolveAndRecord (server/session_solver.h) on a real store, without HTTP.
 handeye_add_test(session_solver_test session_solver_test.cc LIBS handeye_server)
+# `handeye solve --format ...` read back by PyYAML and xml.etree and compared with the JSON X to
+# 1e-9 (both configurations, m and mm); the document sizes (issue 12). Skipped (77) without PyYAML.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME export_readback_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/export_readback_test.py
+                   $<TARGET_FILE:handeye> ${PROJECT_SOURCE_DIR}/examples)
+  set_tests_properties(export_readback_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # The README's curl worked example against a real handeyed: every output it shows (issue 12).
+  add_test(NAME readme_example_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_example_test.py
+                   $<TARGET_FILE:handeyed> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(readme_example_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <ostream>
 #include <string>
 
@@ -60,6 +61,33 @@ TEST(DatasetJsonTest, ParsesASmallDocument) {
   const Pose robot2 = MakePose(AxisRotation(0, kPi / 4), {0, 0, 0.3});
   EXPECT_TRUE(testing::PosesNear(d.pairs[2].T_base_flange, robot2, 1e-12, 1e-12));
   EXPECT_NEAR(d.pairs[2].T_cam_target.translation().z(), 0.3, 1e-15);
+}
+
+// The README's dataset snippet (its quaternion has norm 1.00025, as printed by a controller) is
+// accepted, with its "..." line dropped.
+TEST(DatasetJsonTest, ReadmeDatasetSnippetIsAccepted) {
+  std::ifstream readme(HANDEYE_EXAMPLES_DIR "/../README.md");
+  ASSERT_TRUE(readme) << "README.md not found";
+  std::string line, snippet;
+  bool inside = false;
+  while (std::getline(readme, line)) {
+    if (line.rfind("{\"configuration\": \"eye_in_hand\",", 0) == 0) inside = true;
+    if (!inside) continue;
+    if (line.find_first_not_of(" ") != std::string::npos &&
+        line.substr(line.find_first_not_of(" ")) == "...") {
+      continue;
+    }
+    snippet += line + "\n";
+    if (line.rfind(" ]}", 0) == 0) break;
+  }
+  const std::size_t last_comma = snippet.rfind("}},");
+  ASSERT_NE(last_comma, std::string::npos) << snippet;
+  snippet.erase(last_comma + 2, 1);
+  auto parsed = ParseDatasetText(snippet);
+  ASSERT_TRUE(parsed.ok()) << parsed.error().ToString() << "\n" << snippet;
+  EXPECT_EQ(parsed->pairs.size(), 2u);
+  EXPECT_EQ(parsed->repairs.count, 1);  // the first camera quaternion
+  EXPECT_NEAR(parsed->repairs.max_deviation, QuatWxyz(0.98, 0.01, 0.2, 0.0).norm() - 1.0, 1e-15);
 }
 
 TEST(DatasetJsonTest, DefaultsWhenOptionalPartsAreAbsent) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <ostream>
 #include <string>
@@ -189,8 +190,8 @@ std::vector<BadCase> BadCases() {
        {{"translation", nullptr}, {"rotation_vector", {0, 0, 0}}},
        "/translation",
        "must be an array of 3 numbers, got null"},
-      {"not_orthonormal", {{"matrix", scaled}}, "/matrix", "not orthonormal"},
-      {"reflection", {{"matrix", reflection}}, "/matrix", "determinant"},
+      {"not_orthonormal", {{"matrix", scaled}}, "/matrix", "max |RᵀR - I| = "},
+      {"reflection", {{"matrix", reflection}}, "/matrix", "a reflection, not a rotation"},
       {"bad_last_row", {{"matrix", bad_last_row}}, "/matrix/3/2", "last row must be [0, 0, 0, 1]"},
       {"three_rows", {{"matrix", {I[0], I[1], I[2]}}}, "/matrix", "expected 4 rows, got 3"},
       {"short_row", {{"matrix", short_row}}, "/matrix/2", "expected 4 numbers, got 3"},
@@ -300,6 +301,97 @@ TEST(ParsePoseTest, ToleranceAllowsTinyRoundingButNotMore) {
   const json pose = {{"translation", {0, 0, 0}}, {"quaternion_wxyz", {1 + 5e-7, 0, 0, 0}}};
   EXPECT_TRUE(ParsePose(pose, {}, "").ok());
   EXPECT_FALSE(ParsePose(pose, {}, "", {.tolerance = 1e-8}).ok());
+}
+
+// Rounds every number of `j` to `decimals` decimals, as a controller printing them would.
+json Rounded(const json& j, int decimals) {
+  if (j.is_number()) {
+    const double scale = std::pow(10.0, decimals);
+    return std::round(j.get<double>() * scale) / scale;
+  }
+  json out = j;
+  if (j.is_structured()) {
+    for (auto it = out.begin(); it != out.end(); ++it) *it = Rounded(*it, decimals);
+  }
+  return out;
+}
+
+TEST(PoseRepairTest, RoundedMatrixIsProjectedOntoTheNearestRotationAndReported) {
+  const Pose T = TestPose();
+  for (int decimals : {3, 4, 6}) {
+    const json pose = {{"matrix", Rounded(MatrixJson(T), decimals)}};
+    Eigen::Matrix3d given;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) given(r, c) = pose["matrix"][r][c].get<double>();
+    const double deviation =
+        (given.transpose() * given - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    ASSERT_GT(deviation, kNegligiblePoseDeviation) << decimals;
+    PoseRepairs repairs;
+    auto parsed = ParsePose(pose, {}, "", {}, &repairs);
+    ASSERT_TRUE(parsed.ok()) << decimals << ": " << parsed.error().ToString();
+    const Eigen::Matrix3d R = parsed->linear();
+    EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-14);
+    EXPECT_LT((R - T.linear()).cwiseAbs().maxCoeff(), std::pow(10.0, -decimals)) << decimals;
+    EXPECT_EQ(repairs.count, 1);
+    EXPECT_DOUBLE_EQ(repairs.max_deviation, deviation);
+  }
+}
+
+TEST(PoseRepairTest, FullPrecisionPosesAreNotCountedAsRepairs) {
+  PoseRepairs repairs;
+  const Pose T = TestPose();
+  ASSERT_TRUE(ParsePose({{"matrix", MatrixJson(T)}}, {}, "", {}, &repairs).ok());
+  const QuatWxyz q = QuatFromRotation(T.linear());
+  ASSERT_TRUE(ParsePose({{"translation", {0, 0, 0}}, {"quaternion_wxyz", {q(0), q(1), q(2), q(3)}}},
+                        {}, "", {}, &repairs)
+                  .ok());
+  EXPECT_EQ(repairs.count, 0);
+  EXPECT_EQ(PoseRepairWarning(repairs), "");
+}
+
+// The README's single-pair example: norm 0.9995.
+TEST(PoseRepairTest, ReadmeQuaternionIsNormalisedAndReported) {
+  const json pose = {{"translation", {0.021, -0.004, 0.398}},
+                     {"quaternion_wxyz", {0.97, 0.02, 0.24, 0.01}}};
+  PoseRepairs repairs;
+  auto parsed = ParsePose(pose, {}, "/camera", {}, &repairs);
+  ASSERT_TRUE(parsed.ok()) << parsed.error().ToString();
+  const double norm = QuatWxyz(0.97, 0.02, 0.24, 0.01).norm();
+  EXPECT_LT((parsed->linear() - RotationFromQuat(QuatWxyz(0.97, 0.02, 0.24, 0.01) / norm))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-15);
+  EXPECT_EQ(repairs.count, 1);
+  EXPECT_NEAR(repairs.max_deviation, 1.0 - norm, 1e-15);
+  EXPECT_NE(PoseRepairWarning(repairs).find("1 pose was repaired"), std::string::npos);
+}
+
+TEST(PoseRepairTest, BeyondTheToleranceIsRefusedAtThePathAndTheSettingMovesTheLimit) {
+  const json quaternion = {{"translation", {0, 0, 0}}, {"quaternion_wxyz", {1.0015, 0, 0, 0}}};
+  auto refused = ParsePose(quaternion, {}, "/pairs/2/camera");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().path, "/pairs/2/camera/quaternion_wxyz");
+  EXPECT_NE(refused.error().message.find("within 0.001 of 1"), std::string::npos)
+      << refused.error().message;
+  EXPECT_TRUE(ParsePose(quaternion, {}, "", {.tolerance = 2e-3}).ok());
+
+  json matrix = MatrixJson(TestPose());
+  matrix[0][0] = matrix[0][0].get<double>() + 2e-3;  // max |RᵀR - I| ≈ 2 |R00| 2e-3
+  auto matrix_refused = ParsePose({{"matrix", matrix}}, {}, "/pairs/2/robot");
+  ASSERT_FALSE(matrix_refused.ok());
+  EXPECT_EQ(matrix_refused.error().path, "/pairs/2/robot/matrix");
+  EXPECT_TRUE(ParsePose({{"matrix", matrix}}, {}, "", {.tolerance = 1e-2}).ok());
+}
+
+TEST(PoseRepairTest, NearOrthonormalReflectionIsRefused) {
+  json matrix = MatrixJson(TestPose());
+  for (int r = 0; r < 3; ++r) matrix[r][2] = -matrix[r][2].get<double>() + 1e-5;
+  auto parsed = ParsePose({{"matrix", matrix}}, {}, "/robot");
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_EQ(parsed.error().path, "/robot/matrix");
+  EXPECT_NE(parsed.error().message.find("a reflection"), std::string::npos)
+      << parsed.error().message;
 }
 
 TEST(PoseToJsonTest, ShapeUnitsAndRoundTrip) {

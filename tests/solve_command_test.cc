@@ -3,7 +3,15 @@
 #include "tools/solve_command.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -222,12 +230,119 @@ TEST(SolveCommand, DegenerateDataExitsThreeWithAReason) {
   EXPECT_NE(result.err.find("at least 3 stops"), std::string::npos) << result.err;
 }
 
-TEST(SolveCommand, MissingFileExitsTwo) {
+// Every number of `j` rounded to `decimals` decimals, as a controller printing them would.
+json Rounded(const json& j, int decimals) {
+  if (j.is_number_float()) {
+    const double scale = std::pow(10.0, decimals);
+    return std::round(j.get<double>() * scale) / scale;
+  }
+  json out = j;
+  if (j.is_structured()) {
+    for (auto it = out.begin(); it != out.end(); ++it) *it = Rounded(*it, decimals);
+  }
+  return out;
+}
+
+json ReadJsonFile(const std::string& path) {
+  std::ifstream file(path);
+  return json::parse(file);
+}
+
+// The bundled ETH set printed to 6 decimals (max |RᵀR - I| ≈ 1e-6): accepted, every rotation
+// projected and the repair reported, X within what the rounding can move it.
+TEST(SolveCommand, SixDecimalEthExampleIsRepairedAndReported) {
+  const json full = ReadJsonFile(HANDEYE_EXAMPLES_DIR "/ethz_sr300_eye_in_hand.json");
+  json rounded = full;
+  rounded["pairs"] = Rounded(full["pairs"], 6);
+  for (json& pair : rounded["pairs"]) pair["timestamp"] = 0;
+  SolveCommandOptions options;
+  options.translation_norm = TranslationNorm::kL2;
+  options.refine = false;
+  const CommandRun exact = RunSolve(full.dump(), options);
+  const CommandRun result = RunSolve(rounded.dump(), options);
+  ASSERT_EQ(exact.status, 0) << exact.err;
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_EQ(exact.document["diagnostics"]["repaired_poses"]["count"], 0);
+  const json& repaired = result.document["diagnostics"]["repaired_poses"];
+  EXPECT_GT(repaired["count"].get<int>(), 169) << repaired;  // robot and camera of most stops
+  EXPECT_GT(repaired["max_deviation"].get<double>(), 5e-7);
+  EXPECT_LT(repaired["max_deviation"].get<double>(), 1e-5);
+  bool warned = false;
+  for (const json& w : result.document["diagnostics"]["warnings"])
+    warned = warned ||
+             w.get<std::string>().find("repaired onto the nearest rotation") != std::string::npos;
+  EXPECT_TRUE(warned) << result.document["diagnostics"];
+  // Rounding by 5e-7 m and 1e-6 rad per entry over 169 stops moves X by far less than its noise.
+  EXPECT_TRUE(testing::PosesNear(PoseFromDocument(result.document["X"]),
+                                 PoseFromDocument(exact.document["X"]), 1e-4, 1e-4));
+  // Beyond the tolerance: refused at the path, exit 2.
+  options.pose_tolerance = 1e-7;
+  const CommandRun strict = RunSolve(rounded.dump(), options);
+  EXPECT_EQ(strict.status, kExitBadInput);
+  EXPECT_NE(strict.err.find("/pairs/0/"), std::string::npos) << strict.err;
+}
+
+TEST(SolveCommand, MissingFileExitsTwoWithTheSystemsReason) {
   SolveCommandOptions options;
   options.input = "/nonexistent/dataset.json";
   const CommandRun result = RunSolve("", options);
   EXPECT_EQ(result.status, kExitBadInput);
   EXPECT_NE(result.err.find("/nonexistent/dataset.json"), std::string::npos);
+  EXPECT_NE(result.err.find(std::strerror(ENOENT)), std::string::npos) << result.err;
+}
+
+TEST(SolveCommand, UnreadableFileExitsTwoWithTheSystemsReason) {
+  if (geteuid() == 0) GTEST_SKIP() << "root reads files whatever their mode";
+  const std::string path = ::testing::TempDir() + "/unreadable.json";
+  std::ofstream(path) << "{}";
+  ASSERT_EQ(chmod(path.c_str(), 0), 0);
+  SolveCommandOptions options;
+  options.input = path;
+  const CommandRun result = RunSolve("", options);
+  EXPECT_EQ(result.status, kExitBadInput);
+  EXPECT_NE(result.err.find(std::strerror(EACCES)), std::string::npos) << result.err;
+}
+
+// The binary itself: a directory used to abort (exit 134); --version prints the project's version.
+int RunBinary(const std::string& arguments, std::string* output) {
+  const std::string command =
+      std::string(HANDEYE_BINARY_DIR) + "/tools/handeye " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buffer[4096];
+  output->clear();
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) *output += buffer;
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST(SolveCommandBinary, DirectoryInputExitsTwoWithTheSystemsReason) {
+  std::string output;
+  EXPECT_EQ(RunBinary(std::string("solve ") + HANDEYE_EXAMPLES_DIR, &output), kExitBadInput);
+  EXPECT_NE(output.find(std::strerror(EISDIR)), std::string::npos) << output;
+}
+
+TEST(SolveCommandBinary, VersionPrintsTheProjectVersion) {
+  std::string output;
+  EXPECT_EQ(RunBinary("--version", &output), 0);
+  EXPECT_EQ(output, std::string("handeye ") + HANDEYE_VERSION + "\n");
+}
+
+// Camera translations in mm in a document declared in metres: refused, exit 3, the mistake named.
+TEST(SolveCommand, UnitMistakeExitsThreeNamingTheLikelyMistake) {
+  for (Configuration configuration : {Configuration::kEyeInHand, Configuration::kEyeToHand}) {
+    Rng rng(8);
+    const SimulatedRun run = SimulateRun(RealisticCellScenario(configuration), rng);
+    json doc = DatasetDocument(run, configuration, QuaternionObject);
+    for (json& pair : doc["pairs"])
+      for (json& v : pair["camera"]["translation"]) v = v.get<double>() * 1e3;
+    const CommandRun result = RunSolve(doc.dump());
+    EXPECT_EQ(result.status, kExitDegenerate) << result.err;
+    EXPECT_NE(result.err.find("camera translations look like millimetres while the robot's are "
+                              "metres: declare units.length"),
+              std::string::npos)
+        << result.err;
+  }
 }
 
 }  // namespace

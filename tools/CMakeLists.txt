@@ -11,6 +11,7 @@ target_include_directories(handeye_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_cli PUBLIC handeye_api PRIVATE handeye_warnings)
 
 add_executable(handeye handeye_main.cc)
+target_compile_definitions(handeye PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(handeye PRIVATE handeye_cli handeye_paper_experiments handeye_backup_command
                       CLI11::CLI11
                       handeye_warnings)

@@ -18,6 +18,9 @@ struct SolveFlags {
   std::string method = "idq";
   std::string translation_norm = "linf";
   std::string pairing;  // empty: the document's
+  std::string include;  // "motions" or empty
+  std::string format = "json";
+  bool compact = false;
 };
 
 void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, SolveFlags& flags,
@@ -52,17 +55,40 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
                     std::string("Robot translation σ, document's length unit") + noise_help);
   solve->add_flag("--normalize", options.normalize_quaternions,
                   "Accept and normalise quaternions whose norm is not 1");
-  solve->add_flag("--compact{-1}", options.indent, "Print the document on one line");
   solve->add_option("--x-translation-along-axis", options.x_translation_along_axis,
                     "Four-axis (SCARA) data: X's translation along the rotation axis, in the "
                     "document's length unit (overrides its constraints)");
   solve->add_option("--y-translation-along-axis", options.y_translation_along_axis,
                     "Four-axis data: Y's translation along the rotation axis (eye-in-hand the "
                     "target's height in the base frame, eye-to-hand its offset on the flange)");
+  solve
+      ->add_option("--pose-tolerance", options.pose_tolerance,
+                   "Largest max |RᵀR - I| of a matrix and | |q| - 1 | of a quaternion accepted; "
+                   "within it a rotation is projected onto the nearest one and the repair reported")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  // A bool, not an int flag: CLI11 set an int flag's target to 0 when absent (no indentation).
+  solve->add_flag("--compact", flags.compact, "Print the document on one line (default: indented)");
+  solve
+      ->add_option("--include", flags.include,
+                   "motions: add the per-motion residuals (one row per motion; left out by "
+                   "default, the per-pose residuals stay)")
+      ->check(CLI::IsMember({"motions"}));
+  solve
+      ->add_option("--format", flags.format,
+                   "json (the calibration document, default), summary (for a person), opencv "
+                   "(cv::FileStorage YAML), ros (tf YAML with the static_transform_publisher "
+                   "line), urdf (a fixed joint)")
+      ->check(CLI::IsMember({"json", "summary", "opencv", "ros", "urdf"}))
+      ->capture_default_str();
+  solve->add_option("-o,--output", options.output, "Write to this file instead of stdout");
   solve->callback([&] {
     options.method = *handeye::ParseMethod(flags.method);
     options.translation_norm = *handeye::ParseTranslationNorm(flags.translation_norm);
     if (!flags.pairing.empty()) options.pairing = *handeye::ParsePairing(flags.pairing);
+    options.include_motions = flags.include == "motions";
+    options.indent = flags.compact ? -1 : 2;
+    options.format = *handeye::ParseExportFormat(flags.format);
     status = handeye::RunSolveCommand(options, std::cin, std::cout, std::cerr);
   });
 }
@@ -120,6 +146,8 @@ void AddSuggestCommand(CLI::App& app, handeye::SuggestCommandOptions& options,
 int main(int argc, char** argv) {
   CLI::App app{"handeye: hand-eye calibration (AX = XB) from robot and camera pose pairs"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("handeye ") + HANDEYE_VERSION,
+                       "Print the version and exit");
   int status = 0;
   handeye::SolveCommandOptions solve_options;
   handeye::PaperExperimentOptions paper_options;

@@ -1,6 +1,12 @@
 #include "tools/solve_command.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -9,24 +15,60 @@
 #include "api/calibration_json.h"
 #include "api/dataset_json.h"
 #include "api/noise_json.h"
+#include "api/frames.h"
 #include "solver/calibrate.h"
 
 namespace handeye {
 
 namespace {
 
+// The whole input, or false with the system's reason written (a missing file, no permission, a
+// directory: the C++ streams would hide the reason, or abort on a directory).
 bool ReadAll(const std::string& input, std::istream& in, std::string* text, std::ostream& err) {
   if (input == "-") {
     *text = std::string(std::istreambuf_iterator<char>(in), {});
     return true;
   }
-  std::ifstream file(input, std::ios::binary);
-  if (!file) {
-    err << "handeye solve: cannot open '" << input << "'\n";
+  const int fd = ::open(input.c_str(), O_RDONLY | O_CLOEXEC);
+  auto fail = [&](int error) {
+    err << "handeye solve: cannot read '" << input << "': " << std::strerror(error) << "\n";
+    if (fd >= 0) ::close(fd);
     return false;
+  };
+  if (fd < 0) return fail(errno);
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) return fail(errno);
+  if (S_ISDIR(info.st_mode)) return fail(EISDIR);
+  text->clear();
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return fail(errno);
+    }
+    text->append(buffer, static_cast<std::size_t>(n));
   }
-  *text = std::string(std::istreambuf_iterator<char>(file), {});
+  ::close(fd);
   return true;
+}
+
+// `text` to `path` (or to `out` when "-" or empty); a write failure exits 1 with the reason.
+int WriteOutput(const std::string& path, const std::string& text, std::ostream& out,
+                std::ostream& err) {
+  if (path.empty() || path == "-") {
+    out << text;
+    return kExitOk;
+  }
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (file) file << text;
+  if (file) file.close();
+  if (!file) {
+    err << "handeye solve: cannot write '" << path << "': " << std::strerror(errno) << "\n";
+    return kExitFailure;
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -38,6 +80,7 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
 
   PoseParseOptions parse_options;
   parse_options.normalize_quaternion = options.normalize_quaternions;
+  parse_options.tolerance = options.pose_tolerance;
   Result<Dataset> dataset = ParseDatasetText(text, parse_options);
   if (!dataset) {
     const Error& e = dataset.error();
@@ -96,12 +139,29 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
       err << "handeye solve: degenerate data: " << e.message << "\n";
       return kExitDegenerate;
     }
+    if (e.code == ErrorCode::kInconsistent) {
+      err << "handeye solve: inconsistent data: " << e.message << "\n";
+      return kExitDegenerate;
+    }
     err << "handeye solve: " << e.ToString() << "\n";
     return kExitFailure;
   }
-  out << CalibrationToJson(*calibration, dataset->units.length, dataset->ids).dump(options.indent)
-      << "\n";
-  return kExitOk;
+  nlohmann::json document = CalibrationToJson(*calibration, dataset->units.length, dataset->ids);
+  AddPoseRepairs(document, dataset->repairs);
+  document["frames"] = FramesToJson(dataset->frames);
+  if (!options.include_motions) DropMotionResiduals(document);
+  std::string result;
+  if (options.format == ExportFormat::kJson) {
+    result = document.dump(options.indent) + "\n";
+  } else {
+    Result<std::string> exported = ExportCalibration(document, options.format);
+    if (!exported) {
+      err << "handeye solve: " << exported.error().ToString() << "\n";
+      return kExitFailure;
+    }
+    result = std::move(*exported);
+  }
+  return WriteOutput(options.output, result, out, err);
 }
 
 }  // namespace handeye

@@ -6,12 +6,15 @@
 #include <optional>
 #include <string>
 
+#include "api/calibration_export.h"
+#include "api/pose_repairs.h"
 #include "solver/hand_eye.h"
 #include "solver/motions.h"
 
 namespace handeye {
 
 // Process exit statuses of `handeye solve`, as docs/conventions.md states them.
+// 3 also when the data are inconsistent (a length-unit mistake, solver/units_check.h).
 enum ExitStatus : int { kExitOk = 0, kExitBadInput = 2, kExitDegenerate = 3, kExitFailure = 1 };
 
 struct SolveCommandOptions {
@@ -28,7 +31,11 @@ struct SolveCommandOptions {
   // Four-axis data: override the document's `constraints`, in its length unit (at most one).
   std::optional<double> x_translation_along_axis;
   std::optional<double> y_translation_along_axis;
-  int indent = 2;  // -1: one line
+  double pose_tolerance = kDefaultPoseTolerance;  // api/pose_repairs.h
+  bool include_motions = false;  // the per-motion residuals (left out by default: 1.2 MB at 169)
+  int indent = 2;                // -1: one line
+  ExportFormat format = ExportFormat::kJson;
+  std::string output;  // a file to write instead of `out` ("" = `out`)
 };
 
 // Reads, solves and writes the calibration document to `out`; messages go to `err`.
