@@ -5,6 +5,7 @@
 
 import { ApiError, get, getAll, getToken, onConnectionChange, request, sessionPath, setToken } from "./api.js";
 import { loadGuidance } from "./guidance.js";
+import { setUpCreateForm } from "./create.js";
 import { computeCoverage, configName, fmtDeg, fmtLen, h, relativeTime, renderSession, stateBadge, timeEl } from "./views.js";
 
 const POLL_MS = 2000;
@@ -334,6 +335,11 @@ setInterval(() => {
 
 setUpToken();
 setUpList();
+setUpCreateForm((id) => {
+  state.listEtag = null;
+  select(id);
+  poll();
+});
 window.addEventListener("hashchange", fromHash);
 fromHash();
 poll();

@@ -33,8 +33,17 @@ export function fmt(v, digits = 3) {
   return /^-0\.?0*$/.test(s) ? s.slice(1) : s;
 }
 
-// A length in the session's unit, shown with sensible digits for m or mm.
-export const fmtLen = (v, unit) => (v === null || v === undefined ? "—" : `${fmt(v, unit === "mm" ? 3 : 6)} ${unit}`);
+// Lengths are shown in millimetres whatever the session's unit (`unit`, "m" or "mm"): a cell's
+// offsets and residuals read best in mm. Copy buttons copy the mm values shown.
+const MM_PER_UNIT = { m: 1000, mm: 1 };
+export const toMm = (v, unit) => v * (MM_PER_UNIT[unit] ?? 1);
+export const fmtLen = (v, unit) => {
+  if (v === null || v === undefined) return "—";
+  return `${fmt(toMm(v, unit), 3)} mm`;
+};
+// A 4x4 matrix with its translation column in mm.
+const matrixInMm = (M, unit) =>
+  M.map((row, r) => row.map((v, c) => (c === 3 && r < 3 ? toMm(v, unit) : v)));
 export const fmtDeg = (v) => (v === null || v === undefined ? "—" : `${fmt(v, v < 0.01 ? 5 : 3)}°`);
 
 export function relativeTime(iso) {
@@ -120,9 +129,18 @@ function headCard(s, model, actions) {
   const warnings = (s.diagnostics && s.diagnostics.warnings) || [];
   let level;
   let headline;
-  if (s.state === "solved") {
+  const flagged = flaggedStops(model.calibration);
+  const calibrationWarnings = model.calibration?.diagnostics?.warnings || [];
+  const allWarnings = [...new Set([...warnings, ...calibrationWarnings])];
+  if (s.state === "solved" && (flagged.length > 0 || allWarnings.length > 0)) {
+    level = "warn";
+    headline = "Solved, with warnings";
+  } else if (s.state === "solved") {
     level = "good";
     headline = "Solved: X is available";
+  } else if (s.state === "inconsistent") {
+    level = "bad";
+    headline = "Refused: the robot's and the camera's length units disagree";
   } else if (s.state === "degenerate") {
     level = "bad";
     headline = "The motions cannot determine X";
@@ -173,7 +191,7 @@ function headCard(s, model, actions) {
     h("div", { class: `readiness level-${level}`, "data-testid": "readiness" },
       h("strong", {}, headline),
       reasons.map((r) => h("p", {}, r)),
-      warnings.length ? h("ul", { class: "warnings" }, warnings.map((w) => h("li", {}, w))) : null),
+      warningList(flagged, allWarnings, s.units.length)),
     model.actionMessage ? h("p", { class: `action-msg level-${model.actionMessage.level}` }, model.actionMessage.text) : null,
     h("dl", { class: "facts" }, facts.map(([k, v]) => h("div", {}, h("dt", {}, k), h("dd", {}, v)))),
     diag,
@@ -182,10 +200,35 @@ function headCard(s, model, actions) {
       : null);
 }
 
+// The stops a solve flagged as outliers: [{index, id, rotation_deg, translation}].
+function flaggedStops(calibration) {
+  const perPose = calibration?.residuals?.per_pose || [];
+  return perPose.filter((p) => p.outlier);
+}
+
+function warningList(flagged, warnings, unit) {
+  if (flagged.length === 0 && warnings.length === 0) return null;
+  const stopItem = (p) => {
+    const name = p.id ? `Stop ${p.index} (${p.id})` : `Stop ${p.index}`;
+    const size = `${fmtDeg(p.rotation_deg)}, ${fmtLen(p.translation, unit)}`;
+    return h("li", { class: "flagged" }, `${name} flagged as an outlier (${size}): left out of X.`);
+  };
+  return h("ul", { class: "warnings", "data-testid": "warnings" },
+    flagged.map(stopItem),
+    warnings.map((w) => h("li", {}, w)));
+}
+
+// Rotation entries as given, the translation column (r < 3, c = 3) in mm; data-value keeps the
+// document's number.
 function matrixTable(M, unit, testid) {
+  const cell = (v, r, c) => {
+    const translation = c === 3 && r < 3;
+    const text = translation ? fmt(toMm(v, unit), 3) : fmt(v, 6);
+    return h("td", { "data-value": String(v), class: translation ? "t" : "" }, text);
+  };
   return h("table", { class: "matrix", "data-testid": testid },
-    h("tbody", {}, M.map((row, r) => h("tr", {}, row.map((v, c) => h("td", { "data-value": String(v), class: c === 3 && r < 3 ? "t" : "" }, fmt(v, 6)))))),
-    h("caption", {}, `rotation | translation (${unit})`));
+    h("tbody", {}, M.map((row, r) => h("tr", {}, row.map((v, c) => cell(v, r, c))))),
+    h("caption", {}, "rotation | translation (mm)"));
 }
 
 function valueRow(label, text, copyText, extra) {
@@ -196,10 +239,9 @@ function transformRows(T, unit) {
   const q = T.quaternion;
   const rv = T.rotation_vector;
   const angle = Math.hypot(...rv) * DEG;
-  const t = T.translation;
-  const digits = unit === "mm" ? 3 : 6;
+  const tMm = T.translation.map((v) => toMm(v, unit));
   return [
-    valueRow("translation", `[${t.map((v) => fmt(v, digits)).join(", ")}]`, JSON.stringify(t), unit),
+    valueRow("translation", `[${tMm.map((v) => fmt(v, 3)).join(", ")}]`, JSON.stringify(tMm), "mm"),
     valueRow("quaternion", `w ${fmt(q.w, 7)}  x ${fmt(q.x, 7)}  y ${fmt(q.y, 7)}  z ${fmt(q.z, 7)}`, JSON.stringify([q.w, q.x, q.y, q.z])),
     valueRow("rotation vector", `[${rv.map((v) => fmt(v, 6)).join(", ")}]`, JSON.stringify(rv), `rad · ${fmt(angle, 3)}°`),
   ];
@@ -216,7 +258,8 @@ function xCard(cal, s, f, model) {
       latest ? ` · solve #${latest.number}` : "",
       model.calibrationStale ? h("span", { class: "stale" }, " · older than the current stops") : null),
     observabilityNote(cal, unit),
-    h("div", { class: "matrix-row" }, matrixTable(X.matrix, unit, "x-matrix"), copyButton(JSON.stringify(X.matrix), "Copy matrix")),
+    h("div", { class: "matrix-row" }, matrixTable(X.matrix, unit, "x-matrix"),
+      copyButton(JSON.stringify(matrixInMm(X.matrix, unit)), "Copy matrix (mm)")),
     h("table", { class: "kv" }, h("tbody", {}, transformRows(X, unit))),
     h("h3", {}, "Robot controller formats"),
     h("table", { class: "table vendors", "data-testid": "vendors" },
@@ -247,7 +290,8 @@ function observabilityNote(cal, unit) {
 function yCard(cal, f) {
   const Y = cal.Y;
   return card(f.Y, { id: "y-card", extra: h("span", { class: "muted" }, f.Ywhat) },
-    h("div", { class: "matrix-row" }, matrixTable(Y.matrix, Y.length_unit, "y-matrix"), copyButton(JSON.stringify(Y.matrix), "Copy matrix")),
+    h("div", { class: "matrix-row" }, matrixTable(Y.matrix, Y.length_unit, "y-matrix"),
+      copyButton(JSON.stringify(matrixInMm(Y.matrix, Y.length_unit)), "Copy matrix (mm)")),
     h("table", { class: "kv" }, h("tbody", {}, transformRows(Y, Y.length_unit))),
     statsTable(cal.residuals, Y.length_unit));
 }
@@ -308,9 +352,14 @@ function residualCard(s, model, actions, unit) {
   const pairs = model.pairs || [];
   const bars = (key) => pairs.map((p) => {
     const r = perPose.get(p.index);
-    const v = r ? r[key] : 0;
-    return { label: String(p.index), value: v, outlier: r && r.outlier, excluded: p.excluded, onClick: () => showStop(p.index),
-      title: `stop ${p.index}${p.id ? ` (${p.id})` : ""}: ${p.excluded ? "excluded" : r ? (key === "rotation_deg" ? fmtDeg(v) : fmtLen(v, unit)) : "not in this solve"}${r && r.outlier ? " · outlier" : ""}` };
+    const raw = r ? r[key] : 0;
+    const v = key === "translation" ? toMm(raw, unit) : raw;
+    let what = "not in this solve";
+    if (p.excluded) what = "excluded";
+    else if (r) what = key === "rotation_deg" ? fmtDeg(raw) : fmtLen(raw, unit);
+    const name = `stop ${p.index}${p.id ? ` (${p.id})` : ""}`;
+    return { label: String(p.index), value: v, outlier: r && r.outlier, excluded: p.excluded,
+      onClick: () => showStop(p.index), title: `${name}: ${what}${r && r.outlier ? " · outlier" : ""}` };
   });
   const outliers = [...perPose.values()].filter((p) => p.outlier).length;
   const canWrite = true;
@@ -333,7 +382,7 @@ function residualCard(s, model, actions, unit) {
   return card("Per-stop residuals", { id: "residual-card", extra: h("span", { class: "muted" }, cal ? `${perPose.size} stops in the latest solve${outliers ? `, ${outliers} flagged as outliers` : ", none flagged"}` : "") },
     cal ? h("div", { class: "grid two charts" },
       barChart(bars("rotation_deg"), { title: "Rotation per stop", unit: "deg" }),
-      barChart(bars("translation"), { title: "Translation per stop", unit })) : h("p", { class: "empty" }, "Residuals appear after the first solve."),
+      barChart(bars("translation"), { title: "Translation per stop", unit: "mm" })) : h("p", { class: "empty" }, "Residuals appear after the first solve."),
     cal && h("p", { class: "legend-row small" }, h("span", { class: "key bar" }), "stop", h("span", { class: "key outlier" }, ""), "outlier (a candidate to exclude)", h("span", { class: "key excluded" }), "excluded"),
     h("div", { class: "table-wrap stops-wrap", "data-keep-scroll": "stops" },
       h("table", { class: "table stops", "data-testid": "stops" },
@@ -360,10 +409,12 @@ function historyCard(model, unit) {
   const dTrans = [];
   for (const sv of solves) {
     if (sv.residuals && sv.residuals.rotation_deg) rot.push([sv.number, sv.residuals.rotation_deg.rms]);
-    if (sv.residuals && sv.residuals.translation) trans.push([sv.number, sv.residuals.translation.rms]);
+    if (sv.residuals && sv.residuals.translation) {
+      trans.push([sv.number, toMm(sv.residuals.translation.rms, unit)]);
+    }
     const d = transformDistance(sv.X.matrix, latest.X.matrix);
     dRot.push([sv.number, d.rotationDeg]);
-    dTrans.push([sv.number, d.translation]);
+    dTrans.push([sv.number, toMm(d.translation, unit)]);
   }
   const table = h("table", { class: "table history", "data-testid": "history" },
     h("thead", {}, h("tr", {}, ...["#", "when", "trigger", "method", "stops", "RMS rotation", "RMS translation", "ΔR from latest", "Δt from latest"].map((t, k) => h("th", { class: k >= 4 ? "num" : "" }, t)))),
@@ -381,12 +432,24 @@ function historyCard(model, unit) {
         h("td", { class: "num" }, d ? fmtLen(d.translation, unit) : "—"));
     })));
   return card("Solve history", { id: "history-card", extra: h("span", { class: "muted" }, `${(model.solves || []).length} solves`) },
-    solves.length === 0 ? h("p", { class: "empty" }, "No solves yet.") : h("div", { class: "grid two charts" },
-      lineChart([{ name: "rotation", cls: "s1", points: rot }], { title: "Residual RMS, rotation (deg)", xLabel: "solve #", minSpan: 0.01 }),
-      lineChart([{ name: "translation", cls: "s2", points: trans }], { title: `Residual RMS, translation (${unit})`, xLabel: "solve #", minSpan: unit === "mm" ? 0.01 : 1e-5 }),
-      lineChart([{ name: "ΔR", cls: "s3", points: dRot }], { title: "X's rotation vs latest (deg)", xLabel: "solve #", minSpan: 0.01 }),
-      lineChart([{ name: "Δt", cls: "s4", points: dTrans }], { title: `X's translation vs latest (${unit})`, xLabel: "solve #", minSpan: unit === "mm" ? 0.01 : 1e-5 })),
+    historyCharts(solves.length, rot, trans, dRot, dTrans),
     solves.length ? h("div", { class: "table-wrap history-wrap", "data-keep-scroll": "history" }, table) : null);
+}
+
+// The history's charts need two solves to draw a line: with none or one, a sentence says so.
+function historyCharts(count, rot, trans, dRot, dTrans) {
+  if (count === 0) return h("p", { class: "empty" }, "No solves yet.");
+  if (count === 1) {
+    return h("p", { class: "empty", "data-testid": "history-single" },
+      "One solve so far: the charts of the residuals and of X's change appear from the second.");
+  }
+  const chart = (name, cls, points, title) =>
+    lineChart([{ name, cls, points }], { title, xLabel: "solve #", minSpan: 0.01 });
+  return h("div", { class: "grid two charts" },
+    chart("rotation", "s1", rot, "Residual RMS, rotation (deg)"),
+    chart("translation", "s2", trans, "Residual RMS, translation (mm)"),
+    chart("ΔR", "s3", dRot, "X's rotation vs latest (deg)"),
+    chart("Δt", "s4", dTrans, "X's translation vs latest (mm)"));
 }
 
 // Rows for the method comparison: the latest solve of each method in the history, the stages of
@@ -434,7 +497,7 @@ function compareCard(s, model, actions, unit) {
             h("th", {}, r.label),
             h("td", { class: "muted" }, r.source),
             h("td", { class: "num" }, r.stops ?? "—"),
-            h("td", { class: "mono" }, `[${t.map((v) => fmt(v, unit === "mm" ? 2 : 5)).join(", ")}]`),
+            h("td", { class: "mono" }, `[${t.map((v) => fmt(toMm(v, unit), 2)).join(", ")}] mm`),
             h("td", { class: "num" }, d ? fmtDeg(d.rotationDeg) : "—"),
             h("td", { class: "num" }, d ? fmtLen(d.translation, unit) : "—"),
             h("td", { class: "num" }, r.residuals && r.residuals.rotation_deg ? fmtDeg(r.residuals.rotation_deg.rms) : "—"),

@@ -194,6 +194,13 @@ async function main() {
     await page.click('#sessions-table th[data-sort="pose_count"]');
     const desc = await page.$$eval("#sessions-table tbody tr", (trs) => trs.map((tr) => tr.dataset.id));
     check(asc[0] === id && desc[0] === second.id, "the columns sort both ways (stops: 0 < 1)");
+    // Every session of the page is shown: no fixed-height box that clips rows.
+    for (let k = 0; k < 24; k++) {
+      await daemon.api("POST", "/v1/sessions", { name: `spare ${k}`, configuration: "eye_in_hand" });
+    }
+    await waitFor("26 sessions listed", async () => (await page.$$("#sessions-table tbody tr")).length === 26);
+    const clipped = await page.$eval(".sessions-wrap", (el) => el.scrollHeight > el.clientHeight + 1);
+    check(!clipped, "the sessions list shows all 26 rows without an inner scroll box");
 
     // 2. Two stops: still collecting, with the reason in words.
     await daemon.api("POST", `/v1/sessions/${id}/poses`, { pairs: example.pairs.slice(0, 2) });
@@ -224,7 +231,13 @@ async function main() {
     const api = await daemon.api("GET", `/v1/sessions/${id}/calibration`);
     const shownCells = await page.$$eval("[data-testid=x-matrix] td", (tds) => tds.map((td) => [td.textContent, td.dataset.value]));
     const flat = api.X.matrix.flat();
-    const textOk = shownCells.length === 16 && shownCells.every(([t], k) => Math.abs(Number(t) - flat[k]) <= 5.000001e-7);
+    // Rotation entries with 6 decimals, the translation column in mm with 3.
+    const shownValue = (k) => (k % 4 === 3 && k < 12 ? flat[k] * 1000 : flat[k]);
+    const shownTolerance = (k) => (k % 4 === 3 && k < 12 ? 5.000001e-4 : 5.000001e-7);
+    const textOk = shownCells.length === 16 &&
+      shownCells.every(([t], k) => Math.abs(Number(t) - shownValue(k)) <= shownTolerance(k));
+    const caption = await page.textContent("[data-testid=x-matrix] caption");
+    check(/\(mm\)/.test(caption), `translations are shown in mm ("${caption}")`);
     const valueOk = shownCells.every(([, v], k) => Number(v) === flat[k]);
     check(textOk && valueOk, "the X matrix shown equals the API's X");
     const quatText = await page.textContent("#x-card .kv tr:nth-child(2) td.mono");
@@ -262,6 +275,10 @@ async function main() {
     const shownFlagged = await page.$$eval("[data-testid=stops] tr.outlier", (trs) => trs.map((tr) => Number(tr.dataset.index)));
     check(shownFlagged.length === flagged.length && flagged.every((i) => shownFlagged.includes(i)), `the page marks the same stops as outliers (${shownFlagged.join(", ")})`);
     check((await page.$$("#residual-card .bar-chart rect.bar.outlier")).length === 2 * flagged.length, "their residual bars are drawn as outliers");
+    const banner = await page.textContent("[data-testid=readiness]");
+    const amber = await page.$eval("[data-testid=readiness]", (el) => el.classList.contains("level-warn"));
+    check(amber && /Solved, with warnings/.test(banner) && banner.includes(`Stop ${BAD}`),
+      `a solve with flagged stops shows the amber "Solved, with warnings" banner listing them: "${banner.trim().slice(0, 120)}…"`);
     await page.click(`[data-testid=stops] tr[data-index="${worst.index}"] .exclude-btn`);
     await waitFor("a re-solve after the exclusion", async () => {
       const s = await daemon.api("GET", `/v1/sessions/${id}`);
@@ -293,6 +310,30 @@ async function main() {
     await page.locator("#compare-card").scrollIntoViewIfNeeded();
     await fullShot("4-compare.png");
     await page.screenshot({ path: path.join(shots, "4-compare-viewport.png") });
+
+    // 7b. The form creates a session from a dataset file; its single solve says so in the history.
+    const datasetFile = path.join(tmp, "ten-stops.json");
+    fs.writeFileSync(datasetFile, JSON.stringify({ ...example, name: "uploaded run", pairs: example.pairs.slice(0, 10) }));
+    await page.click("#new-session summary");
+    await page.setInputFiles("#new-session-form input[name=file]", datasetFile);
+    await page.click("#new-session-form button[type=submit]");
+    await waitFor("the uploaded session solved", async () => {
+      const name = await page.textContent("[data-testid=session-name]").catch(() => "");
+      const state = await page.textContent("#session-head [data-testid=state]").catch(() => "");
+      return name === "uploaded run" && state === "solved";
+    }, 30000);
+    const hash = await page.evaluate(() => location.hash);
+    const uploaded = await daemon.api("GET", `/v1/sessions/${hash.split("/").pop()}`);
+    check(uploaded.pose_count === 10 && uploaded.configuration === "eye_in_hand", "the form created the session with the file's 10 pairs");
+    if (uploaded.solve_count === 1) {
+      await page.waitForSelector("[data-testid=history-single]", { timeout: 10000 });
+      check(/One solve so far/.test(await page.textContent("#history-card")), "one solve in the history says so instead of drawing empty axes");
+    } else {
+      check(false, `the single batch gave ${uploaded.solve_count} solves (expected 1)`);
+    }
+    await fullShot("4b-uploaded.png");
+    await page.goto(`${daemon.base}/#/sessions/${id}`);
+    await page.waitForSelector("[data-testid=x-matrix]");
 
     // 8. Idle polling: If-None-Match answered 304, and nothing re-rendered.
     await page.evaluate(() => { document.querySelector("#session-head").dataset.marker = "kept"; });
