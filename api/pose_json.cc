@@ -214,8 +214,10 @@ Result<Pose> ParseMatrix(const json& j, const std::string& path, LengthUnit leng
       (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(orthonormality <= options.tolerance)) {
     return Error::InvalidInput(
-        path, "matrix is not a rigid transform: max |RᵀR - I| = " + Num(orthonormality) +
-                  ", must be at most " + Num(options.tolerance) + " (the pose tolerance)");
+        path,
+        "matrix is not a rigid transform: rotation part is not orthonormal (max |RᵀR - I| = " +
+            Num(orthonormality) + ", must be at most " + Num(options.tolerance) +
+            ", the pose tolerance)");
   }
   if (!(R.determinant() > 0)) {
     return Error::InvalidInput(path, "matrix is not a rigid transform: det R = " +

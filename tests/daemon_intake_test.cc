@@ -10,24 +10,12 @@
 #include <vector>
 
 #include "daemon_fixture.h"
+#include "rounded_json.h"
 #include "solver/simulation.h"
 #include "test_support.h"
 
 namespace handeye::testing {
 namespace {
-
-// Every floating-point number of `j` rounded to `decimals` decimals, as a controller prints it.
-json Rounded(const json& j, int decimals) {
-  if (j.is_number_float()) {
-    const double scale = std::pow(10.0, decimals);
-    return std::round(j.get<double>() * scale) / scale;
-  }
-  json out = j;
-  if (j.is_structured()) {
-    for (auto it = out.begin(); it != out.end(); ++it) *it = Rounded(*it, decimals);
-  }
-  return out;
-}
 
 const char* ConfigurationJsonName(Configuration c) {
   return c == Configuration::kEyeInHand ? "eye_in_hand" : "eye_to_hand";

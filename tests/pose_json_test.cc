@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rounded_json.h"
 #include "solver/pose_forms.h"
 #include "test_support.h"
 
@@ -303,23 +304,10 @@ TEST(ParsePoseTest, ToleranceAllowsTinyRoundingButNotMore) {
   EXPECT_FALSE(ParsePose(pose, {}, "", {.tolerance = 1e-8}).ok());
 }
 
-// Rounds every number of `j` to `decimals` decimals, as a controller printing them would.
-json Rounded(const json& j, int decimals) {
-  if (j.is_number()) {
-    const double scale = std::pow(10.0, decimals);
-    return std::round(j.get<double>() * scale) / scale;
-  }
-  json out = j;
-  if (j.is_structured()) {
-    for (auto it = out.begin(); it != out.end(); ++it) *it = Rounded(*it, decimals);
-  }
-  return out;
-}
-
 TEST(PoseRepairTest, RoundedMatrixIsProjectedOntoTheNearestRotationAndReported) {
   const Pose T = TestPose();
   for (int decimals : {3, 4, 6}) {
-    const json pose = {{"matrix", Rounded(MatrixJson(T), decimals)}};
+    const json pose = {{"matrix", testing::Rounded(MatrixJson(T), decimals)}};
     Eigen::Matrix3d given;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) given(r, c) = pose["matrix"][r][c].get<double>();

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rounded_json.h"
 #include "solver/pose_forms.h"
 #include "solver/simulation.h"
 #include "test_support.h"
@@ -230,19 +231,6 @@ TEST(SolveCommand, DegenerateDataExitsThreeWithAReason) {
   EXPECT_NE(result.err.find("at least 3 stops"), std::string::npos) << result.err;
 }
 
-// Every number of `j` rounded to `decimals` decimals, as a controller printing them would.
-json Rounded(const json& j, int decimals) {
-  if (j.is_number_float()) {
-    const double scale = std::pow(10.0, decimals);
-    return std::round(j.get<double>() * scale) / scale;
-  }
-  json out = j;
-  if (j.is_structured()) {
-    for (auto it = out.begin(); it != out.end(); ++it) *it = Rounded(*it, decimals);
-  }
-  return out;
-}
-
 json ReadJsonFile(const std::string& path) {
   std::ifstream file(path);
   return json::parse(file);
@@ -253,7 +241,7 @@ json ReadJsonFile(const std::string& path) {
 TEST(SolveCommand, SixDecimalEthExampleIsRepairedAndReported) {
   const json full = ReadJsonFile(HANDEYE_EXAMPLES_DIR "/ethz_sr300_eye_in_hand.json");
   json rounded = full;
-  rounded["pairs"] = Rounded(full["pairs"], 6);
+  rounded["pairs"] = testing::Rounded(full["pairs"], 6);
   for (json& pair : rounded["pairs"]) pair["timestamp"] = 0;
   SolveCommandOptions options;
   options.translation_norm = TranslationNorm::kL2;
