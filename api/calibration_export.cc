@@ -164,7 +164,7 @@ std::string Urdf(const Exported& e) {
   return out.str();
 }
 
-std::string Summary(const Exported& e) {
+std::string SummaryText(const Exported& e) {
   const json& d = *e.document;
   const double mm_per_unit = MetresPer(e.unit) * 1e3;
   const std::string& parent = ParentFrameOfX(e.frames, e.configuration);
@@ -256,7 +256,7 @@ Result<std::string> ExportCalibration(const json& document, ExportFormat format)
   if (!e) return e.error();
   switch (format) {
     case ExportFormat::kSummary:
-      return Summary(*e);
+      return SummaryText(*e);
     case ExportFormat::kOpenCv:
       return OpenCv(*e);
     case ExportFormat::kRos:
