@@ -87,7 +87,8 @@ export async function request(method, path, { body, etag } = {}) {
   }
   setConnection("connected");
   const tag = res.headers.get("ETag");
-  if (res.status === 304 || res.status === 204) return { status: res.status, etag: tag, body: null };
+  if (res.status === 304 || res.status === 204)
+    return { status: res.status, etag: tag, body: null };
   const text = await res.text();
   let parsed = null;
   try {

@@ -3,16 +3,35 @@
 // costs a 304 and no work), the connection and token state, and the actions (exclude a stop,
 // solve, compare methods).
 
-import { ApiError, get, getAll, getToken, onConnectionChange, request, sessionPath, setToken } from "./api.js";
+import {
+  ApiError,
+  get,
+  getAll,
+  getToken,
+  onConnectionChange,
+  request,
+  sessionPath,
+  setToken,
+} from "./api.js";
 import { loadGuidance } from "./guidance.js";
 import { setUpCreateForm } from "./create.js";
-import { computeCoverage, configName, fmtDeg, fmtLen, h, relativeTime, renderSession, stateBadge, timeEl } from "./views.js";
+import {
+  computeCoverage,
+  configName,
+  fmtDeg,
+  fmtLen,
+  h,
+  relativeTime,
+  renderSession,
+  stateBadge,
+  timeEl,
+} from "./views.js";
 
 const POLL_MS = 2000;
 
 const state = {
   sessions: [],
-  listEtag: null,  // the session list's ETag: an unchanged list answers 304
+  listEtag: null, // the session list's ETag: an unchanged list answers 304
   sort: { key: "updated_at", dir: -1 },
   filter: "",
   selectedId: null,
@@ -44,9 +63,15 @@ onConnectionChange((conn, detail) => {
     state.etag = null;
     state.listEtag = null;
   } else if (conn === "disconnected") {
-    showBanner("bad", "The daemon is not answering. Retrying every 2 s; what you see is the last state received.");
+    showBanner(
+      "bad",
+      "The daemon is not answering. Retrying every 2 s; what you see is the last state received.",
+    );
   } else if (conn === "unauthorized") {
-    showBanner("warn", `The daemon needs an API token${detail ? ` (${detail})` : ""}: enter a token with the read role above.`);
+    showBanner(
+      "warn",
+      `The daemon needs an API token${detail ? ` (${detail})` : ""}: enter a token with the read role above.`,
+    );
   } else if (conn === "forbidden") {
     showBanner("warn", `The token's role is too low${detail ? `: ${detail}` : "."}`);
   }
@@ -94,8 +119,13 @@ const SORT_VALUE = {
 
 function renderList() {
   const q = state.filter.trim().toLowerCase();
-  const shown = state.sessions.filter((s) =>
-    !q || [s.name, s.id, s.configuration, configName(s.configuration), s.state].some((v) => (v || "").toLowerCase().includes(q)));
+  const shown = state.sessions.filter(
+    (s) =>
+      !q ||
+      [s.name, s.id, s.configuration, configName(s.configuration), s.state].some((v) =>
+        (v || "").toLowerCase().includes(q),
+      ),
+  );
   const { key, dir } = state.sort;
   const value = SORT_VALUE[key];
   shown.sort((a, b) => {
@@ -106,43 +136,82 @@ function renderList() {
   for (const th of document.querySelectorAll("#sessions-table th[data-sort]")) {
     th.classList.toggle("sorted", th.dataset.sort === key);
     th.dataset.dir = th.dataset.sort === key ? (dir > 0 ? "asc" : "desc") : "";
-    th.setAttribute("aria-sort", th.dataset.sort === key ? (dir > 0 ? "ascending" : "descending") : "none");
+    th.setAttribute(
+      "aria-sort",
+      th.dataset.sort === key ? (dir > 0 ? "ascending" : "descending") : "none",
+    );
   }
-  $("#session-count").textContent = state.sessions.length ? `${shown.length === state.sessions.length ? "" : `${shown.length} of `}${state.sessions.length}` : "";
+  $("#session-count").textContent = state.sessions.length
+    ? `${shown.length === state.sessions.length ? "" : `${shown.length} of `}${state.sessions.length}`
+    : "";
   $("#sessions-empty").hidden = state.sessions.length > 0;
   const tbody = $("#sessions-table tbody");
-  tbody.replaceChildren(...shown.map((s) => {
-    const r = s.latest_solve?.residuals;
-    return h("tr", { "data-id": s.id, class: s.id === state.selectedId ? "selected" : "", tabindex: 0,
-      onclick: () => select(s.id), onkeydown: (e) => { if (e.key === "Enter") select(s.id); } },
-    h("td", {}, h("a", { href: `#/sessions/${s.id}`, class: "session-link" }, s.name || "(unnamed)"), h("div", { class: "muted small mono" }, s.id)),
-    h("td", {}, configName(s.configuration)),
-    h("td", { title: s.state_reason || s.readiness?.reason || "" }, stateBadge(s.state)),
-    h("td", { class: "num" }, s.pose_count, s.excluded_count ? h("span", { class: "muted" }, ` (−${s.excluded_count})`) : null),
-    h("td", { class: "num" }, s.usable_motion_count),
-    h("td", { class: "num" }, r?.rotation_deg ? fmtDeg(r.rotation_deg.rms) : "—"),
-    h("td", { class: "num" }, r?.translation ? fmtLen(r.translation.rms, r.translation.unit || s.units.length) : "—"),
-    h("td", {}, timeEl(s.updated_at)));
-  }));
+  tbody.replaceChildren(
+    ...shown.map((s) => {
+      const r = s.latest_solve?.residuals;
+      return h(
+        "tr",
+        {
+          "data-id": s.id,
+          class: s.id === state.selectedId ? "selected" : "",
+          tabindex: 0,
+          onclick: () => select(s.id),
+          onkeydown: (e) => {
+            if (e.key === "Enter") select(s.id);
+          },
+        },
+        h(
+          "td",
+          {},
+          h("a", { href: `#/sessions/${s.id}`, class: "session-link" }, s.name || "(unnamed)"),
+          h("div", { class: "muted small mono" }, s.id),
+        ),
+        h("td", {}, configName(s.configuration)),
+        h("td", { title: s.state_reason || s.readiness?.reason || "" }, stateBadge(s.state)),
+        h(
+          "td",
+          { class: "num" },
+          s.pose_count,
+          s.excluded_count ? h("span", { class: "muted" }, ` (−${s.excluded_count})`) : null,
+        ),
+        h("td", { class: "num" }, s.usable_motion_count),
+        h("td", { class: "num" }, r?.rotation_deg ? fmtDeg(r.rotation_deg.rms) : "—"),
+        h(
+          "td",
+          { class: "num" },
+          r?.translation ? fmtLen(r.translation.rms, r.translation.unit || s.units.length) : "—",
+        ),
+        h("td", {}, timeEl(s.updated_at)),
+      );
+    }),
+  );
 }
 
 function setUpList() {
-  $("#filter").addEventListener("input", (e) => { state.filter = e.target.value; renderList(); });
+  $("#filter").addEventListener("input", (e) => {
+    state.filter = e.target.value;
+    renderList();
+  });
   for (const th of document.querySelectorAll("#sessions-table th[data-sort]")) {
     th.tabIndex = 0;
     const sortBy = () => {
       const key = th.dataset.sort;
-      state.sort = state.sort.key === key ? { key, dir: -state.sort.dir } : { key, dir: key === "updated_at" ? -1 : 1 };
+      state.sort =
+        state.sort.key === key
+          ? { key, dir: -state.sort.dir }
+          : { key, dir: key === "updated_at" ? -1 : 1 };
       renderList();
     };
     th.addEventListener("click", sortBy);
-    th.addEventListener("keydown", (e) => { if (e.key === "Enter") sortBy(); });
+    th.addEventListener("keydown", (e) => {
+      if (e.key === "Enter") sortBy();
+    });
   }
 }
 
 async function pollList() {
   const res = await get("/v1/sessions?limit=1000", { etag: state.listEtag });
-  if (res.status === 304) return;  // nothing changed: no work
+  if (res.status === 304) return; // nothing changed: no work
   state.listEtag = res.etag;
   state.sessions = res.body.sessions;
   renderList();
@@ -169,8 +238,17 @@ function fromHash() {
 }
 
 function emptyModel(session) {
-  return { session, calibration: null, calibrationNote: "", pairs: [], solves: [], coverage: null,
-    compare: { running: false, progress: "", docs: [], error: "" }, busy: {}, actionMessage: null };
+  return {
+    session,
+    calibration: null,
+    calibrationNote: "",
+    pairs: [],
+    solves: [],
+    coverage: null,
+    compare: { running: false, progress: "", docs: [], error: "" },
+    busy: {},
+    actionMessage: null,
+  };
 }
 
 async function pollSession() {
@@ -180,16 +258,22 @@ async function pollSession() {
     res = await get(sessionPath(id), { etag: state.etag });
   } catch (e) {
     if (e instanceof ApiError && e.status === 404) {
-      $("#session-view").replaceChildren(h("section", { class: "card" }, h("p", { class: "empty" }, `No session ${id} (deleted?).`)));
+      $("#session-view").replaceChildren(
+        h("section", { class: "card" }, h("p", { class: "empty" }, `No session ${id} (deleted?).`)),
+      );
       state.model = null;
       return;
     }
     throw e;
   }
-  if (res.status === 304 || id !== state.selectedId) return;  // unchanged: no work
+  if (res.status === 304 || id !== state.selectedId) return; // unchanged: no work
   const session = res.body;
   const [calibration, pairs, solves, guidance] = await Promise.all([
-    session.solve_count > 0 ? get(`${sessionPath(id)}/calibration`).then((r) => r.body).catch((e) => ({ error: e })) : null,
+    session.solve_count > 0
+      ? get(`${sessionPath(id)}/calibration`)
+          .then((r) => r.body)
+          .catch((e) => ({ error: e }))
+      : null,
     getAll(`${sessionPath(id)}/poses`, "pairs"),
     getAll(`${sessionPath(id)}/solves`, "solves", 1000),
     loadGuidance(session),
@@ -205,8 +289,12 @@ async function pollSession() {
     model.calibrationNote = "";
   } else {
     model.calibration = null;
-    model.calibrationNote = calibration && calibration.error ? calibration.error.message
-      : session.readiness.ready ? "Ready: the first solve is queued or running." : `No calibration yet: ${session.readiness.reason}.`;
+    model.calibrationNote =
+      calibration && calibration.error
+        ? calibration.error.message
+        : session.readiness.ready
+          ? "Ready: the first solve is queued or running."
+          : `No calibration yet: ${session.readiness.reason}.`;
   }
   const usedStops = pairs.filter((p) => !p.excluded).length;
   model.calibrationStale = Boolean(model.calibration) && model.calibration.pose_count !== usedStops;
@@ -225,8 +313,10 @@ function render() {
 }
 
 function actionError(e, what) {
-  if (e instanceof ApiError && e.status === 403) return `${what} needs a token with the write role: ${e.message}`;
-  if (e instanceof ApiError && e.status === 401) return `${what} needs an API token: enter one above.`;
+  if (e instanceof ApiError && e.status === 403)
+    return `${what} needs a token with the write role: ${e.message}`;
+  if (e instanceof ApiError && e.status === 401)
+    return `${what} needs an API token: enter one above.`;
   return `${what} failed: ${e.message}`;
 }
 
@@ -244,9 +334,15 @@ const actions = {
           if (!(e instanceof ApiError && e.status === 409)) throw e;
         });
       }
-      model.actionMessage = { level: "info", text: `Stop ${index} ${excluded ? "excluded" : "included again"}; ${model.session.auto_solve.enabled ? "the daemon re-solves in the background" : "re-solved"}.` };
+      model.actionMessage = {
+        level: "info",
+        text: `Stop ${index} ${excluded ? "excluded" : "included again"}; ${model.session.auto_solve.enabled ? "the daemon re-solves in the background" : "re-solved"}.`,
+      };
     } catch (e) {
-      model.actionMessage = { level: "bad", text: actionError(e, excluded ? "Excluding a stop" : "Including a stop") };
+      model.actionMessage = {
+        level: "bad",
+        text: actionError(e, excluded ? "Excluding a stop" : "Including a stop"),
+      };
     } finally {
       model.busy.pose = undefined;
     }
@@ -262,7 +358,10 @@ const actions = {
     render();
     try {
       await request("POST", `${sessionPath(model.session.id)}/solve`, { body: {} });
-      model.actionMessage = { level: "info", text: "Solved; the solve is recorded in the history." };
+      model.actionMessage = {
+        level: "info",
+        text: "Solved; the solve is recorded in the history.",
+      };
     } catch (e) {
       model.actionMessage = { level: "bad", text: actionError(e, "Solving") };
     } finally {
@@ -278,9 +377,22 @@ const actions = {
     // CDQ, Tsai-Lenz, Park-Martin, IDQ with both translation norms and a refinement (those the
     // session's own settings do not already give), then the session's own settings, last, so
     // that the latest calibration stays the session's method.
-    const runs = [{ method: "cdq", refine: false }, { method: "tsai", refine: false }, { method: "park", refine: false }];
-    if (s.solver.method !== "idq") runs.push({ method: "idq", translation_norm: "l2", refine: false }, { method: "idq", translation_norm: "linf", refine: false });
-    else runs.push({ method: "idq", translation_norm: s.solver.translation_norm === "l2" ? "linf" : "l2", refine: false });
+    const runs = [
+      { method: "cdq", refine: false },
+      { method: "tsai", refine: false },
+      { method: "park", refine: false },
+    ];
+    if (s.solver.method !== "idq")
+      runs.push(
+        { method: "idq", translation_norm: "l2", refine: false },
+        { method: "idq", translation_norm: "linf", refine: false },
+      );
+    else
+      runs.push({
+        method: "idq",
+        translation_norm: s.solver.translation_norm === "l2" ? "linf" : "l2",
+        refine: false,
+      });
     if (!s.solver.refine) runs.push({ method: "idq", translation_norm: "l2", refine: true });
     runs.push({ ...s.solver });
     model.compare = { running: true, progress: `0/${runs.length}`, docs: [], error: "" };

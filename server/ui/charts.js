@@ -17,7 +17,8 @@ export function niceTicks(lo, hi, count = 4) {
   const mag = 10 ** Math.floor(Math.log10(raw));
   const step = [1, 2, 2.5, 5, 10].map((m) => m * mag).find((s) => s >= raw) || 10 * mag;
   const ticks = [];
-  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) ticks.push(+v.toPrecision(12));
+  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step)
+    ticks.push(+v.toPrecision(12));
   return ticks;
 }
 
@@ -31,17 +32,26 @@ export function formatTick(v) {
 // Vertical bars, one per item {label, value, outlier, excluded, title}; `onClick(item)` optional.
 export function barChart(items, { width = 640, height = 150, unit = "", title = "" } = {}) {
   const m = { l: 52, r: 10, t: 22, b: 22 };
-  const root = svg("svg", { viewBox: `0 0 ${width} ${height}`, class: "chart bar-chart", role: "img", "aria-label": title });
+  const root = svg("svg", {
+    viewBox: `0 0 ${width} ${height}`,
+    class: "chart bar-chart",
+    role: "img",
+    "aria-label": title,
+  });
   const w = width - m.l - m.r;
   const h = height - m.t - m.b;
   const max = Math.max(1e-12, ...items.map((d) => d.value || 0));
   const ticks = niceTicks(0, max, 3);
   const top = Math.max(max, ticks[ticks.length - 1]);
   const y = (v) => m.t + h - (v / top) * h;
-  root.append(svg("text", { x: m.l, y: 14, class: "chart-title" }, `${title}${unit ? ` (${unit})` : ""}`));
+  root.append(
+    svg("text", { x: m.l, y: 14, class: "chart-title" }, `${title}${unit ? ` (${unit})` : ""}`),
+  );
   for (const t of ticks) {
     root.append(svg("line", { x1: m.l, x2: m.l + w, y1: y(t), y2: y(t), class: "grid" }));
-    root.append(svg("text", { x: m.l - 6, y: y(t) + 4, class: "tick", "text-anchor": "end" }, formatTick(t)));
+    root.append(
+      svg("text", { x: m.l - 6, y: y(t) + 4, class: "tick", "text-anchor": "end" }, formatTick(t)),
+    );
   }
   const slot = w / Math.max(1, items.length);
   const bw = Math.max(1, Math.min(18, slot * 0.75));
@@ -63,7 +73,13 @@ export function barChart(items, { width = 640, height = 150, unit = "", title = 
   const every = Math.ceil(items.length / Math.max(1, Math.floor(w / 28)));
   items.forEach((d, k) => {
     if (k % every !== 0) return;
-    root.append(svg("text", { x: m.l + k * slot + slot / 2, y: height - 6, class: "tick", "text-anchor": "middle" }, d.label));
+    root.append(
+      svg(
+        "text",
+        { x: m.l + k * slot + slot / 2, y: height - 6, class: "tick", "text-anchor": "middle" },
+        d.label,
+      ),
+    );
   });
   root.append(svg("line", { x1: m.l, x2: m.l + w, y1: m.t + h, y2: m.t + h, class: "axis" }));
   return root;
@@ -71,20 +87,37 @@ export function barChart(items, { width = 640, height = 150, unit = "", title = 
 
 // Lines over a shared x: series [{name, cls, points: [[x, y], ...]}]. Points are drawn as dots
 // too, so that a history of one or two solves still shows.
-export function lineChart(series, { width = 560, height = 170, title = "", xLabel = "", yLabel = "", minSpan = 1e-12 } = {}) {
+export function lineChart(
+  series,
+  { width = 560, height = 170, title = "", xLabel = "", yLabel = "", minSpan = 1e-12 } = {},
+) {
   const m = { l: 52, r: 12, t: 30, b: 34 };
-  const root = svg("svg", { viewBox: `0 0 ${width} ${height}`, class: "chart line-chart", role: "img", "aria-label": title });
+  const root = svg("svg", {
+    viewBox: `0 0 ${width} ${height}`,
+    class: "chart line-chart",
+    role: "img",
+    "aria-label": title,
+  });
   const w = width - m.l - m.r;
   const h = height - m.t - m.b;
   const all = series.flatMap((s) => s.points);
   root.append(svg("text", { x: m.l, y: 15, class: "chart-title" }, title));
   if (all.length === 0) {
-    root.append(svg("text", { x: m.l + w / 2, y: m.t + h / 2, class: "empty", "text-anchor": "middle" }, "no data yet"));
+    root.append(
+      svg(
+        "text",
+        { x: m.l + w / 2, y: m.t + h / 2, class: "empty", "text-anchor": "middle" },
+        "no data yet",
+      ),
+    );
     return root;
   }
   let xmin = Math.min(...all.map((p) => p[0]));
   let xmax = Math.max(...all.map((p) => p[0]));
-  if (xmax === xmin) { xmin -= 1; xmax += 1; }
+  if (xmax === xmin) {
+    xmin -= 1;
+    xmax += 1;
+  }
   const ymaxData = Math.max(minSpan, ...all.map((p) => p[1]));
   const yt = niceTicks(0, ymaxData, 4);
   const ymax = Math.max(ymaxData, yt[yt.length - 1]);
@@ -92,24 +125,57 @@ export function lineChart(series, { width = 560, height = 170, title = "", xLabe
   const Y = (v) => m.t + h - (v / ymax) * h;
   for (const t of yt) {
     root.append(svg("line", { x1: m.l, x2: m.l + w, y1: Y(t), y2: Y(t), class: "grid" }));
-    root.append(svg("text", { x: m.l - 6, y: Y(t) + 4, class: "tick", "text-anchor": "end" }, formatTick(t)));
+    root.append(
+      svg("text", { x: m.l - 6, y: Y(t) + 4, class: "tick", "text-anchor": "end" }, formatTick(t)),
+    );
   }
   for (const t of niceTicks(xmin, xmax, 6).filter((v) => Number.isInteger(v) && v >= 1)) {
-    root.append(svg("text", { x: X(t), y: m.t + h + 14, class: "tick", "text-anchor": "middle" }, String(t)));
+    root.append(
+      svg("text", { x: X(t), y: m.t + h + 14, class: "tick", "text-anchor": "middle" }, String(t)),
+    );
   }
   root.append(svg("line", { x1: m.l, x2: m.l + w, y1: m.t + h, y2: m.t + h, class: "axis" }));
-  if (xLabel) root.append(svg("text", { x: m.l + w / 2, y: height - 4, class: "axis-label", "text-anchor": "middle" }, xLabel));
-  if (yLabel) root.append(svg("text", { x: 12, y: m.t + h / 2, class: "axis-label", "text-anchor": "middle", transform: `rotate(-90 12 ${m.t + h / 2})` }, yLabel));
+  if (xLabel)
+    root.append(
+      svg(
+        "text",
+        { x: m.l + w / 2, y: height - 4, class: "axis-label", "text-anchor": "middle" },
+        xLabel,
+      ),
+    );
+  if (yLabel)
+    root.append(
+      svg(
+        "text",
+        {
+          x: 12,
+          y: m.t + h / 2,
+          class: "axis-label",
+          "text-anchor": "middle",
+          transform: `rotate(-90 12 ${m.t + h / 2})`,
+        },
+        yLabel,
+      ),
+    );
   let lx = m.l + w;
   for (const s of series.length > 1 ? [...series].reverse() : []) {
-    const label = svg("text", { x: lx, y: 15, class: `legend ${s.cls}`, "text-anchor": "end" }, `● ${s.name}`);
+    const label = svg(
+      "text",
+      { x: lx, y: 15, class: `legend ${s.cls}`, "text-anchor": "end" },
+      `● ${s.name}`,
+    );
     root.append(label);
     lx -= 14 + 7 * s.name.length;
   }
   for (const s of series) {
     const pts = [...s.points].sort((a, b) => a[0] - b[0]);
     if (pts.length > 1) {
-      root.append(svg("polyline", { points: pts.map((p) => `${X(p[0]).toFixed(1)},${Y(p[1]).toFixed(1)}`).join(" "), class: `line ${s.cls}` }));
+      root.append(
+        svg("polyline", {
+          points: pts.map((p) => `${X(p[0]).toFixed(1)},${Y(p[1]).toFixed(1)}`).join(" "),
+          class: `line ${s.cls}`,
+        }),
+      );
     }
     for (const p of pts) {
       const dot = svg("circle", { cx: X(p[0]), cy: Y(p[1]), r: 2.6, class: `dot ${s.cls}` });
@@ -145,7 +211,7 @@ export function drawAxisSphere(canvas, axes, { frame = "flange" } = {}) {
   g.lineWidth = 1;
   // Circles of polar angle 30°, 60°, 90° (the rim): r = √2 sin(θ/2) / √2 · R.
   for (const theta of [30, 60, 90]) {
-    const r = (Math.SQRT2 * Math.sin((theta * Math.PI) / 360)) / Math.SQRT2 * R;
+    const r = ((Math.SQRT2 * Math.sin((theta * Math.PI) / 360)) / Math.SQRT2) * R;
     g.beginPath();
     g.arc(c, c, r, 0, 2 * Math.PI);
     g.stroke();
@@ -169,7 +235,11 @@ export function drawAxisSphere(canvas, axes, { frame = "flange" } = {}) {
   const dot = axes.length > 3000 ? 1.6 : 2.4;
   for (const { axis, angleDeg } of axes) {
     let [x, y, z] = axis;
-    if (z < 0) { x = -x; y = -y; z = -z; }
+    if (z < 0) {
+      x = -x;
+      y = -y;
+      z = -z;
+    }
     const k = Math.sqrt(2 / (1 + z)) / Math.SQRT2;
     const px = c + x * k * R;
     const py = c - y * k * R;

@@ -56,8 +56,9 @@ export function setUpCreateForm(onCreated) {
     button.disabled = true;
     try {
       const dataset = await readDataset(form.elements.file.files[0]);
-      const fields = Object.fromEntries(["name", "configuration", "length", "angle"]
-        .map((k) => [k, form.elements[k].value.trim()]));
+      const fields = Object.fromEntries(
+        ["name", "configuration", "length", "angle"].map((k) => [k, form.elements[k].value.trim()]),
+      );
       say("Creating the session…");
       const created = await request("POST", "/v1/sessions", { body: sessionBody(fields, dataset) });
       const id = created.body.id;

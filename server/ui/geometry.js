@@ -9,7 +9,11 @@ export const rotationOf = (M) => [0, 1, 2].map((r) => [M[r][0], M[r][1], M[r][2]
 export const translationOf = (M) => [M[0][3], M[1][3], M[2][3]];
 
 export function mul3(A, B) {
-  const C = [[0, 0, 0], [0, 0, 0], [0, 0, 0]];
+  const C = [
+    [0, 0, 0],
+    [0, 0, 0],
+    [0, 0, 0],
+  ];
   for (let r = 0; r < 3; r++)
     for (let c = 0; c < 3; c++) C[r][c] = A[r][0] * B[0][c] + A[r][1] * B[1][c] + A[r][2] * B[2][c];
   return C;
@@ -70,7 +74,7 @@ export const rotationAngleDeg = (R) => axisAngleOf(R).angle * DEG;
 export function eulerZYX(R) {
   const sb = -R[2][0];
   if (Math.abs(sb) > 1 - 1e-12) {
-    const b = Math.sign(sb) * Math.PI / 2;
+    const b = (Math.sign(sb) * Math.PI) / 2;
     return [Math.atan2(-R[0][1], R[1][1]), b, 0];
   }
   return [Math.atan2(R[1][0], R[0][0]), Math.asin(sb), Math.atan2(R[2][1], R[2][2])];
@@ -86,16 +90,46 @@ export function vendorFormats(M, unit) {
   const [a, b, c] = eulerZYX(R).map((v) => v * DEG);
   const q = quaternionOf(R);
   return [
-    { key: "ur", name: "UR", labels: ["x", "y", "z", "rx", "ry", "rz"], units: "m, rad (rotation vector)",
-      values: [...t.map((v) => v * toM), ...rotationVectorOf(R)], digits: [6, 6, 6, 6, 6, 6] },
-    { key: "kuka", name: "KUKA", labels: ["X", "Y", "Z", "A", "B", "C"], units: "mm, deg; Rz(A)·Ry(B)·Rx(C)",
-      values: [...mm, a, b, c], digits: [3, 3, 3, 4, 4, 4] },
-    { key: "abb", name: "ABB", labels: ["x", "y", "z", "q1", "q2", "q3", "q4"], units: "mm; quaternion, q1 = w",
-      values: [...mm, ...q], digits: [3, 3, 3, 7, 7, 7, 7] },
-    { key: "fanuc", name: "FANUC", labels: ["X", "Y", "Z", "W", "P", "R"], units: "mm, deg; Rz(R)·Ry(P)·Rx(W)",
-      values: [...mm, c, b, a], digits: [3, 3, 3, 4, 4, 4] },
-    { key: "yaskawa", name: "Yaskawa", labels: ["X", "Y", "Z", "Rx", "Ry", "Rz"], units: "mm, deg; Rz·Ry·Rx",
-      values: [...mm, c, b, a], digits: [3, 3, 3, 4, 4, 4] },
+    {
+      key: "ur",
+      name: "UR",
+      labels: ["x", "y", "z", "rx", "ry", "rz"],
+      units: "m, rad (rotation vector)",
+      values: [...t.map((v) => v * toM), ...rotationVectorOf(R)],
+      digits: [6, 6, 6, 6, 6, 6],
+    },
+    {
+      key: "kuka",
+      name: "KUKA",
+      labels: ["X", "Y", "Z", "A", "B", "C"],
+      units: "mm, deg; Rz(A)·Ry(B)·Rx(C)",
+      values: [...mm, a, b, c],
+      digits: [3, 3, 3, 4, 4, 4],
+    },
+    {
+      key: "abb",
+      name: "ABB",
+      labels: ["x", "y", "z", "q1", "q2", "q3", "q4"],
+      units: "mm; quaternion, q1 = w",
+      values: [...mm, ...q],
+      digits: [3, 3, 3, 7, 7, 7, 7],
+    },
+    {
+      key: "fanuc",
+      name: "FANUC",
+      labels: ["X", "Y", "Z", "W", "P", "R"],
+      units: "mm, deg; Rz(R)·Ry(P)·Rx(W)",
+      values: [...mm, c, b, a],
+      digits: [3, 3, 3, 4, 4, 4],
+    },
+    {
+      key: "yaskawa",
+      name: "Yaskawa",
+      labels: ["X", "Y", "Z", "Rx", "Ry", "Rz"],
+      units: "mm, deg; Rz·Ry·Rx",
+      values: [...mm, c, b, a],
+      digits: [3, 3, 3, 4, 4, 4],
+    },
   ];
 }
 
@@ -104,7 +138,10 @@ export function transformDistance(M1, M2) {
   const dR = mul3(transpose3(rotationOf(M1)), rotationOf(M2));
   const t1 = translationOf(M1);
   const t2 = translationOf(M2);
-  return { rotationDeg: rotationAngleDeg(dR), translation: Math.hypot(t1[0] - t2[0], t1[1] - t2[1], t1[2] - t2[2]) };
+  return {
+    rotationDeg: rotationAngleDeg(dR),
+    translation: Math.hypot(t1[0] - t2[0], t1[1] - t2[1], t1[2] - t2[2]),
+  };
 }
 
 // The rotation axes of the robot motions the solver sees (A = inv(G_i) G_j eye-in-hand, in the
@@ -125,7 +162,10 @@ export function motionAxes(robotMatrices, configuration, pairing, minDeg, limit 
   const out = [];
   for (let k = 0; k < pairs.length; k += step) {
     const [i, j] = pairs[Math.floor(k)];
-    const A = configuration === "eye_to_hand" ? mul3(Rs[i], transpose3(Rs[j])) : mul3(transpose3(Rs[i]), Rs[j]);
+    const A =
+      configuration === "eye_to_hand"
+        ? mul3(Rs[i], transpose3(Rs[j]))
+        : mul3(transpose3(Rs[i]), Rs[j]);
     const { axis, angle } = axisAngleOf(A);
     const deg = angle * DEG;
     if (deg >= minDeg) out.push({ axis, angleDeg: deg });
@@ -139,7 +179,11 @@ export function symmetricEigenvalues3(S) {
   for (let sweep = 0; sweep < 50; sweep++) {
     const off = a[0][1] ** 2 + a[0][2] ** 2 + a[1][2] ** 2;
     if (off < 1e-30) break;
-    for (const [p, q] of [[0, 1], [0, 2], [1, 2]]) {
+    for (const [p, q] of [
+      [0, 1],
+      [0, 2],
+      [1, 2],
+    ]) {
       if (Math.abs(a[p][q]) < 1e-300) continue;
       const theta = (a[q][q] - a[p][p]) / (2 * a[p][q]);
       const t = Math.sign(theta || 1) / (Math.abs(theta) + Math.sqrt(theta * theta + 1));
@@ -167,13 +211,24 @@ export function symmetricEigenvalues3(S) {
 // between two axes, and a verdict in plain words.
 export function axisCoverage(axes, minAxisAngleDeg = 10) {
   if (axes.length === 0) {
-    return { eig: [0, 0, 0], widestDeg: 0, verdict: "no usable motions yet: move and rotate the robot between stops", level: "bad" };
+    return {
+      eig: [0, 0, 0],
+      widestDeg: 0,
+      verdict: "no usable motions yet: move and rotate the robot between stops",
+      level: "bad",
+    };
   }
-  const S = [[0, 0, 0], [0, 0, 0], [0, 0, 0]];
-  for (const { axis } of axes) for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) S[r][c] += axis[r] * axis[c];
+  const S = [
+    [0, 0, 0],
+    [0, 0, 0],
+    [0, 0, 0],
+  ];
+  for (const { axis } of axes)
+    for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) S[r][c] += axis[r] * axis[c];
   const eig = symmetricEigenvalues3(S).map((v) => Math.max(0, v) / axes.length);
   // The widest angle between two lines, against a sample so that it stays cheap.
-  const sample = axes.length > 400 ? axes.filter((_, k) => k % Math.ceil(axes.length / 400) === 0) : axes;
+  const sample =
+    axes.length > 400 ? axes.filter((_, k) => k % Math.ceil(axes.length / 400) === 0) : axes;
   let widest = 0;
   for (let i = 0; i < sample.length; i++)
     for (let j = i + 1; j < sample.length; j++) {
@@ -188,10 +243,12 @@ export function axisCoverage(axes, minAxisAngleDeg = 10) {
     verdict = "all motions rotate about one axis: rotate the tool about a second axis";
     level = "bad";
   } else if (eig[2] < 0.02) {
-    verdict = "the axes lie in one plane: add rotations about an axis out of that plane (tilt the tool)";
+    verdict =
+      "the axes lie in one plane: add rotations about an axis out of that plane (tilt the tool)";
     level = "warn";
   } else if (eig[2] < 0.08) {
-    verdict = "the axes cover all directions, one of them thinly: a few more tilted stops would help";
+    verdict =
+      "the axes cover all directions, one of them thinly: a few more tilted stops would help";
     level = "ok";
   } else {
     verdict = "the axes cover all directions well";

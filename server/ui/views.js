@@ -3,7 +3,15 @@
 
 import { barChart, drawAxisSphere, lineChart } from "./charts.js";
 import {
-  axisCoverage, motionAxes, quaternionOf, rotationOf, rotationVectorOf, transformDistance, translationOf, vendorFormats, DEG,
+  axisCoverage,
+  motionAxes,
+  quaternionOf,
+  rotationOf,
+  rotationVectorOf,
+  transformDistance,
+  translationOf,
+  vendorFormats,
+  DEG,
 } from "./geometry.js";
 import { guidanceCard } from "./guidance.js";
 
@@ -16,7 +24,8 @@ export function h(tag, attrs = {}, ...children) {
     if (k === "class") el.className = v;
     else if (k.startsWith("on")) el.addEventListener(k.slice(2), v);
     else if (k === "dataset") Object.assign(el.dataset, v);
-    else if (k === "style") el.style.cssText = v;  // CSSOM: allowed by the page's CSP
+    else if (k === "style")
+      el.style.cssText = v; // CSSOM: allowed by the page's CSP
     else el.setAttribute(k, v === true ? "" : String(v));
   }
   for (const c of children.flat()) {
@@ -57,17 +66,33 @@ export function relativeTime(iso) {
   return new Date(iso).toLocaleDateString();
 }
 
-export const timeEl = (iso) => h("time", { datetime: iso, title: iso ? new Date(iso).toLocaleString() : "", "data-rel": iso || "" }, relativeTime(iso));
+export const timeEl = (iso) =>
+  h(
+    "time",
+    { datetime: iso, title: iso ? new Date(iso).toLocaleString() : "", "data-rel": iso || "" },
+    relativeTime(iso),
+  );
 
-export const METHOD_NAMES = { idq: "IDQ", cdq: "CDQ (Daniilidis)", tsai: "Tsai–Lenz", park: "Park–Martin", refined: "Refined (ML)" };
+export const METHOD_NAMES = {
+  idq: "IDQ",
+  cdq: "CDQ (Daniilidis)",
+  tsai: "Tsai–Lenz",
+  park: "Park–Martin",
+  refined: "Refined (ML)",
+};
 const CONFIG_NAMES = { eye_in_hand: "eye-in-hand", eye_to_hand: "eye-to-hand" };
 export const configName = (c) => CONFIG_NAMES[c] || c;
-export const stateBadge = (state) => h("span", { class: `state state-${state}`, "data-testid": "state" }, state);
+export const stateBadge = (state) =>
+  h("span", { class: `state state-${state}`, "data-testid": "state" }, state);
 
 const capitalise = (s) => (s ? s[0].toUpperCase() + s.slice(1) : s);
 
 export function copyButton(text, label = "Copy") {
-  const btn = h("button", { type: "button", class: "btn btn-small copy", title: `Copy: ${text}` }, label);
+  const btn = h(
+    "button",
+    { type: "button", class: "btn btn-small copy", title: `Copy: ${text}` },
+    label,
+  );
   btn.addEventListener("click", async () => {
     let ok = false;
     try {
@@ -79,39 +104,87 @@ export function copyButton(text, label = "Copy") {
       area.value = text;
       document.body.append(area);
       area.select();
-      try { ok = document.execCommand("copy"); } catch { ok = false; }
+      try {
+        ok = document.execCommand("copy");
+      } catch {
+        ok = false;
+      }
       area.remove();
     }
     btn.textContent = ok ? "Copied" : "Copy failed";
     btn.classList.toggle("copied", ok);
-    setTimeout(() => { btn.textContent = label; btn.classList.remove("copied"); }, 1500);
+    setTimeout(() => {
+      btn.textContent = label;
+      btn.classList.remove("copied");
+    }, 1500);
   });
   return btn;
 }
 
-const card = (title, attrs, ...children) => h("section", { class: `card ${attrs.class || ""}`, id: attrs.id }, h("div", { class: "card-head" }, h("h2", {}, title), attrs.extra), ...children);
+const card = (title, attrs, ...children) =>
+  h(
+    "section",
+    { class: `card ${attrs.class || ""}`, id: attrs.id },
+    h("div", { class: "card-head" }, h("h2", {}, title), attrs.extra),
+    ...children,
+  );
 
 const frames = (configuration) =>
   configuration === "eye_to_hand"
-    ? { X: "X = T_base_cam", Xwhat: "the camera in the robot base frame", Y: "Y = T_flange_target", Ywhat: "the target on the flange", axesFrame: "base" }
-    : { X: "X = T_flange_cam", Xwhat: "the camera in the flange frame", Y: "Y = T_base_target", Ywhat: "the target in the robot base frame", axesFrame: "flange" };
+    ? {
+        X: "X = T_base_cam",
+        Xwhat: "the camera in the robot base frame",
+        Y: "Y = T_flange_target",
+        Ywhat: "the target on the flange",
+        axesFrame: "base",
+      }
+    : {
+        X: "X = T_flange_cam",
+        Xwhat: "the camera in the flange frame",
+        Y: "Y = T_base_target",
+        Ywhat: "the target in the robot base frame",
+        axesFrame: "flange",
+      };
 
 // ---------------------------------------------------------------- the view
 
 // model: {session, calibration, calibrationNote, pairs, solves, compare, actionMessage, busy}
 export function renderSession(root, model, actions) {
-  const scrolls = [...root.querySelectorAll("[data-keep-scroll]")].map((el) => [el.dataset.keepScroll, el.scrollTop]);
+  const scrolls = [...root.querySelectorAll("[data-keep-scroll]")].map((el) => [
+    el.dataset.keepScroll,
+    el.scrollTop,
+  ]);
   root.replaceChildren();
   const s = model.session;
   const f = frames(s.configuration);
   const unit = s.units.length;
   root.append(headCard(s, model, actions));
   if (model.calibration) {
-    root.append(h("div", { class: "grid two" }, xCard(model.calibration, s, f, model), yCard(model.calibration, f)));
+    root.append(
+      h(
+        "div",
+        { class: "grid two" },
+        xCard(model.calibration, s, f, model),
+        yCard(model.calibration, f),
+      ),
+    );
   } else {
-    root.append(card("Calibration", { class: "muted-card" }, h("p", { class: "empty" }, model.calibrationNote || "No calibration yet.")));
+    root.append(
+      card(
+        "Calibration",
+        { class: "muted-card" },
+        h("p", { class: "empty" }, model.calibrationNote || "No calibration yet."),
+      ),
+    );
   }
-  root.append(h("div", { class: "grid two" }, coverageCard(s, model, f), uncertaintyCard(model.calibration, unit)));
+  root.append(
+    h(
+      "div",
+      { class: "grid two" },
+      coverageCard(s, model, f),
+      uncertaintyCard(model.calibration, unit),
+    ),
+  );
   root.append(guidanceCard(s, model.guidance));
   root.append(residualCard(s, model, actions, unit));
   root.append(historyCard(model, unit));
@@ -121,7 +194,8 @@ export function renderSession(root, model, actions) {
     if (el) el.scrollTop = top;
   }
   const canvas = root.querySelector("#coverage-canvas");
-  if (canvas) drawAxisSphere(canvas, model.coverage ? model.coverage.axes : [], { frame: f.axesFrame });
+  if (canvas)
+    drawAxisSphere(canvas, model.coverage ? model.coverage.axes : [], { frame: f.axesFrame });
 }
 
 function headCard(s, model, actions) {
@@ -152,52 +226,129 @@ function headCard(s, model, actions) {
     headline = "Solving…";
   } else if (ready.ready) {
     level = "info";
-    headline = s.auto_solve.enabled ? "Ready: the daemon solves in the background" : "Ready: solve when you like (auto-solve is off)";
+    headline = s.auto_solve.enabled
+      ? "Ready: the daemon solves in the background"
+      : "Ready: solve when you like (auto-solve is off)";
   } else {
     level = "warn";
     headline = "Not ready yet";
   }
   const reasons = [];
   if (!ready.ready && ready.reason) reasons.push(capitalise(ready.reason) + ".");
-  if (s.state_reason && s.state_reason !== ready.reason) reasons.push(capitalise(s.state_reason) + ".");
+  if (s.state_reason && s.state_reason !== ready.reason)
+    reasons.push(capitalise(s.state_reason) + ".");
   const d = s.diagnostics || {};
   const latest = s.latest_solve;
   const facts = [
     ["Configuration", `${configName(s.configuration)} (${frames(s.configuration).X})`],
-    ["Solver", `${METHOD_NAMES[s.solver.method] || s.solver.method}${s.solver.method === "idq" ? `, ${s.solver.translation_norm === "l2" ? "L2" : "L∞"} translation` : ""}${s.solver.refine ? ", refined" : ""}`],
+    [
+      "Solver",
+      `${METHOD_NAMES[s.solver.method] || s.solver.method}${s.solver.method === "idq" ? `, ${s.solver.translation_norm === "l2" ? "L2" : "L∞"} translation` : ""}${s.solver.refine ? ", refined" : ""}`,
+    ],
     ["Pairing", s.pairing === "consecutive" ? "consecutive stops" : "all stop pairs"],
-    ["Auto-solve", s.auto_solve.enabled ? `on (motions ≥ ${s.auto_solve.min_rotation_deg}°, axes ≥ ${s.auto_solve.min_axis_angle_deg}° apart)` : "off"],
-    ["Stops", h("span", { "data-testid": "pose-count" }, `${s.pose_count}${s.excluded_count ? ` (${s.excluded_count} excluded)` : ""}`)],
+    [
+      "Auto-solve",
+      s.auto_solve.enabled
+        ? `on (motions ≥ ${s.auto_solve.min_rotation_deg}°, axes ≥ ${s.auto_solve.min_axis_angle_deg}° apart)`
+        : "off",
+    ],
+    [
+      "Stops",
+      h(
+        "span",
+        { "data-testid": "pose-count" },
+        `${s.pose_count}${s.excluded_count ? ` (${s.excluded_count} excluded)` : ""}`,
+      ),
+    ],
     ["Usable motions", `${s.usable_motion_count} of ${s.motion_count}`],
     ["Solves", h("span", { "data-testid": "solve-count" }, String(s.solve_count ?? 0))],
     ["Last change", timeEl(s.updated_at)],
   ];
-  const diag = d.conditioning !== undefined && s.pose_count >= 3
-    ? h("p", { class: "diag" },
-        h("span", { title: "σ3/σ1 of the stacked motion matrix: about sin(φ/2) for two axes φ apart; near 0 means the rotation is poorly determined" }, `conditioning ${fmt(d.conditioning, 3)}`),
-        " · ",
-        h("span", { title: "the widest angle between the rotation axes of two usable motions" }, `widest axis separation ${fmt(d.max_axis_angle_deg, 1)}°`),
-        " · ",
-        h("span", { title: "smallest singular value of the stacked (R_A − I): near 0 means the translation is undetermined" }, `translation rank σ ${fmt(d.translation_rank_sv, 3)}`))
-    : null;
-  return h("section", { class: "card head-card", id: "session-head" },
-    h("div", { class: "head-row" },
-      h("div", {},
+  const diag =
+    d.conditioning !== undefined && s.pose_count >= 3
+      ? h(
+          "p",
+          { class: "diag" },
+          h(
+            "span",
+            {
+              title:
+                "σ3/σ1 of the stacked motion matrix: about sin(φ/2) for two axes φ apart; near 0 means the rotation is poorly determined",
+            },
+            `conditioning ${fmt(d.conditioning, 3)}`,
+          ),
+          " · ",
+          h(
+            "span",
+            { title: "the widest angle between the rotation axes of two usable motions" },
+            `widest axis separation ${fmt(d.max_axis_angle_deg, 1)}°`,
+          ),
+          " · ",
+          h(
+            "span",
+            {
+              title:
+                "smallest singular value of the stacked (R_A − I): near 0 means the translation is undetermined",
+            },
+            `translation rank σ ${fmt(d.translation_rank_sv, 3)}`,
+          ),
+        )
+      : null;
+  return h(
+    "section",
+    { class: "card head-card", id: "session-head" },
+    h(
+      "div",
+      { class: "head-row" },
+      h(
+        "div",
+        {},
         h("h1", { "data-testid": "session-name" }, s.name || "(unnamed session)"),
-        h("div", { class: "sub" }, h("code", {}, s.id), " · created ", timeEl(s.created_at))),
-      h("div", { class: "head-actions" },
+        h("div", { class: "sub" }, h("code", {}, s.id), " · created ", timeEl(s.created_at)),
+      ),
+      h(
+        "div",
+        { class: "head-actions" },
         stateBadge(s.state),
-        h("button", { type: "button", class: "btn", onclick: () => actions.solveNow(), disabled: model.busy.solve || !ready.ready, title: "POST /v1/sessions/{id}/solve with the session's settings (needs a write token); recorded in the history" }, model.busy.solve ? "Solving…" : "Solve now"))),
-    h("div", { class: `readiness level-${level}`, "data-testid": "readiness" },
+        h(
+          "button",
+          {
+            type: "button",
+            class: "btn",
+            onclick: () => actions.solveNow(),
+            disabled: model.busy.solve || !ready.ready,
+            title:
+              "POST /v1/sessions/{id}/solve with the session's settings (needs a write token); recorded in the history",
+          },
+          model.busy.solve ? "Solving…" : "Solve now",
+        ),
+      ),
+    ),
+    h(
+      "div",
+      { class: `readiness level-${level}`, "data-testid": "readiness" },
       h("strong", {}, headline),
       reasons.map((r) => h("p", {}, r)),
-      warningList(flagged, allWarnings, s.units.length)),
-    model.actionMessage ? h("p", { class: `action-msg level-${model.actionMessage.level}` }, model.actionMessage.text) : null,
-    h("dl", { class: "facts" }, facts.map(([k, v]) => h("div", {}, h("dt", {}, k), h("dd", {}, v)))),
+      warningList(flagged, allWarnings, s.units.length),
+    ),
+    model.actionMessage
+      ? h("p", { class: `action-msg level-${model.actionMessage.level}` }, model.actionMessage.text)
+      : null,
+    h(
+      "dl",
+      { class: "facts" },
+      facts.map(([k, v]) => h("div", {}, h("dt", {}, k), h("dd", {}, v))),
+    ),
     diag,
     latest && latest.residuals
-      ? h("p", { class: "diag" }, `Latest solve #${latest.number} (${latest.trigger}, ${METHOD_NAMES[latest.method] || latest.method}) `, timeEl(latest.created_at))
-      : null);
+      ? h(
+          "p",
+          { class: "diag" },
+          `Latest solve #${latest.number} (${latest.trigger}, ${METHOD_NAMES[latest.method] || latest.method}) `,
+          timeEl(latest.created_at),
+        )
+      : null,
+  );
 }
 
 // The stops a solve flagged as outliers: [{index, id, rotation_deg, translation}].
@@ -213,9 +364,12 @@ function warningList(flagged, warnings, unit) {
     const size = `${fmtDeg(p.rotation_deg)}, ${fmtLen(p.translation, unit)}`;
     return h("li", { class: "flagged" }, `${name} flagged as an outlier (${size}): left out of X.`);
   };
-  return h("ul", { class: "warnings", "data-testid": "warnings" },
+  return h(
+    "ul",
+    { class: "warnings", "data-testid": "warnings" },
     flagged.map(stopItem),
-    warnings.map((w) => h("li", {}, w)));
+    warnings.map((w) => h("li", {}, w)),
+  );
 }
 
 // Rotation entries as given, the translation column (r < 3, c = 3) in mm; data-value keeps the
@@ -226,13 +380,32 @@ function matrixTable(M, unit, testid) {
     const text = translation ? fmt(toMm(v, unit), 3) : fmt(v, 6);
     return h("td", { "data-value": String(v), class: translation ? "t" : "" }, text);
   };
-  return h("table", { class: "matrix", "data-testid": testid },
-    h("tbody", {}, M.map((row, r) => h("tr", {}, row.map((v, c) => cell(v, r, c))))),
-    h("caption", {}, "rotation | translation (mm)"));
+  return h(
+    "table",
+    { class: "matrix", "data-testid": testid },
+    h(
+      "tbody",
+      {},
+      M.map((row, r) =>
+        h(
+          "tr",
+          {},
+          row.map((v, c) => cell(v, r, c)),
+        ),
+      ),
+    ),
+    h("caption", {}, "rotation | translation (mm)"),
+  );
 }
 
 function valueRow(label, text, copyText, extra) {
-  return h("tr", {}, h("th", {}, label), h("td", { class: "mono" }, text, extra ? h("span", { class: "muted" }, ` ${extra}`) : null), h("td", { class: "copy-cell" }, copyButton(copyText)));
+  return h(
+    "tr",
+    {},
+    h("th", {}, label),
+    h("td", { class: "mono" }, text, extra ? h("span", { class: "muted" }, ` ${extra}`) : null),
+    h("td", { class: "copy-cell" }, copyButton(copyText)),
+  );
 }
 
 function transformRows(T, unit) {
@@ -242,8 +415,17 @@ function transformRows(T, unit) {
   const tMm = T.translation.map((v) => toMm(v, unit));
   return [
     valueRow("translation", `[${tMm.map((v) => fmt(v, 3)).join(", ")}]`, JSON.stringify(tMm), "mm"),
-    valueRow("quaternion", `w ${fmt(q.w, 7)}  x ${fmt(q.x, 7)}  y ${fmt(q.y, 7)}  z ${fmt(q.z, 7)}`, JSON.stringify([q.w, q.x, q.y, q.z])),
-    valueRow("rotation vector", `[${rv.map((v) => fmt(v, 6)).join(", ")}]`, JSON.stringify(rv), `rad · ${fmt(angle, 3)}°`),
+    valueRow(
+      "quaternion",
+      `w ${fmt(q.w, 7)}  x ${fmt(q.x, 7)}  y ${fmt(q.y, 7)}  z ${fmt(q.z, 7)}`,
+      JSON.stringify([q.w, q.x, q.y, q.z]),
+    ),
+    valueRow(
+      "rotation vector",
+      `[${rv.map((v) => fmt(v, 6)).join(", ")}]`,
+      JSON.stringify(rv),
+      `rad · ${fmt(angle, 3)}°`,
+    ),
   ];
 }
 
@@ -252,24 +434,52 @@ function xCard(cal, s, f, model) {
   const unit = X.length_unit;
   const vendors = vendorFormats(X.matrix, unit);
   const latest = s.latest_solve;
-  return card(f.X, { id: "x-card", extra: h("span", { class: "muted" }, f.Xwhat) },
-    h("p", { class: "muted small" },
+  return card(
+    f.X,
+    { id: "x-card", extra: h("span", { class: "muted" }, f.Xwhat) },
+    h(
+      "p",
+      { class: "muted small" },
       `${METHOD_NAMES[cal.method] || cal.method}${cal.translation_norm ? ` (${cal.translation_norm === "l2" ? "L2" : "L∞"})` : ""}${cal.refined ? ", refined" : ""} · ${cal.pose_count} stops · ${cal.motions_used} motions used`,
       latest ? ` · solve #${latest.number}` : "",
-      model.calibrationStale ? h("span", { class: "stale" }, " · older than the current stops") : null),
+      model.calibrationStale
+        ? h("span", { class: "stale" }, " · older than the current stops")
+        : null,
+    ),
     observabilityNote(cal, unit),
-    h("div", { class: "matrix-row" }, matrixTable(X.matrix, unit, "x-matrix"),
-      copyButton(JSON.stringify(matrixInMm(X.matrix, unit)), "Copy matrix (mm)")),
+    h(
+      "div",
+      { class: "matrix-row" },
+      matrixTable(X.matrix, unit, "x-matrix"),
+      copyButton(JSON.stringify(matrixInMm(X.matrix, unit)), "Copy matrix (mm)"),
+    ),
     h("table", { class: "kv" }, h("tbody", {}, transformRows(X, unit))),
     h("h3", {}, "Robot controller formats"),
-    h("table", { class: "table vendors", "data-testid": "vendors" },
-      h("tbody", {}, vendors.map((v) => {
-        const values = v.values.map((x, k) => fmt(x, v.digits[k]));
-        return h("tr", { "data-format": v.key },
-          h("th", {}, v.name, h("div", { class: "muted small" }, v.units)),
-          h("td", { class: "mono" }, v.labels.map((l, k) => h("span", { class: "vv" }, h("span", { class: "vl" }, l), values[k]))),
-          h("td", { class: "copy-cell" }, copyButton(values.join(", "))));
-      }))));
+    h(
+      "table",
+      { class: "table vendors", "data-testid": "vendors" },
+      h(
+        "tbody",
+        {},
+        vendors.map((v) => {
+          const values = v.values.map((x, k) => fmt(x, v.digits[k]));
+          return h(
+            "tr",
+            { "data-format": v.key },
+            h("th", {}, v.name, h("div", { class: "muted small" }, v.units)),
+            h(
+              "td",
+              { class: "mono" },
+              v.labels.map((l, k) =>
+                h("span", { class: "vv" }, h("span", { class: "vl" }, l), values[k]),
+              ),
+            ),
+            h("td", { class: "copy-cell" }, copyButton(values.join(", "))),
+          );
+        }),
+      ),
+    ),
+  );
 }
 
 // Four-axis data (issue 14): X's translation along the rotation axis is not determined; say so and
@@ -278,116 +488,373 @@ function observabilityNote(cal, unit) {
   const o = cal.observability;
   if (!o || o.complete !== false) return null;
   const axis = (o.axis || []).map((v) => fmt(v, 3)).join(", ");
-  return h("div", { class: "readiness level-warn", "data-testid": "observability" },
-    h("strong", {}, "X is not complete: its translation along the rotation axis is unknown (set to 0)"),
-    h("p", {}, `Every robot rotation is about one axis [${axis}] (a four-axis robot, e.g. SCARA), so the data cannot tell the camera's offset along it.`),
-    h("p", {}, "To fix: measure one offset along the axis and give it as a constraint, in ", unit, ": X's (",
-      h("code", {}, `"constraints": {"x_translation_along_axis": v}`), ") or the target's (",
-      h("code", {}, `"y_translation_along_axis"`), "), when creating the session or in ",
-      h("code", {}, "POST /v1/sessions/{id}/solve"), "."));
+  return h(
+    "div",
+    { class: "readiness level-warn", "data-testid": "observability" },
+    h(
+      "strong",
+      {},
+      "X is not complete: its translation along the rotation axis is unknown (set to 0)",
+    ),
+    h(
+      "p",
+      {},
+      `Every robot rotation is about one axis [${axis}] (a four-axis robot, e.g. SCARA), so the data cannot tell the camera's offset along it.`,
+    ),
+    h(
+      "p",
+      {},
+      "To fix: measure one offset along the axis and give it as a constraint, in ",
+      unit,
+      ": X's (",
+      h("code", {}, `"constraints": {"x_translation_along_axis": v}`),
+      ") or the target's (",
+      h("code", {}, `"y_translation_along_axis"`),
+      "), when creating the session or in ",
+      h("code", {}, "POST /v1/sessions/{id}/solve"),
+      ".",
+    ),
+  );
 }
 
 function yCard(cal, f) {
   const Y = cal.Y;
-  return card(f.Y, { id: "y-card", extra: h("span", { class: "muted" }, f.Ywhat) },
-    h("div", { class: "matrix-row" }, matrixTable(Y.matrix, Y.length_unit, "y-matrix"),
-      copyButton(JSON.stringify(matrixInMm(Y.matrix, Y.length_unit)), "Copy matrix (mm)")),
+  return card(
+    f.Y,
+    { id: "y-card", extra: h("span", { class: "muted" }, f.Ywhat) },
+    h(
+      "div",
+      { class: "matrix-row" },
+      matrixTable(Y.matrix, Y.length_unit, "y-matrix"),
+      copyButton(JSON.stringify(matrixInMm(Y.matrix, Y.length_unit)), "Copy matrix (mm)"),
+    ),
     h("table", { class: "kv" }, h("tbody", {}, transformRows(Y, Y.length_unit))),
-    statsTable(cal.residuals, Y.length_unit));
+    statsTable(cal.residuals, Y.length_unit),
+  );
 }
 
 function statsTable(r, unit) {
   if (!r) return null;
-  const row = (label, st, isDeg) => st ? h("tr", {}, h("th", {}, label), ...["rms", "mean", "max"].map((k) => h("td", { class: "num" }, isDeg ? fmtDeg(st[k]) : fmtLen(st[k], unit)))) : null;
-  return h("div", {},
+  const row = (label, st, isDeg) =>
+    st
+      ? h(
+          "tr",
+          {},
+          h("th", {}, label),
+          ...["rms", "mean", "max"].map((k) =>
+            h("td", { class: "num" }, isDeg ? fmtDeg(st[k]) : fmtLen(st[k], unit)),
+          ),
+        )
+      : null;
+  return h(
+    "div",
+    {},
     h("h3", {}, "Residuals"),
-    h("table", { class: "table stats" },
-      h("thead", {}, h("tr", {}, h("th", {}), h("th", { class: "num" }, "RMS"), h("th", { class: "num" }, "mean"), h("th", { class: "num" }, "max"))),
-      h("tbody", {},
+    h(
+      "table",
+      { class: "table stats" },
+      h(
+        "thead",
+        {},
+        h(
+          "tr",
+          {},
+          h("th", {}),
+          h("th", { class: "num" }, "RMS"),
+          h("th", { class: "num" }, "mean"),
+          h("th", { class: "num" }, "max"),
+        ),
+      ),
+      h(
+        "tbody",
+        {},
         row("motions, rotation", r.rotation_deg, true),
         row("motions, translation", r.translation, false),
         row("stops, rotation", r.pose_rotation_deg, true),
         row("stops, translation", r.pose_translation, false),
-        r.linf !== null && r.linf !== undefined ? h("tr", {}, h("th", {}, "L∞ τ"), h("td", { class: "num" }, fmtLen(r.linf, unit)), h("td"), h("td")) : null)),
-    h("p", { class: "muted small" }, "Motions: the residual of A·X = X·B. Stops: how far each stop's Y is from the mean Y."));
+        r.linf !== null && r.linf !== undefined
+          ? h(
+              "tr",
+              {},
+              h("th", {}, "L∞ τ"),
+              h("td", { class: "num" }, fmtLen(r.linf, unit)),
+              h("td"),
+              h("td"),
+            )
+          : null,
+      ),
+    ),
+    h(
+      "p",
+      { class: "muted small" },
+      "Motions: the residual of A·X = X·B. Stops: how far each stop's Y is from the mean Y.",
+    ),
+  );
 }
 
 function coverageCard(s, model, f) {
   const cov = model.coverage;
   const c = cov ? axisCoverage(cov.axes, s.auto_solve.min_axis_angle_deg) : null;
-  return card("Motion coverage", { id: "coverage-card", extra: c ? h("span", { class: `badge level-${c.level}`, "data-testid": "coverage-verdict" }, c.level === "good" ? "good" : c.level === "ok" ? "fair" : c.level === "warn" ? "more axes needed" : cov.axes.length ? "one axis" : "no axes yet") : null },
-    h("div", { class: "coverage" },
-      h("canvas", { id: "coverage-canvas", width: 300, height: 300, "aria-label": "rotation axes of the motions" }),
-      h("div", { class: "coverage-text" },
+  return card(
+    "Motion coverage",
+    {
+      id: "coverage-card",
+      extra: c
+        ? h(
+            "span",
+            { class: `badge level-${c.level}`, "data-testid": "coverage-verdict" },
+            c.level === "good"
+              ? "good"
+              : c.level === "ok"
+                ? "fair"
+                : c.level === "warn"
+                  ? "more axes needed"
+                  : cov.axes.length
+                    ? "one axis"
+                    : "no axes yet",
+          )
+        : null,
+    },
+    h(
+      "div",
+      { class: "coverage" },
+      h("canvas", {
+        id: "coverage-canvas",
+        width: 300,
+        height: 300,
+        "aria-label": "rotation axes of the motions",
+      }),
+      h(
+        "div",
+        { class: "coverage-text" },
         c ? h("p", { class: `verdict level-${c.level}` }, capitalise(c.verdict) + ".") : null,
-        cov ? h("p", {}, `${cov.axes.length} motion axes shown (of ${cov.motionCount} motions; those rotating under ${s.auto_solve.min_rotation_deg}° have no axis).`) : null,
-        c && cov.axes.length ? h("dl", { class: "facts compact" },
-          h("div", {}, h("dt", {}, "widest separation"), h("dd", {}, `${fmt(c.widestDeg, 1)}°`)),
-          h("div", { title: "eigenvalues of the axes' scatter matrix: 1/0/0 = one axis, ½/½/0 = one plane, ⅓ each = all directions alike" },
-            h("dt", {}, "spread over 3 directions"), h("dd", {}, `${c.eig.map((e) => fmt(e, 2)).join(" / ")}`, h("span", { class: "muted small" }, "  (⅓ each is ideal)")))) : null,
-        h("p", { class: "muted small" }, `Each dot is the rotation axis of one robot motion, in the ${f.axesFrame} frame, folded onto the upper half (an axis is a line) and drawn on Lambert's equal-area projection: the centre is +z, the rim the x-y plane. Colour: rotation angle, blue small to orange ≥ 90°. Empty regions are directions no motion rotates about.`))));
+        cov
+          ? h(
+              "p",
+              {},
+              `${cov.axes.length} motion axes shown (of ${cov.motionCount} motions; those rotating under ${s.auto_solve.min_rotation_deg}° have no axis).`,
+            )
+          : null,
+        c && cov.axes.length
+          ? h(
+              "dl",
+              { class: "facts compact" },
+              h(
+                "div",
+                {},
+                h("dt", {}, "widest separation"),
+                h("dd", {}, `${fmt(c.widestDeg, 1)}°`),
+              ),
+              h(
+                "div",
+                {
+                  title:
+                    "eigenvalues of the axes' scatter matrix: 1/0/0 = one axis, ½/½/0 = one plane, ⅓ each = all directions alike",
+                },
+                h("dt", {}, "spread over 3 directions"),
+                h(
+                  "dd",
+                  {},
+                  `${c.eig.map((e) => fmt(e, 2)).join(" / ")}`,
+                  h("span", { class: "muted small" }, "  (⅓ each is ideal)"),
+                ),
+              ),
+            )
+          : null,
+        h(
+          "p",
+          { class: "muted small" },
+          `Each dot is the rotation axis of one robot motion, in the ${f.axesFrame} frame, folded onto the upper half (an axis is a line) and drawn on Lambert's equal-area projection: the centre is +z, the rim the x-y plane. Colour: rotation angle, blue small to orange ≥ 90°. Empty regions are directions no motion rotates about.`,
+        ),
+      ),
+    ),
+  );
 }
 
 function uncertaintyCard(cal, unit) {
   const u = cal && cal.uncertainty;
   if (!u) {
-    return card("Uncertainty", { id: "uncertainty-card" },
-      h("p", { class: "empty" }, !cal ? "No calibration yet."
-        : cal.refined ? "This refined solve carries no uncertainty estimate."
-        : "This solve was not refined, so it carries no uncertainty estimate (it comes with the maximum-likelihood refinement, \"solver\": {\"refine\": true}, where the daemon has it)."));
+    return card(
+      "Uncertainty",
+      { id: "uncertainty-card" },
+      h(
+        "p",
+        { class: "empty" },
+        !cal
+          ? "No calibration yet."
+          : cal.refined
+            ? "This refined solve carries no uncertainty estimate."
+            : 'This solve was not refined, so it carries no uncertainty estimate (it comes with the maximum-likelihood refinement, "solver": {"refine": true}, where the daemon has it).',
+      ),
+    );
   }
   const tu = u.translation.unit || unit;
-  return card("Uncertainty", { id: "uncertainty-card", extra: h("span", { class: "muted" }, "one standard deviation") },
-    h("table", { class: "table stats", "data-testid": "uncertainty" },
-      h("thead", {}, h("tr", {}, h("th", {}), ...["x", "y", "z", "total"].map((k) => h("th", { class: "num" }, k)))),
-      h("tbody", {},
-        h("tr", {}, h("th", {}, "rotation"), ...["x", "y", "z", "total"].map((k) => h("td", { class: "num" }, fmtDeg(u.rotation_deg[k])))),
-        h("tr", {}, h("th", {}, "translation"), ...["x", "y", "z", "total"].map((k) => h("td", { class: "num" }, fmtLen(u.translation[k], tu)))))),
-    h("p", { class: "muted small" }, "From the refinement's covariance: the rotation about X's axes and each translation component; total is the RMS size of the expected error."));
+  return card(
+    "Uncertainty",
+    { id: "uncertainty-card", extra: h("span", { class: "muted" }, "one standard deviation") },
+    h(
+      "table",
+      { class: "table stats", "data-testid": "uncertainty" },
+      h(
+        "thead",
+        {},
+        h(
+          "tr",
+          {},
+          h("th", {}),
+          ...["x", "y", "z", "total"].map((k) => h("th", { class: "num" }, k)),
+        ),
+      ),
+      h(
+        "tbody",
+        {},
+        h(
+          "tr",
+          {},
+          h("th", {}, "rotation"),
+          ...["x", "y", "z", "total"].map((k) =>
+            h("td", { class: "num" }, fmtDeg(u.rotation_deg[k])),
+          ),
+        ),
+        h(
+          "tr",
+          {},
+          h("th", {}, "translation"),
+          ...["x", "y", "z", "total"].map((k) =>
+            h("td", { class: "num" }, fmtLen(u.translation[k], tu)),
+          ),
+        ),
+      ),
+    ),
+    h(
+      "p",
+      { class: "muted small" },
+      "From the refinement's covariance: the rotation about X's axes and each translation component; total is the RMS size of the expected error.",
+    ),
+  );
 }
 
 function residualCard(s, model, actions, unit) {
   const cal = model.calibration;
-  const perPose = new Map(((cal && cal.residuals && cal.residuals.per_pose) || []).map((p) => [p.index, p]));
+  const perPose = new Map(
+    ((cal && cal.residuals && cal.residuals.per_pose) || []).map((p) => [p.index, p]),
+  );
   const pairs = model.pairs || [];
-  const bars = (key) => pairs.map((p) => {
-    const r = perPose.get(p.index);
-    const raw = r ? r[key] : 0;
-    const v = key === "translation" ? toMm(raw, unit) : raw;
-    let what = "not in this solve";
-    if (p.excluded) what = "excluded";
-    else if (r) what = key === "rotation_deg" ? fmtDeg(raw) : fmtLen(raw, unit);
-    const name = `stop ${p.index}${p.id ? ` (${p.id})` : ""}`;
-    return { label: String(p.index), value: v, outlier: r && r.outlier, excluded: p.excluded,
-      onClick: () => showStop(p.index), title: `${name}: ${what}${r && r.outlier ? " · outlier" : ""}` };
-  });
+  const bars = (key) =>
+    pairs.map((p) => {
+      const r = perPose.get(p.index);
+      const raw = r ? r[key] : 0;
+      const v = key === "translation" ? toMm(raw, unit) : raw;
+      let what = "not in this solve";
+      if (p.excluded) what = "excluded";
+      else if (r) what = key === "rotation_deg" ? fmtDeg(raw) : fmtLen(raw, unit);
+      const name = `stop ${p.index}${p.id ? ` (${p.id})` : ""}`;
+      return {
+        label: String(p.index),
+        value: v,
+        outlier: r && r.outlier,
+        excluded: p.excluded,
+        onClick: () => showStop(p.index),
+        title: `${name}: ${what}${r && r.outlier ? " · outlier" : ""}`,
+      };
+    });
   const outliers = [...perPose.values()].filter((p) => p.outlier).length;
   const canWrite = true;
   const rows = pairs.map((p) => {
     const r = perPose.get(p.index);
     const busy = model.busy.pose === p.index;
-    return h("tr", { "data-index": p.index, class: p.excluded ? "excluded" : r && r.outlier ? "outlier" : "" },
+    return h(
+      "tr",
+      { "data-index": p.index, class: p.excluded ? "excluded" : r && r.outlier ? "outlier" : "" },
       h("td", { class: "num" }, p.index),
       h("td", { class: "mono" }, p.id ?? "—"),
       h("td", { class: "num" }, r ? fmtDeg(r.rotation_deg) : "—"),
       h("td", { class: "num" }, r ? fmtLen(r.translation, unit) : "—"),
-      h("td", {}, p.excluded ? h("span", { class: "badge level-muted" }, "excluded") : r && r.outlier ? h("span", { class: "badge level-bad" }, "outlier") : ""),
+      h(
+        "td",
+        {},
+        p.excluded
+          ? h("span", { class: "badge level-muted" }, "excluded")
+          : r && r.outlier
+            ? h("span", { class: "badge level-bad" }, "outlier")
+            : "",
+      ),
       h("td", {}, timeEl(p.received_at)),
-      h("td", { class: "copy-cell" },
-        h("button", { type: "button", class: `btn btn-small ${p.excluded ? "include-btn" : "exclude-btn"} ${r && r.outlier && !p.excluded ? "btn-danger" : ""}`,
-          disabled: busy || !canWrite, onclick: () => actions.setExcluded(p.index, !p.excluded),
-          title: p.excluded ? "Bring this stop back into the solves" : "Leave this stop out of the solves (needs a write token); the session re-solves" },
-          busy ? "…" : p.excluded ? "Include" : "Exclude")));
+      h(
+        "td",
+        { class: "copy-cell" },
+        h(
+          "button",
+          {
+            type: "button",
+            class: `btn btn-small ${p.excluded ? "include-btn" : "exclude-btn"} ${r && r.outlier && !p.excluded ? "btn-danger" : ""}`,
+            disabled: busy || !canWrite,
+            onclick: () => actions.setExcluded(p.index, !p.excluded),
+            title: p.excluded
+              ? "Bring this stop back into the solves"
+              : "Leave this stop out of the solves (needs a write token); the session re-solves",
+          },
+          busy ? "…" : p.excluded ? "Include" : "Exclude",
+        ),
+      ),
+    );
   });
-  return card("Per-stop residuals", { id: "residual-card", extra: h("span", { class: "muted" }, cal ? `${perPose.size} stops in the latest solve${outliers ? `, ${outliers} flagged as outliers` : ", none flagged"}` : "") },
-    cal ? h("div", { class: "grid two charts" },
-      barChart(bars("rotation_deg"), { title: "Rotation per stop", unit: "deg" }),
-      barChart(bars("translation"), { title: "Translation per stop", unit: "mm" })) : h("p", { class: "empty" }, "Residuals appear after the first solve."),
-    cal && h("p", { class: "legend-row small" }, h("span", { class: "key bar" }), "stop", h("span", { class: "key outlier" }, ""), "outlier (a candidate to exclude)", h("span", { class: "key excluded" }), "excluded"),
-    h("div", { class: "table-wrap stops-wrap", "data-keep-scroll": "stops" },
-      h("table", { class: "table stops", "data-testid": "stops" },
-        h("thead", {}, h("tr", {}, h("th", { class: "num" }, "#"), h("th", {}, "id"), h("th", { class: "num" }, "rotation"), h("th", { class: "num" }, "translation"), h("th", {}, "flag"), h("th", {}, "received"), h("th", {}))),
-        h("tbody", {}, rows))));
+  return card(
+    "Per-stop residuals",
+    {
+      id: "residual-card",
+      extra: h(
+        "span",
+        { class: "muted" },
+        cal
+          ? `${perPose.size} stops in the latest solve${outliers ? `, ${outliers} flagged as outliers` : ", none flagged"}`
+          : "",
+      ),
+    },
+    cal
+      ? h(
+          "div",
+          { class: "grid two charts" },
+          barChart(bars("rotation_deg"), { title: "Rotation per stop", unit: "deg" }),
+          barChart(bars("translation"), { title: "Translation per stop", unit: "mm" }),
+        )
+      : h("p", { class: "empty" }, "Residuals appear after the first solve."),
+    cal &&
+      h(
+        "p",
+        { class: "legend-row small" },
+        h("span", { class: "key bar" }),
+        "stop",
+        h("span", { class: "key outlier" }, ""),
+        "outlier (a candidate to exclude)",
+        h("span", { class: "key excluded" }),
+        "excluded",
+      ),
+    h(
+      "div",
+      { class: "table-wrap stops-wrap", "data-keep-scroll": "stops" },
+      h(
+        "table",
+        { class: "table stops", "data-testid": "stops" },
+        h(
+          "thead",
+          {},
+          h(
+            "tr",
+            {},
+            h("th", { class: "num" }, "#"),
+            h("th", {}, "id"),
+            h("th", { class: "num" }, "rotation"),
+            h("th", { class: "num" }, "translation"),
+            h("th", {}, "flag"),
+            h("th", {}, "received"),
+            h("th", {}),
+          ),
+        ),
+        h("tbody", {}, rows),
+      ),
+    ),
+  );
 }
 
 // Scrolls the stops table to a stop and highlights it for a moment (a click on its bar).
@@ -408,7 +875,8 @@ function historyCard(model, unit) {
   const dRot = [];
   const dTrans = [];
   for (const sv of solves) {
-    if (sv.residuals && sv.residuals.rotation_deg) rot.push([sv.number, sv.residuals.rotation_deg.rms]);
+    if (sv.residuals && sv.residuals.rotation_deg)
+      rot.push([sv.number, sv.residuals.rotation_deg.rms]);
     if (sv.residuals && sv.residuals.translation) {
       trans.push([sv.number, toMm(sv.residuals.translation.rms, unit)]);
     }
@@ -416,50 +884,110 @@ function historyCard(model, unit) {
     dRot.push([sv.number, d.rotationDeg]);
     dTrans.push([sv.number, toMm(d.translation, unit)]);
   }
-  const table = h("table", { class: "table history", "data-testid": "history" },
-    h("thead", {}, h("tr", {}, ...["#", "when", "trigger", "method", "stops", "RMS rotation", "RMS translation", "ΔR from latest", "Δt from latest"].map((t, k) => h("th", { class: k >= 4 ? "num" : "" }, t)))),
-    h("tbody", {}, (model.solves || []).slice(0, 50).map((sv) => {
-      const d = sv.X && latest ? transformDistance(sv.X.matrix, latest.X.matrix) : null;
-      return h("tr", {},
-        h("td", { class: "num" }, sv.number),
-        h("td", {}, timeEl(sv.created_at)),
-        h("td", {}, sv.trigger),
-        h("td", {}, `${METHOD_NAMES[sv.method] || sv.method}${sv.translation_norm ? ` ${sv.translation_norm === "l2" ? "L2" : "L∞"}` : ""}`),
-        h("td", { class: "num" }, sv.pose_count ?? "—"),
-        h("td", { class: "num" }, sv.residuals ? fmtDeg(sv.residuals.rotation_deg?.rms) : "—"),
-        h("td", { class: "num" }, sv.residuals ? fmtLen(sv.residuals.translation?.rms, unit) : "—"),
-        h("td", { class: "num" }, d ? fmtDeg(d.rotationDeg) : "—"),
-        h("td", { class: "num" }, d ? fmtLen(d.translation, unit) : "—"));
-    })));
-  return card("Solve history", { id: "history-card", extra: h("span", { class: "muted" }, `${(model.solves || []).length} solves`) },
+  const table = h(
+    "table",
+    { class: "table history", "data-testid": "history" },
+    h(
+      "thead",
+      {},
+      h(
+        "tr",
+        {},
+        ...[
+          "#",
+          "when",
+          "trigger",
+          "method",
+          "stops",
+          "RMS rotation",
+          "RMS translation",
+          "ΔR from latest",
+          "Δt from latest",
+        ].map((t, k) => h("th", { class: k >= 4 ? "num" : "" }, t)),
+      ),
+    ),
+    h(
+      "tbody",
+      {},
+      (model.solves || []).slice(0, 50).map((sv) => {
+        const d = sv.X && latest ? transformDistance(sv.X.matrix, latest.X.matrix) : null;
+        return h(
+          "tr",
+          {},
+          h("td", { class: "num" }, sv.number),
+          h("td", {}, timeEl(sv.created_at)),
+          h("td", {}, sv.trigger),
+          h(
+            "td",
+            {},
+            `${METHOD_NAMES[sv.method] || sv.method}${sv.translation_norm ? ` ${sv.translation_norm === "l2" ? "L2" : "L∞"}` : ""}`,
+          ),
+          h("td", { class: "num" }, sv.pose_count ?? "—"),
+          h("td", { class: "num" }, sv.residuals ? fmtDeg(sv.residuals.rotation_deg?.rms) : "—"),
+          h(
+            "td",
+            { class: "num" },
+            sv.residuals ? fmtLen(sv.residuals.translation?.rms, unit) : "—",
+          ),
+          h("td", { class: "num" }, d ? fmtDeg(d.rotationDeg) : "—"),
+          h("td", { class: "num" }, d ? fmtLen(d.translation, unit) : "—"),
+        );
+      }),
+    ),
+  );
+  return card(
+    "Solve history",
+    {
+      id: "history-card",
+      extra: h("span", { class: "muted" }, `${(model.solves || []).length} solves`),
+    },
     historyCharts(solves.length, rot, trans, dRot, dTrans),
-    solves.length ? h("div", { class: "table-wrap history-wrap", "data-keep-scroll": "history" }, table) : null);
+    solves.length
+      ? h("div", { class: "table-wrap history-wrap", "data-keep-scroll": "history" }, table)
+      : null,
+  );
 }
 
 // The history's charts need two solves to draw a line: with none or one, a sentence says so.
 function historyCharts(count, rot, trans, dRot, dTrans) {
   if (count === 0) return h("p", { class: "empty" }, "No solves yet.");
   if (count === 1) {
-    return h("p", { class: "empty", "data-testid": "history-single" },
-      "One solve so far: the charts of the residuals and of X's change appear from the second.");
+    return h(
+      "p",
+      { class: "empty", "data-testid": "history-single" },
+      "One solve so far: the charts of the residuals and of X's change appear from the second.",
+    );
   }
   const chart = (name, cls, points, title) =>
     lineChart([{ name, cls, points }], { title, xLabel: "solve #", minSpan: 0.01 });
-  return h("div", { class: "grid two charts" },
+  return h(
+    "div",
+    { class: "grid two charts" },
     chart("rotation", "s1", rot, "Residual RMS, rotation (deg)"),
     chart("translation", "s2", trans, "Residual RMS, translation (mm)"),
     chart("ΔR", "s3", dRot, "X's rotation vs latest (deg)"),
-    chart("Δt", "s4", dTrans, "X's translation vs latest (mm)"));
+    chart("Δt", "s4", dTrans, "X's translation vs latest (mm)"),
+  );
 }
 
 // Rows for the method comparison: the latest solve of each method in the history, the stages of
 // the latest calibration (e.g. "refined"), and what a "compare methods" run returned.
-const ROW_ORDER = ["IDQ (L2)", "IDQ (L∞)", "CDQ (Daniilidis)", "Tsai–Lenz", "Park–Martin", "Refined (ML)"];
-const methodLabel = (method, norm) => `${METHOD_NAMES[method] || method}${method === "idq" ? ` (${norm === "l2" ? "L2" : "L∞"})` : ""}`;
+const ROW_ORDER = [
+  "IDQ (L2)",
+  "IDQ (L∞)",
+  "CDQ (Daniilidis)",
+  "Tsai–Lenz",
+  "Park–Martin",
+  "Refined (ML)",
+];
+const methodLabel = (method, norm) =>
+  `${METHOD_NAMES[method] || method}${method === "idq" ? ` (${norm === "l2" ? "L2" : "L∞"})` : ""}`;
 
 function comparisonRows(model) {
   const rows = new Map();
-  const add = (label, row) => { if (!rows.has(label)) rows.set(label, { label, ...row }); };
+  const add = (label, row) => {
+    if (!rows.has(label)) rows.set(label, { label, ...row });
+  };
   // Each stage of a calibration document ("idq", "cdq", ..., "refined") is one estimate.
   const stages = (doc, source) => {
     for (const [name, est] of Object.entries((doc && doc.estimates) || {})) {
@@ -470,8 +998,15 @@ function comparisonRows(model) {
   const latest = model.session.latest_solve;
   stages(model.calibration, `latest calibration${latest ? ` (#${latest.number})` : ""}`);
   for (const doc of model.compare.docs || []) stages(doc, "compare run");
-  for (const sv of model.solves || []) {  // newest first: the latest solve of each method
-    if (sv.X) add(methodLabel(sv.method, sv.translation_norm), { source: `solve #${sv.number}`, stops: sv.pose_count, X: sv.X, residuals: sv.residuals });
+  for (const sv of model.solves || []) {
+    // newest first: the latest solve of each method
+    if (sv.X)
+      add(methodLabel(sv.method, sv.translation_norm), {
+        source: `solve #${sv.number}`,
+        stops: sv.pose_count,
+        X: sv.X,
+        residuals: sv.residuals,
+      });
   }
   const rank = (l) => (ROW_ORDER.indexOf(l) < 0 ? 99 : ROW_ORDER.indexOf(l));
   return [...rows.values()].sort((a, b) => rank(a.label) - rank(b.label));
@@ -481,34 +1016,108 @@ function compareCard(s, model, actions, unit) {
   const reference = model.calibration && model.calibration.X;
   const rows = comparisonRows(model);
   const c = model.compare;
-  return card("Methods compared", { id: "compare-card",
-    extra: h("button", { type: "button", class: "btn", onclick: () => actions.compareMethods(), disabled: c.running || !s.readiness.ready, "data-testid": "compare" }, c.running ? `Running ${c.progress}…` : "Compare methods") },
-    h("p", { class: "muted small" }, "The stages of the latest calibration (the method's own estimate, and the refined one when the session refines), what a comparison run on this page returned, and the latest solve of each other method in the history, each against the X shown. ",
-      h("strong", {}, "Compare methods"), " solves the current stops, unrefined, with CDQ, Tsai–Lenz, Park–Martin and IDQ with both translation norms (and a refined IDQ when the session does not refine) through ",
-      h("code", {}, "POST …/solve"), ": each run is recorded in the solve history (trigger manual), and a last solve with the session's own settings keeps the latest calibration the session's method. It needs a write token."),
+  return card(
+    "Methods compared",
+    {
+      id: "compare-card",
+      extra: h(
+        "button",
+        {
+          type: "button",
+          class: "btn",
+          onclick: () => actions.compareMethods(),
+          disabled: c.running || !s.readiness.ready,
+          "data-testid": "compare",
+        },
+        c.running ? `Running ${c.progress}…` : "Compare methods",
+      ),
+    },
+    h(
+      "p",
+      { class: "muted small" },
+      "The stages of the latest calibration (the method's own estimate, and the refined one when the session refines), what a comparison run on this page returned, and the latest solve of each other method in the history, each against the X shown. ",
+      h("strong", {}, "Compare methods"),
+      " solves the current stops, unrefined, with CDQ, Tsai–Lenz, Park–Martin and IDQ with both translation norms (and a refined IDQ when the session does not refine) through ",
+      h("code", {}, "POST …/solve"),
+      ": each run is recorded in the solve history (trigger manual), and a last solve with the session's own settings keeps the latest calibration the session's method. It needs a write token.",
+    ),
     c.error ? h("p", { class: "action-msg level-bad" }, c.error) : null,
-    rows.length === 0 ? h("p", { class: "empty" }, "No solves yet.") :
-      h("div", { class: "table-wrap" }, h("table", { class: "table compare", "data-testid": "compare-table" },
-        h("thead", {}, h("tr", {}, ...["Method", "Source", "stops", "translation", "ΔR from X shown", "Δt from X shown", "RMS rotation", "RMS translation"].map((t, k) => h("th", { class: k >= 2 && k !== 3 ? "num" : "" }, t)))),
-        h("tbody", {}, rows.map((r) => {
-          const d = reference ? transformDistance(r.X.matrix, reference.matrix) : null;
-          const t = r.X.translation;
-          return h("tr", {},
-            h("th", {}, r.label),
-            h("td", { class: "muted" }, r.source),
-            h("td", { class: "num" }, r.stops ?? "—"),
-            h("td", { class: "mono" }, `[${t.map((v) => fmt(toMm(v, unit), 2)).join(", ")}] mm`),
-            h("td", { class: "num" }, d ? fmtDeg(d.rotationDeg) : "—"),
-            h("td", { class: "num" }, d ? fmtLen(d.translation, unit) : "—"),
-            h("td", { class: "num" }, r.residuals && r.residuals.rotation_deg ? fmtDeg(r.residuals.rotation_deg.rms) : "—"),
-            h("td", { class: "num" }, r.residuals && r.residuals.translation ? fmtLen(r.residuals.translation.rms, unit) : "—"));
-        })))));
+    rows.length === 0
+      ? h("p", { class: "empty" }, "No solves yet.")
+      : h(
+          "div",
+          { class: "table-wrap" },
+          h(
+            "table",
+            { class: "table compare", "data-testid": "compare-table" },
+            h(
+              "thead",
+              {},
+              h(
+                "tr",
+                {},
+                ...[
+                  "Method",
+                  "Source",
+                  "stops",
+                  "translation",
+                  "ΔR from X shown",
+                  "Δt from X shown",
+                  "RMS rotation",
+                  "RMS translation",
+                ].map((t, k) => h("th", { class: k >= 2 && k !== 3 ? "num" : "" }, t)),
+              ),
+            ),
+            h(
+              "tbody",
+              {},
+              rows.map((r) => {
+                const d = reference ? transformDistance(r.X.matrix, reference.matrix) : null;
+                const t = r.X.translation;
+                return h(
+                  "tr",
+                  {},
+                  h("th", {}, r.label),
+                  h("td", { class: "muted" }, r.source),
+                  h("td", { class: "num" }, r.stops ?? "—"),
+                  h(
+                    "td",
+                    { class: "mono" },
+                    `[${t.map((v) => fmt(toMm(v, unit), 2)).join(", ")}] mm`,
+                  ),
+                  h("td", { class: "num" }, d ? fmtDeg(d.rotationDeg) : "—"),
+                  h("td", { class: "num" }, d ? fmtLen(d.translation, unit) : "—"),
+                  h(
+                    "td",
+                    { class: "num" },
+                    r.residuals && r.residuals.rotation_deg
+                      ? fmtDeg(r.residuals.rotation_deg.rms)
+                      : "—",
+                  ),
+                  h(
+                    "td",
+                    { class: "num" },
+                    r.residuals && r.residuals.translation
+                      ? fmtLen(r.residuals.translation.rms, unit)
+                      : "—",
+                  ),
+                );
+              }),
+            ),
+          ),
+        ),
+  );
 }
 
 // The coverage of the current (non-excluded) stops, from the canonical robot poses.
 export function computeCoverage(session, pairs) {
   const robots = (pairs || []).filter((p) => !p.excluded).map((p) => p.canonical.robot.matrix);
-  return motionAxes(robots, session.configuration, session.pairing, session.auto_solve.min_rotation_deg);
+  return motionAxes(
+    robots,
+    session.configuration,
+    session.pairing,
+    session.auto_solve.min_rotation_deg,
+  );
 }
 
 export { quaternionOf, rotationOf, rotationVectorOf, translationOf };
