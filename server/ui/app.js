@@ -117,6 +117,24 @@ const SORT_VALUE = {
   updated_at: (s) => s.updated_at,
 };
 
+// -1, 0 or 1 as x sorts before, with or after y.
+function compareValues(x, y) {
+  if (x < y) return -1;
+  return x > y ? 1 : 0;
+}
+
+// A column header's sort marks: data-dir for the style, aria-sort for assistive technology.
+function sortMarks(sorted, dir) {
+  if (!sorted) return { dir: "", aria: "none" };
+  return dir > 0 ? { dir: "asc", aria: "ascending" } : { dir: "desc", aria: "descending" };
+}
+
+// "12", or "3 of 12" while a filter hides some; nothing while there are no sessions.
+function sessionCountText(shownCount, totalCount) {
+  if (totalCount === 0) return "";
+  return shownCount === totalCount ? String(totalCount) : `${shownCount} of ${totalCount}`;
+}
+
 function renderList() {
   const q = state.filter.trim().toLowerCase();
   const shown = state.sessions.filter(
@@ -131,19 +149,15 @@ function renderList() {
   shown.sort((a, b) => {
     const x = value(a);
     const y = value(b);
-    return (x < y ? -1 : x > y ? 1 : 0) * dir;
+    return compareValues(x, y) * dir;
   });
   for (const th of document.querySelectorAll("#sessions-table th[data-sort]")) {
+    const marks = sortMarks(th.dataset.sort === key, dir);
     th.classList.toggle("sorted", th.dataset.sort === key);
-    th.dataset.dir = th.dataset.sort === key ? (dir > 0 ? "asc" : "desc") : "";
-    th.setAttribute(
-      "aria-sort",
-      th.dataset.sort === key ? (dir > 0 ? "ascending" : "descending") : "none",
-    );
+    th.dataset.dir = marks.dir;
+    th.setAttribute("aria-sort", marks.aria);
   }
-  $("#session-count").textContent = state.sessions.length
-    ? `${shown.length === state.sessions.length ? "" : `${shown.length} of `}${state.sessions.length}`
-    : "";
+  $("#session-count").textContent = sessionCountText(shown.length, state.sessions.length);
   $("#sessions-empty").hidden = state.sessions.length > 0;
   const tbody = $("#sessions-table tbody");
   tbody.replaceChildren(
@@ -251,6 +265,14 @@ function emptyModel(session) {
   };
 }
 
+// What the calibration card says while there is no calibration to show: the daemon's error, or
+// why there is none yet.
+function noCalibrationNote(calibration, session) {
+  if (calibration && calibration.error) return calibration.error.message;
+  if (session.readiness.ready) return "Ready: the first solve is queued or running.";
+  return `No calibration yet: ${session.readiness.reason}.`;
+}
+
 async function pollSession() {
   const id = state.selectedId;
   let res;
@@ -289,12 +311,7 @@ async function pollSession() {
     model.calibrationNote = "";
   } else {
     model.calibration = null;
-    model.calibrationNote =
-      calibration && calibration.error
-        ? calibration.error.message
-        : session.readiness.ready
-          ? "Ready: the first solve is queued or running."
-          : `No calibration yet: ${session.readiness.reason}.`;
+    model.calibrationNote = noCalibrationNote(calibration, session);
   }
   const usedStops = pairs.filter((p) => !p.excluded).length;
   model.calibrationStale = Boolean(model.calibration) && model.calibration.pose_count !== usedStops;

@@ -29,6 +29,12 @@ export function formatTick(v) {
   return String(+v.toPrecision(3));
 }
 
+// A bar's class: an excluded stop is grey, an outlier red, any other the plain colour.
+function barClass(item) {
+  if (item.excluded) return "bar excluded";
+  return item.outlier ? "bar outlier" : "bar";
+}
+
 // Vertical bars, one per item {label, value, outlier, excluded, title}; `onClick(item)` optional.
 export function barChart(items, { width = 640, height = 150, unit = "", title = "" } = {}) {
   const m = { l: 52, r: 10, t: 22, b: 22 };
@@ -59,7 +65,7 @@ export function barChart(items, { width = 640, height = 150, unit = "", title = 
     const x = m.l + k * slot + (slot - bw) / 2;
     // An excluded stop has no residual: a short grey stub marks its place.
     const v = d.value || 0;
-    const cls = d.excluded ? "bar excluded" : d.outlier ? "bar outlier" : "bar";
+    const cls = barClass(d);
     const barH = d.excluded ? 4 : Math.max(0.5, m.t + h - y(v));
     const rect = svg("rect", { x, y: m.t + h - barH, width: bw, height: barH, class: cls });
     rect.append(svg("title", {}, d.title || `${d.label}: ${v}`));
@@ -186,6 +192,12 @@ export function lineChart(
   return root;
 }
 
+// How opaque each dot is: fainter as there are more, so that dense regions still show density.
+function dotAlpha(count) {
+  if (count > 3000) return 0.25;
+  return count > 500 ? 0.45 : 0.8;
+}
+
 // Rotation axes (unit vectors, signs folded so that z >= 0: an axis is a line) on Lambert's
 // azimuthal equal-area projection of the upper hemisphere: equal areas of directions get equal
 // areas of the disc, so a bare region is a direction no motion rotates about. Colour: the
@@ -231,7 +243,7 @@ export function drawAxisSphere(canvas, axes, { frame = "flange" } = {}) {
   g.fillText("+y", c, c - R - 8);
   g.fillText("−y", c, c + R + 16);
   g.fillText(`+z (${frame})`, c + 26, c - 5);
-  const alpha = axes.length > 3000 ? 0.25 : axes.length > 500 ? 0.45 : 0.8;
+  const alpha = dotAlpha(axes.length);
   const dot = axes.length > 3000 ? 1.6 : 2.4;
   for (const { axis, angleDeg } of axes) {
     let [x, y, z] = axis;

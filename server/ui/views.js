@@ -53,7 +53,11 @@ export const fmtLen = (v, unit) => {
 // A 4x4 matrix with its translation column in mm.
 const matrixInMm = (M, unit) =>
   M.map((row, r) => row.map((v, c) => (c === 3 && r < 3 ? toMm(v, unit) : v)));
-export const fmtDeg = (v) => (v === null || v === undefined ? "—" : `${fmt(v, v < 0.01 ? 5 : 3)}°`);
+// Angles in degrees, with five decimals below 0.01°.
+export const fmtDeg = (v) => {
+  if (v === null || v === undefined) return "—";
+  return `${fmt(v, v < 0.01 ? 5 : 3)}°`;
+};
 
 export function relativeTime(iso) {
   if (!iso) return "—";
@@ -80,6 +84,31 @@ export const METHOD_NAMES = {
   park: "Park–Martin",
   refined: "Refined (ML)",
 };
+const methodName = (method) => METHOD_NAMES[method] || method;
+// IDQ's translation norm: "l2", or "linf" for L∞.
+const normName = (norm) => (norm === "l2" ? "L2" : "L∞");
+
+// The session's solver settings: "IDQ, L2 translation, refined".
+function solverSummary(solver) {
+  let text = methodName(solver.method);
+  if (solver.method === "idq") text += `, ${normName(solver.translation_norm)} translation`;
+  if (solver.refine) text += ", refined";
+  return text;
+}
+
+// What produced a calibration: "IDQ (L∞), refined · 12 stops · 11 motions used".
+function calibrationSummary(cal) {
+  let text = methodName(cal.method);
+  if (cal.translation_norm) text += ` (${normName(cal.translation_norm)})`;
+  if (cal.refined) text += ", refined";
+  return `${text} · ${cal.pose_count} stops · ${cal.motions_used} motions used`;
+}
+
+// A solve's method in the history table: "IDQ L2", "Tsai–Lenz".
+function solveMethodText(sv) {
+  const name = methodName(sv.method);
+  return sv.translation_norm ? `${name} ${normName(sv.translation_norm)}` : name;
+}
 const CONFIG_NAMES = { eye_in_hand: "eye-in-hand", eye_to_hand: "eye-to-hand" };
 export const configName = (c) => CONFIG_NAMES[c] || c;
 export const stateBadge = (state) =>
@@ -198,41 +227,33 @@ export function renderSession(root, model, actions) {
     drawAxisSphere(canvas, model.coverage ? model.coverage.axes : [], { frame: f.axesFrame });
 }
 
+// The head card's banner: its level (good, info, warn, bad) and headline, from the session's state
+// and readiness.
+function readinessHeadline(s, ready, hasWarnings) {
+  const banner = (level, headline) => ({ level, headline });
+  if (s.state === "solved" && hasWarnings) return banner("warn", "Solved, with warnings");
+  if (s.state === "solved") return banner("good", "Solved: X is available");
+  if (s.state === "inconsistent") {
+    return banner("bad", "Refused: the robot's and the camera's length units disagree");
+  }
+  if (s.state === "degenerate") return banner("bad", "The motions cannot determine X");
+  if (s.state === "failed") return banner("bad", "The latest solve failed");
+  if (s.state === "solving") return banner("info", "Solving…");
+  if (ready.ready && s.auto_solve.enabled) {
+    return banner("info", "Ready: the daemon solves in the background");
+  }
+  if (ready.ready) return banner("info", "Ready: solve when you like (auto-solve is off)");
+  return banner("warn", "Not ready yet");
+}
+
 function headCard(s, model, actions) {
   const ready = s.readiness || { ready: false, reason: "" };
   const warnings = (s.diagnostics && s.diagnostics.warnings) || [];
-  let level;
-  let headline;
   const flagged = flaggedStops(model.calibration);
   const calibrationWarnings = model.calibration?.diagnostics?.warnings || [];
   const allWarnings = [...new Set([...warnings, ...calibrationWarnings])];
-  if (s.state === "solved" && (flagged.length > 0 || allWarnings.length > 0)) {
-    level = "warn";
-    headline = "Solved, with warnings";
-  } else if (s.state === "solved") {
-    level = "good";
-    headline = "Solved: X is available";
-  } else if (s.state === "inconsistent") {
-    level = "bad";
-    headline = "Refused: the robot's and the camera's length units disagree";
-  } else if (s.state === "degenerate") {
-    level = "bad";
-    headline = "The motions cannot determine X";
-  } else if (s.state === "failed") {
-    level = "bad";
-    headline = "The latest solve failed";
-  } else if (s.state === "solving") {
-    level = "info";
-    headline = "Solving…";
-  } else if (ready.ready) {
-    level = "info";
-    headline = s.auto_solve.enabled
-      ? "Ready: the daemon solves in the background"
-      : "Ready: solve when you like (auto-solve is off)";
-  } else {
-    level = "warn";
-    headline = "Not ready yet";
-  }
+  const hasWarnings = flagged.length > 0 || allWarnings.length > 0;
+  const { level, headline } = readinessHeadline(s, ready, hasWarnings);
   const reasons = [];
   if (!ready.ready && ready.reason) reasons.push(capitalise(ready.reason) + ".");
   if (s.state_reason && s.state_reason !== ready.reason)
@@ -241,10 +262,7 @@ function headCard(s, model, actions) {
   const latest = s.latest_solve;
   const facts = [
     ["Configuration", `${configName(s.configuration)} (${frames(s.configuration).X})`],
-    [
-      "Solver",
-      `${METHOD_NAMES[s.solver.method] || s.solver.method}${s.solver.method === "idq" ? `, ${s.solver.translation_norm === "l2" ? "L2" : "L∞"} translation` : ""}${s.solver.refine ? ", refined" : ""}`,
-    ],
+    ["Solver", solverSummary(s.solver)],
     ["Pairing", s.pairing === "consecutive" ? "consecutive stops" : "all stop pairs"],
     [
       "Auto-solve",
@@ -344,7 +362,7 @@ function headCard(s, model, actions) {
       ? h(
           "p",
           { class: "diag" },
-          `Latest solve #${latest.number} (${latest.trigger}, ${METHOD_NAMES[latest.method] || latest.method}) `,
+          `Latest solve #${latest.number} (${latest.trigger}, ${methodName(latest.method)}) `,
           timeEl(latest.created_at),
         )
       : null,
@@ -440,7 +458,7 @@ function xCard(cal, s, f, model) {
     h(
       "p",
       { class: "muted small" },
-      `${METHOD_NAMES[cal.method] || cal.method}${cal.translation_norm ? ` (${cal.translation_norm === "l2" ? "L2" : "L∞"})` : ""}${cal.refined ? ", refined" : ""} · ${cal.pose_count} stops · ${cal.motions_used} motions used`,
+      calibrationSummary(cal),
       latest ? ` · solve #${latest.number}` : "",
       model.calibrationStale
         ? h("span", { class: "stale" }, " · older than the current stops")
@@ -592,6 +610,13 @@ function statsTable(r, unit) {
   );
 }
 
+// The coverage card's badge, from axisCoverage's level; "bad" is one axis, or none yet.
+const COVERAGE_BADGE = { good: "good", ok: "fair", warn: "more axes needed" };
+function coverageBadgeText(level, axisCount) {
+  if (Object.hasOwn(COVERAGE_BADGE, level)) return COVERAGE_BADGE[level];
+  return axisCount ? "one axis" : "no axes yet";
+}
+
 function coverageCard(s, model, f) {
   const cov = model.coverage;
   const c = cov ? axisCoverage(cov.axes, s.auto_solve.min_axis_angle_deg) : null;
@@ -603,15 +628,7 @@ function coverageCard(s, model, f) {
         ? h(
             "span",
             { class: `badge level-${c.level}`, "data-testid": "coverage-verdict" },
-            c.level === "good"
-              ? "good"
-              : c.level === "ok"
-                ? "fair"
-                : c.level === "warn"
-                  ? "more axes needed"
-                  : cov.axes.length
-                    ? "one axis"
-                    : "no axes yet",
+            coverageBadgeText(c.level, cov.axes.length),
           )
         : null,
     },
@@ -671,21 +688,23 @@ function coverageCard(s, model, f) {
   );
 }
 
+// Why the uncertainty card is empty: no calibration, or one without the refinement's covariance.
+function noUncertaintyText(cal) {
+  if (!cal) return "No calibration yet.";
+  if (cal.refined) return "This refined solve carries no uncertainty estimate.";
+  return (
+    "This solve was not refined, so it carries no uncertainty estimate (it comes with the " +
+    'maximum-likelihood refinement, "solver": {"refine": true}, where the daemon has it).'
+  );
+}
+
 function uncertaintyCard(cal, unit) {
   const u = cal && cal.uncertainty;
   if (!u) {
     return card(
       "Uncertainty",
       { id: "uncertainty-card" },
-      h(
-        "p",
-        { class: "empty" },
-        !cal
-          ? "No calibration yet."
-          : cal.refined
-            ? "This refined solve carries no uncertainty estimate."
-            : 'This solve was not refined, so it carries no uncertainty estimate (it comes with the maximum-likelihood refinement, "solver": {"refine": true}, where the daemon has it).',
-      ),
+      h("p", { class: "empty" }, noUncertaintyText(cal)),
     );
   }
   const tu = u.translation.unit || unit;
@@ -734,6 +753,26 @@ function uncertaintyCard(cal, unit) {
   );
 }
 
+// A stop's flag in the stops table (its row's class and its badge): "excluded" (left out of the
+// solves), "outlier" (flagged by the latest solve), or "".
+function stopFlag(pair, residual) {
+  if (pair.excluded) return "excluded";
+  return residual && residual.outlier ? "outlier" : "";
+}
+const FLAG_BADGE_LEVEL = { excluded: "level-muted", outlier: "level-bad" };
+
+// The exclude/include button's label: "…" while its request runs.
+function excludeButtonText(pair, busy) {
+  if (busy) return "…";
+  return pair.excluded ? "Include" : "Exclude";
+}
+
+// "12 stops in the latest solve, 2 flagged as outliers".
+function residualSummary(stopCount, outlierCount) {
+  const flagged = outlierCount ? `${outlierCount} flagged as outliers` : "none flagged";
+  return `${stopCount} stops in the latest solve, ${flagged}`;
+}
+
 function residualCard(s, model, actions, unit) {
   const cal = model.calibration;
   const perPose = new Map(
@@ -763,22 +802,15 @@ function residualCard(s, model, actions, unit) {
   const rows = pairs.map((p) => {
     const r = perPose.get(p.index);
     const busy = model.busy.pose === p.index;
+    const flag = stopFlag(p, r);
     return h(
       "tr",
-      { "data-index": p.index, class: p.excluded ? "excluded" : r && r.outlier ? "outlier" : "" },
+      { "data-index": p.index, class: flag },
       h("td", { class: "num" }, p.index),
       h("td", { class: "mono" }, p.id ?? "—"),
       h("td", { class: "num" }, r ? fmtDeg(r.rotation_deg) : "—"),
       h("td", { class: "num" }, r ? fmtLen(r.translation, unit) : "—"),
-      h(
-        "td",
-        {},
-        p.excluded
-          ? h("span", { class: "badge level-muted" }, "excluded")
-          : r && r.outlier
-            ? h("span", { class: "badge level-bad" }, "outlier")
-            : "",
-      ),
+      h("td", {}, flag ? h("span", { class: `badge ${FLAG_BADGE_LEVEL[flag]}` }, flag) : ""),
       h("td", {}, timeEl(p.received_at)),
       h(
         "td",
@@ -787,14 +819,14 @@ function residualCard(s, model, actions, unit) {
           "button",
           {
             type: "button",
-            class: `btn btn-small ${p.excluded ? "include-btn" : "exclude-btn"} ${r && r.outlier && !p.excluded ? "btn-danger" : ""}`,
+            class: `btn btn-small ${p.excluded ? "include-btn" : "exclude-btn"} ${flag === "outlier" ? "btn-danger" : ""}`,
             disabled: busy || !canWrite,
             onclick: () => actions.setExcluded(p.index, !p.excluded),
             title: p.excluded
               ? "Bring this stop back into the solves"
               : "Leave this stop out of the solves (needs a write token); the session re-solves",
           },
-          busy ? "…" : p.excluded ? "Include" : "Exclude",
+          excludeButtonText(p, busy),
         ),
       ),
     );
@@ -803,13 +835,7 @@ function residualCard(s, model, actions, unit) {
     "Per-stop residuals",
     {
       id: "residual-card",
-      extra: h(
-        "span",
-        { class: "muted" },
-        cal
-          ? `${perPose.size} stops in the latest solve${outliers ? `, ${outliers} flagged as outliers` : ", none flagged"}`
-          : "",
-      ),
+      extra: h("span", { class: "muted" }, cal ? residualSummary(perPose.size, outliers) : ""),
     },
     cal
       ? h(
@@ -917,11 +943,7 @@ function historyCard(model, unit) {
           h("td", { class: "num" }, sv.number),
           h("td", {}, timeEl(sv.created_at)),
           h("td", {}, sv.trigger),
-          h(
-            "td",
-            {},
-            `${METHOD_NAMES[sv.method] || sv.method}${sv.translation_norm ? ` ${sv.translation_norm === "l2" ? "L2" : "L∞"}` : ""}`,
-          ),
+          h("td", {}, solveMethodText(sv)),
           h("td", { class: "num" }, sv.pose_count ?? "—"),
           h("td", { class: "num" }, sv.residuals ? fmtDeg(sv.residuals.rotation_deg?.rms) : "—"),
           h(
@@ -980,8 +1002,9 @@ const ROW_ORDER = [
   "Park–Martin",
   "Refined (ML)",
 ];
+// "IDQ (L2)", "IDQ (L∞)", "Tsai–Lenz": IDQ with each translation norm is a row of its own.
 const methodLabel = (method, norm) =>
-  `${METHOD_NAMES[method] || method}${method === "idq" ? ` (${norm === "l2" ? "L2" : "L∞"})` : ""}`;
+  method === "idq" ? `${methodName(method)} (${normName(norm)})` : methodName(method);
 
 function comparisonRows(model) {
   const rows = new Map();
