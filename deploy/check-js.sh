@@ -20,7 +20,7 @@ status=0
 node_modules/.bin/prettier --check "${files[@]}" || status=1
 node_modules/.bin/eslint --max-warnings=0 "${files[@]}" || status=1
 if [ "$status" -ne 0 ]; then
-  echo "check-js: findings above (node_modules/.bin/prettier --write fixes the formatting)" >&2
+  echo "check-js: findings above (npm run format fixes the formatting; eslint findings need fixing by hand)" >&2
   exit 1
 fi
 echo "check-js: ${#files[@]} files clean (prettier, eslint)"
