@@ -70,7 +70,8 @@ onConnectionChange((conn, detail) => {
   } else if (conn === "unauthorized") {
     showBanner(
       "warn",
-      `The daemon needs an API token${detail ? ` (${detail})` : ""}: enter a token with the read role above.`,
+      `The daemon needs an API token${detail ? ` (${detail})` : ""}: enter a token with the ` +
+        "read role above.",
     );
   } else if (conn === "forbidden") {
     showBanner("warn", `The token's role is too low${detail ? `: ${detail}` : "."}`);
@@ -351,10 +352,11 @@ const actions = {
           if (!(e instanceof ApiError && e.status === 409)) throw e;
         });
       }
-      model.actionMessage = {
-        level: "info",
-        text: `Stop ${index} ${excluded ? "excluded" : "included again"}; ${model.session.auto_solve.enabled ? "the daemon re-solves in the background" : "re-solved"}.`,
-      };
+      const what = excluded ? "excluded" : "included again";
+      const next = model.session.auto_solve.enabled
+        ? "the daemon re-solves in the background"
+        : "re-solved";
+      model.actionMessage = { level: "info", text: `Stop ${index} ${what}; ${next}.` };
     } catch (e) {
       model.actionMessage = {
         level: "bad",

@@ -59,7 +59,8 @@ function progressBlock(s, suggestions) {
     h(
       "p",
       {},
-      `Target (1σ): ${fmtDeg(s.target.rotation_deg)} / ${fmtLen(s.target.translation, s.units.length)}; now ${sigmaText(current)}.`,
+      `Target (1σ): ${fmtDeg(s.target.rotation_deg)} / ` +
+        `${fmtLen(s.target.translation, s.units.length)}; now ${sigmaText(current)}.`,
     ),
     fraction === null
       ? null
@@ -96,7 +97,8 @@ function suggestionsBlock(s, suggestions) {
       "p",
       { class: "muted" },
       suggestions.plan === "default"
-        ? "Default plan around the first stop (no solve yet): rotations of 20–40° about two and three axes."
+        ? "Default plan around the first stop (no solve yet): rotations of 20–40° about two " +
+            "and three axes."
         : "Best first, ranked by the uncertainty of X predicted after the stop.",
     ),
     h(

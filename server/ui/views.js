@@ -267,7 +267,8 @@ function headCard(s, model, actions) {
     [
       "Auto-solve",
       s.auto_solve.enabled
-        ? `on (motions ≥ ${s.auto_solve.min_rotation_deg}°, axes ≥ ${s.auto_solve.min_axis_angle_deg}° apart)`
+        ? `on (motions ≥ ${s.auto_solve.min_rotation_deg}°, axes ≥ ` +
+          `${s.auto_solve.min_axis_angle_deg}° apart)`
         : "off",
     ],
     [
@@ -291,7 +292,8 @@ function headCard(s, model, actions) {
             "span",
             {
               title:
-                "σ3/σ1 of the stacked motion matrix: about sin(φ/2) for two axes φ apart; near 0 means the rotation is poorly determined",
+                "σ3/σ1 of the stacked motion matrix: about sin(φ/2) for two axes φ apart; " +
+                "near 0 means the rotation is poorly determined",
             },
             `conditioning ${fmt(d.conditioning, 3)}`,
           ),
@@ -306,7 +308,8 @@ function headCard(s, model, actions) {
             "span",
             {
               title:
-                "smallest singular value of the stacked (R_A − I): near 0 means the translation is undetermined",
+                "smallest singular value of the stacked (R_A − I): near 0 means the " +
+                "translation is undetermined",
             },
             `translation rank σ ${fmt(d.translation_rank_sv, 3)}`,
           ),
@@ -336,7 +339,8 @@ function headCard(s, model, actions) {
             onclick: () => actions.solveNow(),
             disabled: model.busy.solve || !ready.ready,
             title:
-              "POST /v1/sessions/{id}/solve with the session's settings (needs a write token); recorded in the history",
+              "POST /v1/sessions/{id}/solve with the session's settings (needs a write " +
+              "token); recorded in the history",
           },
           model.busy.solve ? "Solving…" : "Solve now",
         ),
@@ -517,7 +521,8 @@ function observabilityNote(cal, unit) {
     h(
       "p",
       {},
-      `Every robot rotation is about one axis [${axis}] (a four-axis robot, e.g. SCARA), so the data cannot tell the camera's offset along it.`,
+      `Every robot rotation is about one axis [${axis}] (a four-axis robot, e.g. SCARA), so ` +
+        "the data cannot tell the camera's offset along it.",
     ),
     h(
       "p",
@@ -649,7 +654,8 @@ function coverageCard(s, model, f) {
           ? h(
               "p",
               {},
-              `${cov.axes.length} motion axes shown (of ${cov.motionCount} motions; those rotating under ${s.auto_solve.min_rotation_deg}° have no axis).`,
+              `${cov.axes.length} motion axes shown (of ${cov.motionCount} motions; those ` +
+                `rotating under ${s.auto_solve.min_rotation_deg}° have no axis).`,
             )
           : null,
         c && cov.axes.length
@@ -666,7 +672,8 @@ function coverageCard(s, model, f) {
                 "div",
                 {
                   title:
-                    "eigenvalues of the axes' scatter matrix: 1/0/0 = one axis, ½/½/0 = one plane, ⅓ each = all directions alike",
+                    "eigenvalues of the axes' scatter matrix: 1/0/0 = one axis, ½/½/0 = one " +
+                    "plane, ⅓ each = all directions alike",
                 },
                 h("dt", {}, "spread over 3 directions"),
                 h(
@@ -681,7 +688,11 @@ function coverageCard(s, model, f) {
         h(
           "p",
           { class: "muted small" },
-          `Each dot is the rotation axis of one robot motion, in the ${f.axesFrame} frame, folded onto the upper half (an axis is a line) and drawn on Lambert's equal-area projection: the centre is +z, the rim the x-y plane. Colour: rotation angle, blue small to orange ≥ 90°. Empty regions are directions no motion rotates about.`,
+          `Each dot is the rotation axis of one robot motion, in the ${f.axesFrame} frame, ` +
+            "folded onto the upper half (an axis is a line) and drawn on Lambert's equal-area " +
+            "projection: the centre is +z, the rim the x-y plane. Colour: rotation angle, " +
+            "blue small to orange ≥ 90°. Empty regions are directions no motion rotates " +
+            "about.",
         ),
       ),
     ),
@@ -748,7 +759,8 @@ function uncertaintyCard(cal, unit) {
     h(
       "p",
       { class: "muted small" },
-      "From the refinement's covariance: the rotation about X's axes and each translation component; total is the RMS size of the expected error.",
+      "From the refinement's covariance: the rotation about X's axes and each translation " +
+        "component; total is the RMS size of the expected error.",
     ),
   );
 }
@@ -803,6 +815,7 @@ function residualCard(s, model, actions, unit) {
     const r = perPose.get(p.index);
     const busy = model.busy.pose === p.index;
     const flag = stopFlag(p, r);
+    const toggleClass = p.excluded ? "include-btn" : "exclude-btn";
     return h(
       "tr",
       { "data-index": p.index, class: flag },
@@ -819,7 +832,7 @@ function residualCard(s, model, actions, unit) {
           "button",
           {
             type: "button",
-            class: `btn btn-small ${p.excluded ? "include-btn" : "exclude-btn"} ${flag === "outlier" ? "btn-danger" : ""}`,
+            class: `btn btn-small ${toggleClass} ${flag === "outlier" ? "btn-danger" : ""}`,
             disabled: busy || !canWrite,
             onclick: () => actions.setExcluded(p.index, !p.excluded),
             title: p.excluded
@@ -1058,11 +1071,16 @@ function compareCard(s, model, actions, unit) {
     h(
       "p",
       { class: "muted small" },
-      "The stages of the latest calibration (the method's own estimate, and the refined one when the session refines), what a comparison run on this page returned, and the latest solve of each other method in the history, each against the X shown. ",
+      "The stages of the latest calibration (the method's own estimate, and the refined one " +
+        "when the session refines), what a comparison run on this page returned, and the " +
+        "latest solve of each other method in the history, each against the X shown. ",
       h("strong", {}, "Compare methods"),
-      " solves the current stops, unrefined, with CDQ, Tsai–Lenz, Park–Martin and IDQ with both translation norms (and a refined IDQ when the session does not refine) through ",
+      " solves the current stops, unrefined, with CDQ, Tsai–Lenz, Park–Martin and IDQ with " +
+        "both translation norms (and a refined IDQ when the session does not refine) through ",
       h("code", {}, "POST …/solve"),
-      ": each run is recorded in the solve history (trigger manual), and a last solve with the session's own settings keeps the latest calibration the session's method. It needs a write token.",
+      ": each run is recorded in the solve history (trigger manual), and a last solve with " +
+        "the session's own settings keeps the latest calibration the session's method. It " +
+        "needs a write token.",
     ),
     c.error ? h("p", { class: "action-msg level-bad" }, c.error) : null,
     rows.length === 0

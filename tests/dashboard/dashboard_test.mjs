@@ -220,7 +220,7 @@ async function main() {
     page.on("response", (r) => {
       if (r.status() === 304 && r.url().endsWith(`/v1/sessions/${id}`)) notModified++;
     });
-    // Full-page screenshots from the top (the sticky top bar would be drawn at the scroll position).
+    // Full-page screenshots from the top (else the sticky top bar is drawn at the scroll spot).
     const fullShot = async (name) => {
       await page.evaluate(() => window.scrollTo(0, 0));
       await page.screenshot({ path: path.join(shots, name), fullPage: true });
@@ -395,7 +395,8 @@ async function main() {
       const err = Math.max(...M.map((x, i) => Math.abs(x - flat[i])));
       check(
         err < 1e-9,
-        `${v.name} values [${v.values.map((x) => x.toFixed(4)).join(", ")}] parse back to X (max error ${err.toExponential(1)})`,
+        `${v.name} values [${v.values.map((x) => x.toFixed(4)).join(", ")}] parse back to X ` +
+          `(max error ${err.toExponential(1)})`,
       );
     }
     await daemon.api("DELETE", `/v1/sessions/${scratch.id}`);
@@ -435,7 +436,8 @@ async function main() {
     );
     check(
       amber && /Solved, with warnings/.test(banner) && banner.includes(`Stop ${BAD}`),
-      `a solve with flagged stops shows the amber "Solved, with warnings" banner listing them: "${banner.trim().slice(0, 120)}…"`,
+      `a solve with flagged stops shows the amber "Solved, with warnings" banner listing ` +
+        `them: "${banner.trim().slice(0, 120)}…"`,
     );
     await page.click(`[data-testid=stops] tr[data-index="${worst.index}"] .exclude-btn`);
     await waitFor("a re-solve after the exclusion", async () => {
@@ -548,7 +550,8 @@ async function main() {
     );
     check(
       notModified - idle304 >= 2 && kept,
-      `idle polls are conditional (${notModified - idle304} answered 304 in 5 s) and re-render nothing`,
+      `idle polls are conditional (${notModified - idle304} answered 304 in 5 s) and ` +
+        "re-render nothing",
     );
 
     // 9. Disconnected, then recovery.
@@ -567,7 +570,8 @@ async function main() {
     );
     check(
       requests.length > 0 && foreign.length === 0,
-      `all ${requests.length} requests went to the daemon${foreign.length ? ` (not: ${foreign.slice(0, 3).join(", ")})` : ""}`,
+      `all ${requests.length} requests went to the daemon` +
+        (foreign.length ? ` (not: ${foreign.slice(0, 3).join(", ")})` : ""),
     );
     const conditional = requests.filter((u) => u.endsWith(`/v1/sessions/${id}`)).length;
     check(
@@ -577,7 +581,8 @@ async function main() {
     check(
       consoleErrors.filter((e) => !/Failed to load resource|ERR_CONNECTION_REFUSED|net::/.test(e))
         .length === 0,
-      `no script errors${consoleErrors.length ? ` (console: ${consoleErrors.slice(0, 2).join(" | ")})` : ""}`,
+      "no script errors" +
+        (consoleErrors.length ? ` (console: ${consoleErrors.slice(0, 2).join(" | ")})` : ""),
     );
     await daemon.stop();
 
