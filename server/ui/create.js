@@ -56,8 +56,10 @@ export function setUpCreateForm(onCreated) {
     button.disabled = true;
     try {
       const dataset = await readDataset(form.elements.file.files[0]);
+      // namedItem(): `form.elements.length` is the number of controls, not the "length" select.
+      const field = (name) => form.elements.namedItem(name).value.trim();
       const fields = Object.fromEntries(
-        ["name", "configuration", "length", "angle"].map((k) => [k, form.elements[k].value.trim()]),
+        ["name", "configuration", "length", "angle"].map((k) => [k, field(k)]),
       );
       say("Creating the session…");
       const created = await request("POST", "/v1/sessions", { body: sessionBody(fields, dataset) });
