@@ -26,10 +26,9 @@ Result<T> ParseStringField(const json& j, const std::string& path, const char* k
 Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& options) {
   if (!doc.is_object()) return TypeError("", "dataset object", doc);
   for (const auto& [key, value] : doc.items()) {
-    static const char* const kKnown[] = {"configuration", "units",       "pairing",
-                                         "pairs",         "name",        "description",
-                                         "reference_X",   "constraints", "noise",
-                                         "frames"};
+    static const char* const kKnown[] = {
+        "configuration", "units",       "pairing",     "pairs", "name",
+        "description",   "reference_X", "constraints", "noise", "frames"};
     bool known = false;
     for (const char* name : kKnown) known = known || key == name;
     if (!known) {

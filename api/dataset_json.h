@@ -20,8 +20,8 @@
 #include <string_view>
 #include <vector>
 
-#include "api/noise_json.h"
 #include "api/frames.h"
+#include "api/noise_json.h"
 #include "api/pose_json.h"
 #include "api/units.h"
 #include "solver/four_axis.h"

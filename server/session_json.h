@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/noise_json.h"
 #include "api/frames.h"
+#include "api/noise_json.h"
 #include "api/pose_repairs.h"
 #include "server/drift.h"
 #include "solver/degeneracy.h"

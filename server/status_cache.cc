@@ -1,9 +1,9 @@
 #include "server/status_cache.h"
 
 #include "server/session_solver.h"
-#include "server/suggestions.h"
 #include "server/solved_model.h"
 #include "server/stored_repairs.h"
+#include "server/suggestions.h"
 
 namespace handeye::server {
 

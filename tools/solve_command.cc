@@ -14,8 +14,8 @@
 
 #include "api/calibration_json.h"
 #include "api/dataset_json.h"
-#include "api/noise_json.h"
 #include "api/frames.h"
+#include "api/noise_json.h"
 #include "solver/calibrate.h"
 
 namespace handeye {
