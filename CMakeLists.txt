@@ -14,6 +14,9 @@ set(HANDEYE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,und
 option(HANDEYE_BUILD_TESTS "Build the test suite" ON)
 option(HANDEYE_BUILD_BENCH "Build the benchmarks" ON)
 option(HANDEYE_FUZZ "Build the libFuzzer targets (clang)" OFF)
+# About half of a translation unit's compile time here is parsing Eigen, nlohmann/json and
+# GoogleTest; precompiled, each is parsed once per library (once for all the tests).
+option(HANDEYE_PRECOMPILED_HEADERS "Precompile the heavy third-party headers" ON)
 
 add_library(handeye_warnings INTERFACE)
 target_compile_options(handeye_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -22,19 +25,32 @@ target_compile_options(handeye_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
                        # Clang take any length, the 65536 of -Wpedantic is a portability note.
                        -Wno-overlength-strings)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  # GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105329).
-  target_compile_options(handeye_warnings INTERFACE -Wno-restrict)
+  # GCC 12 reports false -Wrestrict, -Wstringop-overflow and -Warray-bounds positives inside
+  # std::string's inlined memcpy at -O3 (GCC bugs 105329, 105651), more often with precompiled
+  # headers; ASan checks the real bounds at run time.
+  target_compile_options(handeye_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow
+                         -Wno-array-bounds)
 endif()
 if(HANDEYE_WERROR)
   target_compile_options(handeye_warnings INTERFACE -Werror)
 endif()
 if(HANDEYE_SANITIZE)
+  # -O1 with line tables: all the sanitizers' reports need, and under half the compile time of
+  # -O2 -g (full debug info's variable tracking dominates on the large test files).
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
   add_compile_options(-fsanitize=${HANDEYE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${HANDEYE_SANITIZE})
 endif()
 if(HANDEYE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzers in all our code
 endif()
+
+# handeye_precompile(target header...): precompiled headers for a library of several files.
+function(handeye_precompile target)
+  if(HANDEYE_PRECOMPILED_HEADERS)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

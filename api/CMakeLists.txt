@@ -15,6 +15,7 @@ add_library(handeye_api
 target_include_directories(handeye_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_api PUBLIC handeye_solver nlohmann_json::nlohmann_json
                       PRIVATE handeye_warnings)
+handeye_precompile(handeye_api <nlohmann/json.hpp> <Eigen/Dense> <Eigen/Geometry> <string> <vector>)
 
 # The OpenAPI document, embedded: api/openapi.yaml becomes a generated openapi_document.cc
 # (handeye::OpenApiYaml(), api/openapi_document.h), regenerated whenever the YAML changes.

@@ -39,6 +39,8 @@ target_link_libraries(handeye_server
   PUBLIC handeye_api handeye_storage handeye_openapi PkgConfig::HTTPLIB spdlog::spdlog
          nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE OpenSSL::SSL CLI11::CLI11 handeye_warnings)
+handeye_precompile(handeye_server ${PROJECT_SOURCE_DIR}/server/httplib_include.h <nlohmann/json.hpp>
+                   <spdlog/spdlog.h> <Eigen/Dense> <Eigen/Geometry> <string> <vector>)
 
 add_executable(handeyed main.cc)
 target_link_libraries(handeyed PRIVATE handeye_server handeye_warnings)

@@ -32,3 +32,5 @@ add_library(handeye_solver
 target_include_directories(handeye_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP Ceres::ceres
                       handeye_warnings)
+handeye_precompile(handeye_solver <Eigen/Dense> <Eigen/Geometry> <algorithm> <cmath> <optional>
+                   <span> <string> <vector>)

@@ -8,6 +8,11 @@ include(GoogleTest)
 # AddressSanitizer or ThreadSanitizer they run a shortened form (testing::kSanitized in
 # test_support.h); the full form runs in the Release pass.
 add_custom_target(concurrency_tests)
+set(HANDEYE_TEST_DEFINITIONS
+    HANDEYE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    HANDEYE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    HANDEYE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+    HANDEYE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 function(handeye_add_test name)
   cmake_parse_arguments(ARG "CONCURRENCY;SLOW" "" "LIBS" ${ARGN})
   # One label per test: gtest_discover_tests splits a list of labels into separate property
@@ -27,17 +32,28 @@ function(handeye_add_test name)
   endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} handeye_test_support GTest::gtest_main
                         handeye_warnings)
-  target_compile_definitions(${name} PRIVATE
-    HANDEYE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
-    HANDEYE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    HANDEYE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-    HANDEYE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(HANDEYE_PRECOMPILED_HEADERS)
+    target_precompile_headers(${name} REUSE_FROM handeye_test_pch)
+  endif()
+  target_compile_definitions(${name} PRIVATE ${HANDEYE_TEST_DEFINITIONS})
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 ${properties})
 endfunction()
 
 add_library(handeye_test_support INTERFACE)
 target_include_directories(handeye_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handeye_test_support INTERFACE handeye_solver GTest::gtest)
+
+# The precompiled headers every test binary reuses (parsed once instead of once per test): a
+# target of its own with the tests' flags, include paths and definitions.
+add_library(handeye_test_pch OBJECT pch_anchor.cc)
+target_link_libraries(handeye_test_pch PRIVATE handeye_test_support nlohmann_json::nlohmann_json
+                      handeye_warnings)
+target_compile_definitions(handeye_test_pch PRIVATE ${HANDEYE_TEST_DEFINITIONS})
+if(HANDEYE_PRECOMPILED_HEADERS)
+  target_precompile_headers(handeye_test_pch PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>
+                            <Eigen/Dense> <Eigen/Geometry> <algorithm> <chrono> <cmath>
+                            <filesystem> <map> <string> <thread> <vector>)
+endif()
 
 handeye_add_test(geometry_test geometry_test.cc)
 handeye_add_test(solver_accuracy_test solver_accuracy_test.cc)
