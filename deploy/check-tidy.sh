@@ -1,14 +1,12 @@
 #!/usr/bin/env bash
-# Runs clang-tidy (.clang-tidy) over the project's own C++ sources in BUILD_DIR/compile_commands.json
-# (default build; configured by deploy/build.sh), one process per core; fails on any finding.
+# Runs clang-tidy (.clang-tidy) over the project's own C++ sources, one process per core; fails on
+# any finding. It configures BUILD_DIR (default build-tidy) without precompiled headers: clang
+# cannot read GCC's, and clang-tidy only needs the compile commands, so nothing is built.
 # Arguments: file name patterns (regular expressions) to check only those, e.g. 'solver/'.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BUILD_DIR=${BUILD_DIR:-build}
-if [ ! -f "$BUILD_DIR/compile_commands.json" ]; then
-  echo "no $BUILD_DIR/compile_commands.json: run ./deploy/build.sh first" >&2
-  exit 1
-fi
+BUILD_DIR=${BUILD_DIR:-build-tidy}
+cmake -S . -B "$BUILD_DIR" -DHANDEYE_PRECOMPILED_HEADERS=OFF >/dev/null
 # The project's sources: what git tracks, not generated files (the embedded UI and OpenAPI) or
 # the fuzz targets (clang-only flags).
 mapfile -t files < <(git ls-files '*.cc' | grep -v '^tests/fuzz/' | grep -E "${1:-.}")
