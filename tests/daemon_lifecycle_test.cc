@@ -250,7 +250,9 @@ TEST(DaemonLifecycleTest, BurstOf200PosesGivesAtMostFiveSolves) {
   for (std::thread& t : writers) t.join();
   const auto ingested = std::chrono::steady_clock::now();
   ASSERT_EQ(failures, 0);
-  const HttpReply calibration = daemon.WaitForCalibration(id, 200, 20s);
+  // The refined solve of 200 stops takes well under a second in Release; under ThreadSanitizer on
+  // a loaded 2-core machine it took over 20 s, so the allowance is generous there.
+  const HttpReply calibration = daemon.WaitForCalibration(id, 200, kSanitized ? 90s : 20s);
   ASSERT_EQ(calibration.status, 200) << calibration.body;
   EXPECT_TRUE(PosesNear(PoseFromMatrixJson(calibration.doc["X"]["matrix"]), run.X, 1e-8, 1e-8));
   std::this_thread::sleep_for(200ms);
