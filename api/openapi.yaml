@@ -26,7 +26,9 @@ info:
     - **eye_to_hand** (camera fixed, target on the flange): `X` is `T_base_cam`, and `Y` is
       `T_flange_target`; `inv(G_i) X C_i = Y`.
     - Motions are built from two stops i < j: all pairs i < j (`pairing: all`, the default) or only
-      consecutive stops (`pairing: consecutive`).
+      consecutive stops (`pairing: consecutive`). Beyond 60 stops `all` forms an informative
+      selection instead, at most 12 n motions from n stops (docs/conventions.md "Motions"), so that a
+      solve's cost stays linear in the stops.
 
     ## Rotations and units
 

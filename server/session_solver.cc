@@ -44,7 +44,6 @@ CalibrationOptions OptionsFor(const storage::Session& session,
                                  : TranslationNorm::kLinf;
   options.thresholds.min_rotation_deg = session.spec.auto_solve.min_rotation_deg;
   options.thresholds.min_axis_angle_deg = session.spec.auto_solve.min_axis_angle_deg;
-  options.max_all_pairs_motions = kDefaultMaxAllPairsMotions;
   options.refine = settings.refine;
   options.axis_constraint = ConstraintOf(settings, session.spec.length_unit);
   const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
@@ -54,8 +53,7 @@ CalibrationOptions OptionsFor(const storage::Session& session,
 
 Diagnostics Readiness(const storage::Session& session, const SolverInput& input) {
   const CalibrationOptions options = OptionsFor(session, session.spec.solver);
-  const std::vector<Motion> motions = FormMotions(input.pairs, options.configuration,
-                                                  EffectivePairing(input.pairs.size(), options));
+  const std::vector<Motion> motions = CalibrationMotions(input.pairs, options);
   const std::vector<Motion> usable = UsableMotions(motions, options.thresholds);
   return DiagnosePairs(input.pairs, usable, static_cast<int>(motions.size()), options.configuration,
                        options.thresholds);

@@ -4,6 +4,7 @@ add_library(handeye_solver
   geometry.cc
   dual_quaternion.cc
   motions.cc
+  motion_selection.cc
   simulation.cc
   scara_simulation.cc
   motion_quaternions.cc

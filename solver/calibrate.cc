@@ -26,12 +26,14 @@ Result<HandEyeEstimate> SolveHandEye(std::span<const Motion> motions, Method met
   return Error::InvalidInput("/method", "unknown method");
 }
 
-Pairing EffectivePairing(std::size_t stops, const CalibrationOptions& options) {
-  if (options.pairing == Pairing::kAll && options.max_all_pairs_motions > 0 &&
-      MotionCount(stops, Pairing::kAll) > options.max_all_pairs_motions) {
-    return Pairing::kConsecutive;
+std::vector<Motion> CalibrationMotions(std::span<const PosePair> pairs,
+                                       const CalibrationOptions& options) {
+  if (options.pairing == Pairing::kAll && pairs.size() > options.all_pairs_max_stops) {
+    return FormMotions(
+        pairs, options.configuration,
+        SelectInformativePairs(pairs, options.configuration, options.thresholds.min_rotation_deg));
   }
-  return options.pairing;
+  return FormMotions(pairs, options.configuration, options.pairing);
 }
 
 namespace {
@@ -77,8 +79,7 @@ FixedAxisTranslation FixedAxisFor(const Observability& observability) {
 
 Result<Calibration> Calibrate(std::span<const PosePair> pairs, const CalibrationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const Pairing pairing = EffectivePairing(pairs.size(), options);
-  const std::vector<Motion> motions = FormMotions(pairs, options.configuration, pairing);
+  const std::vector<Motion> motions = CalibrationMotions(pairs, options);
   const std::vector<Motion> usable = UsableMotions(motions, options.thresholds);
 
   Calibration calibration;
@@ -97,13 +98,6 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
     calibration.diagnostics.warnings.push_back(
         "the constraint along the rotation axis was ignored: the motions rotate about several "
         "axes and determine X completely");
-  }
-  if (pairing != options.pairing) {
-    calibration.options.pairing = pairing;
-    calibration.diagnostics.warnings.push_back(
-        std::to_string(pairs.size()) + " stops would give " +
-        std::to_string(MotionCount(pairs.size(), Pairing::kAll)) +
-        " all-pairs motions: solved with consecutive pairs");
   }
 
   Result<HandEyeEstimate> estimate =

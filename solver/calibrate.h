@@ -10,6 +10,7 @@
 
 #include "solver/degeneracy.h"
 #include "solver/hand_eye.h"
+#include "solver/motion_selection.h"
 #include "solver/motions.h"
 #include "solver/refine.h"
 #include "solver/residuals.h"
@@ -17,20 +18,16 @@
 
 namespace handeye {
 
-// The cap on all-pairs motions that the daemon and `handeye solve` both apply (about 320 stops):
-// beyond it a session or dataset is solved on consecutive pairs, since all pairs grow
-// quadratically in time and memory (3,000 stops: 4.5 million motions, minutes and gigabytes).
-inline constexpr std::size_t kDefaultMaxAllPairsMotions = 50000;
-
 struct CalibrationOptions {
   Configuration configuration = Configuration::kEyeInHand;
   Pairing pairing = Pairing::kAll;
   Method method = Method::kIdq;
   TranslationNorm translation_norm = TranslationNorm::kLinf;
   UsabilityThresholds thresholds;
-  // When all-pairs pairing would form more motions than this, consecutive pairs are used instead
-  // (with a warning): all pairs grow quadratically with the stops. 0: no limit.
-  std::size_t max_all_pairs_motions = 0;
+  // All-pairs pairing forms every i < j pair up to this many stops and, beyond, the informative
+  // selection of solver/motion_selection.h (at most kPartnersPerStop motions per stop): all pairs
+  // grow quadratically with the stops. The CLI and the daemon both keep the default.
+  std::size_t all_pairs_max_stops = kAllPairsMaxStops;
   // Maximum-likelihood refinement of the closed form over the absolute poses (solver/refine.h):
   // robust stage, outlier flags, uncertainty. Its X is then the one served; the closed form stays
   // in `estimates`. When the refinement fails, the closed form is served with a warning.
@@ -41,8 +38,10 @@ struct CalibrationOptions {
   AxisConstraint axis_constraint;
 };
 
-// The pairing Calibrate uses for `stops` stops under `options` (see max_all_pairs_motions).
-Pairing EffectivePairing(std::size_t stops, const CalibrationOptions& options);
+// The motions Calibrate forms from `pairs` under `options` (pairing, all_pairs_max_stops), before
+// the usability filter; the daemon's readiness check forms the same.
+std::vector<Motion> CalibrationMotions(std::span<const PosePair> pairs,
+                                       const CalibrationOptions& options);
 
 // One method's X with the summary of its residuals (the "estimates" of the calibration document).
 struct StageEstimate {

@@ -1,5 +1,7 @@
 #include "solver/motions.h"
 
+#include <cassert>
+
 namespace handeye {
 
 namespace {
@@ -29,6 +31,19 @@ std::vector<Motion> FormMotions(std::span<const PosePair> pairs, Configuration c
     for (int j = i + 1; j < last; ++j) {
       motions.push_back(MakeMotion(pairs[i], pairs[j], i, j, configuration));
     }
+  }
+  return motions;
+}
+
+std::vector<Motion> FormMotions(std::span<const PosePair> pairs, Configuration configuration,
+                                std::span<const StopPair> stop_pairs) {
+  std::vector<Motion> motions;
+  motions.reserve(stop_pairs.size());
+  for (const StopPair& p : stop_pairs) {
+    assert(0 <= p.i && p.i < p.j && p.j < static_cast<int>(pairs.size()) &&
+           "stop pair out of order");
+    motions.push_back(MakeMotion(pairs[static_cast<std::size_t>(p.i)],
+                                 pairs[static_cast<std::size_t>(p.j)], p.i, p.j, configuration));
   }
   return motions;
 }

@@ -1,6 +1,7 @@
 // Pose pairs and the relative motions A X = X B formed from them (docs/conventions.md "Motions").
 #pragma once
 
+#include <compare>
 #include <span>
 #include <vector>
 
@@ -36,6 +37,18 @@ struct Motion {
 
 std::vector<Motion> FormMotions(std::span<const PosePair> pairs, Configuration configuration,
                                 Pairing pairing);
+
+// Two stops by their positions in a span of pose pairs, i < j.
+struct StopPair {
+  int i = 0;
+  int j = 0;
+  friend bool operator==(const StopPair&, const StopPair&) = default;
+  friend auto operator<=>(const StopPair&, const StopPair&) = default;
+};
+
+// The motions of the given stop pairs (each i < j < pairs.size()), in their order.
+std::vector<Motion> FormMotions(std::span<const PosePair> pairs, Configuration configuration,
+                                std::span<const StopPair> stop_pairs);
 
 // Y_i for one stop given X: eye-in-hand G_i X C_i (= T_base_target), eye-to-hand inv(G_i) X C_i
 // (= T_flange_target).

@@ -57,6 +57,7 @@ endif()
 
 handeye_add_test(geometry_test geometry_test.cc)
 handeye_add_test(solver_accuracy_test solver_accuracy_test.cc)
+handeye_add_test(motion_selection_test motion_selection_test.cc)
 handeye_add_test(pose_forms_test pose_forms_test.cc LIBS handeye_api)
 handeye_add_test(idq_reference_test idq_reference_test.cc)
 handeye_add_test(pose_json_test pose_json_test.cc LIBS handeye_api)

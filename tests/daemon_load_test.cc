@@ -298,9 +298,9 @@ std::string SettledState(const Daemon& daemon, const std::string& id,
 }
 
 // The sessions of the load, created on `daemon`: IDQ (L∞) on consecutive pairs, auto-solve on,
-// without the maximum-likelihood refinement. The default all-pairs pairing forms up to 50 000
-// motions per readiness check near 316 stops, and refining 2000 stops takes seconds per solve:
-// either would time the solver and the readiness diagnosis rather than the daemon's handling of
+// without the maximum-likelihood refinement. Refining 2000 stops takes seconds per solve, and
+// all pairs up to 60 stops (then the selected motions) cost more per readiness check: either
+// would time the solver and the readiness diagnosis rather than the daemon's handling of
 // concurrent requests.
 ::testing::AssertionResult CreateSessions(const Daemon& daemon,
                                           std::vector<LoadSession>& sessions) {

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "rounded_json.h"
+#include "solver/motion_selection.h"
 #include "solver/pose_forms.h"
 #include "solver/simulation.h"
 #include "test_support.h"
@@ -144,10 +145,10 @@ INSTANTIATE_TEST_SUITE_P(BothConfigurations, EveryForm,
                          ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
                          testing::ConfigurationName());
 
-// The daemon's cap on all-pairs motions (issue 11 item 9): 330 stops would form 54,285 motions
-// (3,000 stops: 4.5 million, minutes and gigabytes); the CLI solves on consecutive pairs, as the
-// daemon does, and says so.
-TEST(SolveCommand, ManyStopsAreSolvedOnConsecutivePairsLikeTheDaemon) {
+// Beyond kAllPairsMaxStops stops (issue 18) the CLI, like the daemon, solves on the informative
+// selection of at most kPartnersPerStop motions per stop (330 stops: not 54,285 all-pairs motions)
+// as the default, not as a fallback: no warning, the pairing still "all".
+TEST(SolveCommand, ManyStopsAreSolvedOnSelectedMotionsLikeTheDaemon) {
   Rng rng(8);
   RunScenario scenario;
   scenario.stops = 330;
@@ -158,9 +159,10 @@ TEST(SolveCommand, ManyStopsAreSolvedOnConsecutivePairsLikeTheDaemon) {
   const CommandRun result =
       RunSolve(DatasetDocument(run, Configuration::kEyeInHand, Matrix).dump(), options);
   ASSERT_EQ(result.status, 0) << result.err;
-  EXPECT_EQ(result.document["motion_count"], 329);
-  EXPECT_NE(result.document["diagnostics"]["warnings"].dump().find("consecutive pairs"),
-            std::string::npos)
+  EXPECT_LE(result.document["motion_count"].get<int>(), kPartnersPerStop * 330);
+  EXPECT_GT(result.document["motion_count"].get<int>(), 330);
+  EXPECT_EQ(result.document["pairing"], "all");
+  EXPECT_EQ(result.document["diagnostics"]["warnings"], json::array())
       << result.document["diagnostics"]["warnings"];
   EXPECT_TRUE(testing::PosesNear(PoseFromDocument(result.document["X"]), run.X, 1e-8, 1e-8));
 }

@@ -131,7 +131,6 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
     return kExitBadInput;
   }
   ApplyNoiseSpec(noise, calibration_options.refinement);
-  calibration_options.max_all_pairs_motions = kDefaultMaxAllPairsMotions;  // as the daemon
   Result<Calibration> calibration = Calibrate(dataset->pairs, calibration_options);
   if (!calibration) {
     const Error& e = calibration.error();
