@@ -2,6 +2,10 @@
 add_executable(solver_bench solver_bench.cc)
 target_link_libraries(solver_bench PRIVATE handeye_solver benchmark::benchmark handeye_warnings)
 
+# Simulated dataset documents of any size, for timing `handeye solve` at scale (bench/scale_bench.sh).
+add_executable(scale_dataset scale_dataset.cc)
+target_link_libraries(scale_dataset PRIVATE handeye_solver handeye_warnings)
+
 # Generator of tests/data/opencv_reference.json (OpenCV's calibrateHandEye on fixed simulated runs).
 # Built only where OpenCV happens to be installed; the fixture it writes is checked in, so the
 # cross-check test itself needs no OpenCV.
