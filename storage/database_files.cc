@@ -27,6 +27,12 @@ bool SameFile(const std::string& a, const std::string& b) {
          sa.st_ino == sb.st_ino;
 }
 
+Status BackupOverwritesDatabase(const std::string& db, const std::string& out,
+                                const std::string& written, const std::string& file) {
+  return Status::Invalid("refusing to back up " + db + " to " + out + ": " + written + " is " +
+                         file + " itself (the copy would destroy the database)");
+}
+
 Status CheckBackupTarget(const std::string& db, const std::string& out) {
   // SQLite names the -wal and -shm after the database path with its symlinks resolved; both
   // spellings are checked.
@@ -36,8 +42,7 @@ Status CheckBackupTarget(const std::string& db, const std::string& out) {
   for (const std::string& written : {out, out + ".partial"}) {
     for (const std::string& file : protected_files) {
       if (SameFile(written, file)) {
-        return Status::Invalid("refusing to back up " + db + " to " + out + ": " + written +
-                               " is " + file + " itself (the copy would destroy the database)");
+        return BackupOverwritesDatabase(db, out, written, file);
       }
     }
   }

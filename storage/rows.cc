@@ -36,8 +36,9 @@ std::optional<std::string> OptionalText(const SQLite::Column& column) {
 
 std::string EncodePose(const Pose& T) {
   std::array<double, 16> rows;
+  std::size_t i = 0;  // row-major: rows[4 * r + c]
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) rows[static_cast<std::size_t>(4 * r + c)] = T.matrix()(r, c);
+    for (int c = 0; c < 4; ++c) rows[i++] = T.matrix()(r, c);
   }
   std::string blob(kPoseBytes, '\0');
   std::memcpy(blob.data(), rows.data(), kPoseBytes);
@@ -51,8 +52,9 @@ Pose DecodePose(const void* data, int size) {
   std::array<double, 16> rows;
   std::memcpy(rows.data(), data, kPoseBytes);
   Pose T;
+  std::size_t i = 0;  // row-major: rows[4 * r + c]
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = rows[static_cast<std::size_t>(4 * r + c)];
+    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = rows[i++];
   }
   return T;
 }
