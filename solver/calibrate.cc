@@ -60,7 +60,7 @@ Result<HandEyeEstimate> SolveFourAxis(std::span<const Motion> usable,
   warnings.push_back(std::string("solved with the four-axis closed form instead of ") +
                      MethodName(options.method));
   if (!calibration.observability.complete) {
-    warnings.push_back(
+    warnings.emplace_back(
         "X's translation along the rotation axis is not determined by four-axis data and was set "
         "to 0: give constraints.x_translation_along_axis (the camera's offset along the axis) or "
         "constraints.y_translation_along_axis (the target's) to complete X");
@@ -95,7 +95,7 @@ Result<Calibration> Calibrate(std::span<const PosePair> pairs, const Calibration
   }
   const bool one_axis = calibration.diagnostics.one_axis;
   if (!one_axis && options.axis_constraint.kind != AxisConstraint::Kind::kNone) {
-    calibration.diagnostics.warnings.push_back(
+    calibration.diagnostics.warnings.emplace_back(
         "the constraint along the rotation axis was ignored: the motions rotate about several "
         "axes and determine X completely");
   }
