@@ -32,7 +32,7 @@ IdqRotation IdqRealPart(std::span<const MotionDualQuats> motions) {
 
 IdqTranslationSystem BuildIdqTranslationSystem(std::span<const MotionDualQuats> motions,
                                                const QuatWxyz& q) {
-  const Eigen::Index n = static_cast<Eigen::Index>(motions.size());
+  const auto n = static_cast<Eigen::Index>(motions.size());
   IdqTranslationSystem system{ComplementBasis(q), Eigen::MatrixXd(4 * n, 3),
                               Eigen::VectorXd(4 * n)};
   for (Eigen::Index i = 0; i < n; ++i) {

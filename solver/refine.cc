@@ -39,7 +39,7 @@ double Median(std::vector<double> values) {
 
 // σ² factor from the median stop (robust to a minority of gross errors).
 double RobustScale2(const std::vector<double>& chi2) {
-  const double n = static_cast<double>(chi2.size());
+  const auto n = static_cast<double>(chi2.size());
   const double leverage = std::max(0.25, 1.0 - 2.0 / n);
   return std::max(Median(chi2) / (kChi2Median6 * leverage), 1e-12);
 }
@@ -114,7 +114,7 @@ NoiseMode ChooseNoiseMode(const RefineOptions& options, std::size_t kept) {
 FitStatistics ConvergeNoise(const Linearisation& lin, const RefineOptions& options,
                             const NoiseEstimationPlan& plan, NoiseModel& noise, int* count) {
   for (int inner = 0; inner < options.max_noise_iterations; ++inner) {
-    const FitStatistics stats = WeightedFit(lin, WeightsFor(noise));
+    FitStatistics stats = WeightedFit(lin, WeightsFor(noise));  // not const: returned by move
     if (!stats.ok) return stats;
     ++*count;
     if (UpdateNoise(noise, options.noise, plan, stats.weighted_ss, stats.redundancy) <

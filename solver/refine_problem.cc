@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "solver/axis_manifold.h"
 
@@ -144,9 +145,13 @@ Matrix6d BlockProjector(const ProblemData& data, bool of_y) {
 
 }  // namespace
 
-Stage::Stage(const ProblemData& data, State& state, const std::vector<bool>& use, const Weights& w,
+Stage::Stage(const ProblemData& data, State& state, std::vector<bool> use, const Weights& w,
              double cauchy_a)
-    : data_(data), state_(state), use_(use), w_(w), problem_(std::make_unique<ceres::Problem>()) {
+    : data_(data),
+      state_(state),
+      use_(std::move(use)),
+      w_(w),
+      problem_(std::make_unique<ceres::Problem>()) {
   const std::size_t n = data.pairs.size();
   costs_.assign(n, nullptr);
   whitening_.assign(n, Matrix6d::Identity());
@@ -254,7 +259,7 @@ void SerialCorrelation(const std::vector<Eigen::Matrix<double, kEivResiduals, 1>
   const double alpha = 4 * rho * rho / std::pow((1 - rho) * (1 + rho), 2);
   const auto lags = static_cast<std::size_t>(
       std::clamp(std::floor(1.1447 * std::cbrt(alpha * static_cast<double>(n))), 1.0,
-                 static_cast<double>(n / 2)));
+                 std::floor(0.5 * static_cast<double>(n))));
   Matrix12d meat = Matrix12d::Zero();
   for (std::size_t s = 0; s < n; ++s) meat += g[s] * g[s].transpose();
   for (std::size_t l = 1; l <= lags; ++l) {
@@ -361,7 +366,7 @@ FitStatistics WeightedFit(const Linearisation& lin, const Weights& w) {
         eiv ? Eigen::Matrix<double, kEivResiduals, 12>(t.white.A - t.white.B * t.K.transpose())
             : t.white.A;
     residuals.push_back(v);
-    scores.push_back(D.transpose() * v);
+    scores.emplace_back(D.transpose() * v);
     if (!eiv) continue;
     // Hat matrix diagonal: D S⁻¹ Dᵀ + B N_ee⁻¹ Bᵀ.
     const Eigen::Matrix<double, kEivResiduals, 12> DS = D * out.covariance;

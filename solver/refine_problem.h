@@ -234,7 +234,7 @@ FitStatistics WeightedFit(const Linearisation& lin, const Weights& w);
 class Stage {
  public:
   // cauchy_a > 0: Cauchy loss of that scale (whitened norm units).
-  Stage(const ProblemData& data, State& state, const std::vector<bool>& use, const Weights& w,
+  Stage(const ProblemData& data, State& state, std::vector<bool> use, const Weights& w,
         double cauchy_a);
   void SetWeights(const Weights& w);  // the weighted form re-linearises its whitening here
   // Returns whether the solution is usable; adds the iterations taken to *iterations.

@@ -43,7 +43,7 @@ Summary Summarize(std::span<const double> values) {
     sum_sq += v * v;
     s.max = std::max(s.max, v);
   }
-  const double n = static_cast<double>(values.size());
+  const auto n = static_cast<double>(values.size());
   s.mean = sum / n;
   s.rms = std::sqrt(sum_sq / n);
   return s;

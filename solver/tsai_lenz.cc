@@ -21,7 +21,7 @@ Eigen::Matrix3d RotationFromModifiedRodrigues(const Eigen::Vector3d& P) {
 
 Result<HandEyeEstimate> SolveTsaiLenz(std::span<const Motion> motions) {
   const std::vector<MotionDualQuats> dual_quats = NormalisedMotionDualQuats(motions);
-  const Eigen::Index n = static_cast<Eigen::Index>(dual_quats.size());
+  const auto n = static_cast<Eigen::Index>(dual_quats.size());
   Eigen::MatrixXd lhs(3 * n, 3);
   Eigen::VectorXd rhs(3 * n);
   for (Eigen::Index i = 0; i < n; ++i) {

@@ -17,15 +17,15 @@ Eigen::Matrix3d AxisAngleZ(double angle) {
 
 }  // namespace
 
-ViewGeometry ViewOf(const Pose& C) {
+ViewGeometry ViewOf(const Pose& T_cam_target) {
   ViewGeometry g;
-  const Eigen::Vector3d t = C.translation();
+  const Eigen::Vector3d t = T_cam_target.translation();
   g.distance_m = t.norm();
   g.off_axis_deg =
       g.distance_m > 0 ? RadToDeg(std::acos(std::clamp(t.z() / g.distance_m, -1.0, 1.0))) : 0.0;
-  const Eigen::Vector3d target_z = C.linear().col(2);
+  const Eigen::Vector3d target_z = T_cam_target.linear().col(2);
   g.tilt_deg = RadToDeg(std::acos(std::clamp(std::abs(target_z.z()), 0.0, 1.0)));
-  const Eigen::Vector3d target_x = C.linear().col(0);
+  const Eigen::Vector3d target_x = T_cam_target.linear().col(0);
   g.roll_deg = RadToDeg(std::atan2(target_x.y(), target_x.x()));
   return g;
 }
@@ -41,9 +41,9 @@ DistanceRange ResolveDistance(const ViewSettings& view, std::span<const Pose> ca
   return {view.min_distance_m.value_or(0.8 * median), view.max_distance_m.value_or(1.25 * median)};
 }
 
-bool InView(const Pose& C, const ViewSettings& view, const DistanceRange& distance,
+bool InView(const Pose& T_cam_target, const ViewSettings& view, const DistanceRange& distance,
             double reference_roll_deg) {
-  const ViewGeometry g = ViewOf(C);
+  const ViewGeometry g = ViewOf(T_cam_target);
   if (g.off_axis_deg > view.max_off_axis_deg || g.tilt_deg > view.max_tilt_deg) return false;
   if (g.distance_m < distance.min_m || g.distance_m > distance.max_m) return false;
   if (view.max_roll_deg) {
@@ -53,12 +53,12 @@ bool InView(const Pose& C, const ViewSettings& view, const DistanceRange& distan
   return true;
 }
 
-bool InWorkspace(const Pose& G, const Workspace& workspace) {
-  const Eigen::Vector3d p = G.translation();
+bool InWorkspace(const Pose& T_base_flange, const Workspace& workspace) {
+  const Eigen::Vector3d p = T_base_flange.translation();
   return (p.array() >= workspace.min.array()).all() && (p.array() <= workspace.max.array()).all();
 }
 
-int TargetZSign(const Pose& C) { return C.linear()(2, 2) >= 0 ? 1 : -1; }
+int TargetZSign(const Pose& T_cam_target) { return T_cam_target.linear()(2, 2) >= 0 ? 1 : -1; }
 
 namespace {
 
