@@ -21,16 +21,8 @@ const char* ConfigurationJsonName(Configuration c) {
   return c == Configuration::kEyeInHand ? "eye_in_hand" : "eye_to_hand";
 }
 
-class DaemonIntakeTest : public ::testing::TestWithParam<Configuration> {
+class DaemonIntakeTest : public SharedDaemonTest<::testing::TestWithParam<Configuration>> {
  protected:
-  static void SetUpTestSuite() {
-    daemon_ = std::make_unique<Daemon>();
-    ASSERT_TRUE(daemon_->Start({"--durability", "normal"}));
-  }
-  static void TearDownTestSuite() {
-    EXPECT_EQ(daemon_->Stop(SIGTERM), 0) << daemon_->Log();
-    daemon_.reset();
-  }
   static std::string NewSession(Configuration configuration) {
     return daemon_->CreateSession({{"name", "intake"},
                                    {"configuration", ConfigurationJsonName(configuration)},
@@ -50,9 +42,7 @@ class DaemonIntakeTest : public ::testing::TestWithParam<Configuration> {
     }
     return doc;
   }
-  static std::unique_ptr<Daemon> daemon_;
 };
-std::unique_ptr<Daemon> DaemonIntakeTest::daemon_;
 
 TEST_P(DaemonIntakeTest, RoundedPosesAreRepairedAndReported) {
   const SimulatedRun run = Run(GetParam(), 11);
