@@ -294,13 +294,13 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
       ->capture_default_str();
   app.add_option("--header-timeout", config.header_timeout_s,
                  "Seconds from a request's first byte until its headers must be complete (408 "
-                 "beyond; plain HTTP only)")
+                 "beyond; over HTTPS too)")
       ->envname("HANDEYE_HEADER_TIMEOUT")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--request-timeout", config.request_timeout_s,
                  "Seconds from a request's first byte until all of it, body included, must have "
-                 "arrived (408 beyond; plain HTTP only)")
+                 "arrived (408 beyond; over HTTPS too)")
       ->envname("HANDEYE_REQUEST_TIMEOUT")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
