@@ -3,6 +3,7 @@ add_library(handeye_api
   units.cc
   pose_json.cc
   pose_repairs.cc
+  stream_json.cc
   frames.cc
   calibration_export.cc
   dataset_json.cc

@@ -11,6 +11,11 @@ add_library(handeye_server
   deadline_stream.cc
   handlers_ops.cc
   handlers_poses.cc
+  handlers_streams.cc
+  intake.cc
+  stream_settings.cc
+  stream_solver.cc
+  stream_view.cc
   handlers_sessions.cc
   handlers_solves.cc
   handlers_verifications.cc

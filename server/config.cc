@@ -86,6 +86,8 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
         config->solve_max_delay_ms = value.get<int>();
       else if (key == "max_pairs_per_session")
         config->max_pairs_per_session = value.get<std::int64_t>();
+      else if (key == "max_stream_samples")
+        config->max_stream_samples = value.get<std::int64_t>();
       else if (key == "body_limit_bytes")
         config->body_limit_bytes = value.get<std::size_t>();
       else if (key == "pose_tolerance")
@@ -201,6 +203,7 @@ std::string ValidateServerConfig(const ServerConfig& config) {
     return "solve delays must not be negative";
   }
   if (config.max_pairs_per_session < 1) return "max_pairs_per_session must be at least 1";
+  if (config.max_stream_samples < 1) return "max_stream_samples must be at least 1";
   if (!(config.pose_tolerance >= 0 && config.pose_tolerance < 0.5)) {
     return "pose-tolerance must be from 0 to 0.5";
   }
@@ -242,7 +245,8 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
   app.add_option("--config", config.config_file,
                  "JSON config file (keys: listen, db, "
                  "log_format, log_level, threads, solver_threads, solve_settle_ms, "
-                 "solve_max_delay_ms, max_pairs_per_session, body_limit_bytes, pose_tolerance, "
+                 "solve_max_delay_ms, max_pairs_per_session, max_stream_samples, body_limit_bytes, "
+                 "pose_tolerance, "
                  "read_timeout_s, header_timeout_s, request_timeout_s, write_timeout_s, "
                  "keep_alive_max, max_connections_per_client, allowed_hosts, durability, "
                  "insecure, tls_cert, "
@@ -277,6 +281,11 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
   app.add_option("--max-pairs-per-session", config.max_pairs_per_session,
                  "Pose pairs a session may hold (409 session-full beyond)")
       ->envname("HANDEYE_MAX_PAIRS_PER_SESSION")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-stream-samples", config.max_stream_samples,
+                 "Samples each stream of a stream session may hold (409 session-full beyond)")
+      ->envname("HANDEYE_MAX_STREAM_SAMPLES")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--body-limit", config.body_limit_bytes,

@@ -30,6 +30,7 @@ struct ServerConfig {
   int solve_settle_ms = 100;     // an auto-solve waits this long after the latest pose...
   int solve_max_delay_ms = 800;  // ...but no longer than this after the first one waiting
   std::int64_t max_pairs_per_session = 20000;  // 409 session-full beyond
+  std::int64_t max_stream_samples = 200000;    // per stream of a stream session (500 Hz, 400 s)
   std::size_t body_limit_bytes = 8u << 20;
   double pose_tolerance = 1e-3;  // max |RᵀR - I|, | |q| - 1 | repaired at intake (422 beyond)
   int read_timeout_s = 10;       // per wait for request bytes (cpp-httplib's read timeout)

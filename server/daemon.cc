@@ -40,9 +40,10 @@ void DaemonContext::BackgroundSolve(const std::string& session_id) {
   if (!status->diagnostics.ready) {
     // Not ready yet: say why, without bumping the revision when nothing changed. Under 3 stops
     // the session is simply collecting; from 3 on, the motions so far cannot fix X.
-    const SessionState state = status->pose_count - status->excluded_count < 3
-                                   ? SessionState::kCollecting
-                                   : SessionState::kDegenerate;
+    // Streams that do not overlap yet are still being collected.
+    const bool collecting = session->spec.intake == storage::Intake::kStream ||
+                            status->pose_count - status->excluded_count < 3;
+    const SessionState state = collecting ? SessionState::kCollecting : SessionState::kDegenerate;
     if (session->state != state || session->state_reason != status->diagnostics.reason) {
       store->UpdateSessionState(session_id, state, status->diagnostics.reason, session->revision);
     }

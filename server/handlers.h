@@ -22,6 +22,12 @@ void PostPoses(DaemonContext& ctx, const Request& req, Response& res,
 void ListPoses(DaemonContext& ctx, const Request& req, Response& res);
 void PatchPose(DaemonContext& ctx, const Request& req, Response& res);
 
+// Streams of stream sessions (handlers_streams.cc); the stream is the route's second match.
+void PostStreamSamples(DaemonContext& ctx, const Request& req, Response& res,
+                       const httplib::ContentReader& content);
+void ListStreamSamples(DaemonContext& ctx, const Request& req, Response& res);
+void GetStreams(DaemonContext& ctx, const Request& req, Response& res);
+
 // Solves (handlers_solves.cc)
 void PostSolve(DaemonContext& ctx, const Request& req, Response& res);
 void GetCalibration(DaemonContext& ctx, const Request& req, Response& res);

@@ -164,6 +164,7 @@ int main(int argc, char** argv) {
   // Reads are short, so 16 connections (each with its page cache) serve many more HTTP workers.
   store_options.reader_connections = std::min(config->threads, 16);
   store_options.max_pairs_per_session = config->max_pairs_per_session;
+  store_options.max_samples_per_stream = config->max_stream_samples;
   const std::filesystem::path db_dir = std::filesystem::path(config->db_path).parent_path();
   if (!db_dir.empty()) {
     std::error_code ignored;

@@ -52,6 +52,11 @@ std::vector<Route> RouteTable() {
       {"GET", session + "/poses", "/v1/sessions/{id}/poses", Role::kRead, ListPoses},
       {"PATCH", session + "/poses/" + kNumber, "/v1/sessions/{id}/poses/{index}", Role::kWrite,
        PatchPose},
+      {"POST", session + "/streams/(robot|camera)", "/v1/sessions/{id}/streams/{stream}",
+       Role::kWrite, nullptr, PostStreamSamples},
+      {"GET", session + "/streams/(robot|camera)", "/v1/sessions/{id}/streams/{stream}",
+       Role::kRead, ListStreamSamples},
+      {"GET", session + "/streams", "/v1/sessions/{id}/streams", Role::kRead, GetStreams},
       {"POST", session + "/solve", "/v1/sessions/{id}/solve", Role::kWrite, PostSolve},
       {"GET", session + "/calibration", "/v1/sessions/{id}/calibration", Role::kRead,
        GetCalibration},
@@ -87,7 +92,8 @@ bool IsPublic(const std::string& label) {
 
 // One path segment against one segment of a route label: a literal, or a parameter with the
 // same character rules as the route's regex ({id}: [A-Za-z0-9_-]{1,64}; {index}, {n}: 1 to 18
-// digits; {file}: name.ext). Hand-written so the per-request check costs no regex.
+// digits; {stream}: robot or camera; {file}: name.ext). Hand-written so the per-request check costs
+// no regex.
 bool SegmentMatches(std::string_view segment, std::string_view pattern) {
   auto all_of = [&](auto ok, std::string_view text) {
     for (char ch : text) {
@@ -102,6 +108,7 @@ bool SegmentMatches(std::string_view segment, std::string_view pattern) {
     return !segment.empty() && segment.size() <= 18 &&
            all_of([](unsigned char ch) { return std::isdigit(ch) != 0; }, segment);
   }
+  if (pattern == "{stream}") return segment == "robot" || segment == "camera";
   if (pattern == "{file}") {
     const auto dot = segment.rfind('.');
     if (dot == std::string_view::npos || dot == 0 || dot > 64) return false;

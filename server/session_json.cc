@@ -9,6 +9,7 @@
 #include "api/pose_json.h"
 #include "server/guidance_settings.h"
 #include "server/http_util.h"
+#include "server/stream_settings.h"
 
 namespace handeye::server {
 
@@ -132,10 +133,10 @@ NoiseSpec SolverNoise(const storage::SolverSettings& settings, LengthUnit unit) 
 
 Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   if (!body.is_object()) return TypeError("", "object", body);
-  if (auto e = UnknownKey(
-          body, "",
-          {"name", "configuration", "units", "pairing", "solver", "auto_solve", "target", "view",
-           "workspace", "robot_format", "verification_alpha", "constraints", "frames"})) {
+  if (auto e = UnknownKey(body, "",
+                          {"name", "configuration", "units", "pairing", "solver", "auto_solve",
+                           "target", "view", "workspace", "robot_format", "verification_alpha",
+                           "constraints", "frames", "time_offset_s", "stream"})) {
     return *e;
   }
   storage::SessionSpec spec;
@@ -160,10 +161,18 @@ Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   if (body.contains("pairing")) {
     std::string pairing;
     if (auto e = ReadString(body, "", "pairing", &pairing)) return *e;
-    Result<Pairing> p = ParsePairing(pairing);
-    if (!p) return Invalid("/pairing", p.error().message);
-    spec.pairing = *p;
+    if (pairing == "stream") {
+      spec.intake = storage::Intake::kStream;  // the samples it uses form all pairs
+    } else {
+      Result<Pairing> p = ParsePairing(pairing);
+      if (!p) {
+        return Invalid("/pairing", "unknown pairing '" + pairing +
+                                       "': expected \"all\", \"consecutive\" or \"stream\"");
+      }
+      spec.pairing = *p;
+    }
   }
+  if (auto e = ReadStreamSettings(body, &spec)) return *e;
   if (body.contains("solver")) {
     if (auto e = ReadSolverSettings(body["solver"], "/solver", &spec.solver)) return *e;
   }
@@ -214,41 +223,43 @@ json SessionToJson(const storage::Session& s, const SessionStatus& status) {
   const Diagnostics& d = status.diagnostics;
   json warnings = d.warnings;
   if (status.repairs.count > 0) warnings.push_back(PoseRepairWarning(status.repairs));
-  json doc = {{"id", s.id},
-              {"name", s.spec.name},
-              {"configuration", storage::ConfigurationName(s.spec.configuration)},
-              {"units", {{"length", s.spec.length_unit}, {"angle", s.spec.angle_unit}}},
-              {"pairing", storage::PairingName(s.spec.pairing)},
-              {"solver",
-               {{"method", s.spec.solver.method},
-                {"translation_norm", s.spec.solver.translation_norm},
-                {"refine", s.spec.solver.refine},
-                {"noise", NoiseSpecToJson(SolverNoise(s.spec.solver, LengthUnit::kMetre),
-                                          LengthUnit::kMetre)}}},
-              {"auto_solve",
-               {{"enabled", s.spec.auto_solve.enabled},
-                {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},
-                {"min_axis_angle_deg", s.spec.auto_solve.min_axis_angle_deg}}},
-              {"constraints", ConstraintsJsonOf(s.spec.solver)},
-              {"frames", FramesToJson(SessionFrames(s))},
-              {"pose_count", status.pose_count},
-              {"excluded_count", status.excluded_count},
-              {"motion_count", d.motion_count},
-              {"usable_motion_count", d.usable_motion_count},
-              {"state", storage::SessionStateName(s.state)},
-              {"state_reason", s.state_reason},
-              {"readiness", {{"ready", d.ready}, {"reason", d.reason}}},
-              {"diagnostics",
-               {{"conditioning", d.conditioning},
-                {"max_axis_angle_deg", d.max_axis_angle_deg},
-                {"translation_rank_sv", d.translation_rank_sv},
-                {"repaired_poses", PoseRepairsJson(status.repairs)},
-                {"warnings", warnings}}},
-              {"latest_solve", status.latest_solve},
-              {"solve_count", s.solve_count},
-              {"revision", s.revision},
-              {"created_at", FormatTime(s.created_at_ms)},
-              {"updated_at", FormatTime(s.updated_at_ms)}};
+  json doc = {
+      {"id", s.id},
+      {"name", s.spec.name},
+      {"configuration", storage::ConfigurationName(s.spec.configuration)},
+      {"units", {{"length", s.spec.length_unit}, {"angle", s.spec.angle_unit}}},
+      {"pairing", s.spec.intake == storage::Intake::kStream ? std::string_view("stream")
+                                                            : storage::PairingName(s.spec.pairing)},
+      {"solver",
+       {{"method", s.spec.solver.method},
+        {"translation_norm", s.spec.solver.translation_norm},
+        {"refine", s.spec.solver.refine},
+        {"noise",
+         NoiseSpecToJson(SolverNoise(s.spec.solver, LengthUnit::kMetre), LengthUnit::kMetre)}}},
+      {"auto_solve",
+       {{"enabled", s.spec.auto_solve.enabled},
+        {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},
+        {"min_axis_angle_deg", s.spec.auto_solve.min_axis_angle_deg}}},
+      {"constraints", ConstraintsJsonOf(s.spec.solver)},
+      {"frames", FramesToJson(SessionFrames(s))},
+      {"pose_count", status.pose_count},
+      {"excluded_count", status.excluded_count},
+      {"motion_count", d.motion_count},
+      {"usable_motion_count", d.usable_motion_count},
+      {"state", storage::SessionStateName(s.state)},
+      {"state_reason", s.state_reason},
+      {"readiness", {{"ready", d.ready}, {"reason", d.reason}}},
+      {"diagnostics",
+       {{"conditioning", d.conditioning},
+        {"max_axis_angle_deg", d.max_axis_angle_deg},
+        {"translation_rank_sv", d.translation_rank_sv},
+        {"repaired_poses", PoseRepairsJson(status.repairs)},
+        {"warnings", warnings}}},
+      {"latest_solve", status.latest_solve},
+      {"solve_count", s.solve_count},
+      {"revision", s.revision},
+      {"created_at", FormatTime(s.created_at_ms)},
+      {"updated_at", FormatTime(s.updated_at_ms)}};
   const LengthUnit unit = ParseLengthUnit(s.spec.length_unit).ok()
                               ? *ParseLengthUnit(s.spec.length_unit)
                               : LengthUnit::kMetre;
@@ -260,6 +271,7 @@ json SessionToJson(const storage::Session& s, const SessionStatus& status) {
     doc["readiness"]["reason"] =
         "about " + std::to_string(*status.more_stops) + " more stops to reach the target";
   }
+  if (s.spec.intake == storage::Intake::kStream) doc["stream"] = StreamSettingsJson(s);
   doc["drift"] = {
       {"state", DriftStateName(status.drift.state)},
       {"since", status.drift.since_ms ? json(FormatTime(*status.drift.since_ms)) : json(nullptr)}};

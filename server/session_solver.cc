@@ -11,6 +11,7 @@
 #include "server/session_json.h"
 #include "server/solved_model.h"
 #include "server/stored_repairs.h"
+#include "server/stream_solver.h"
 
 namespace handeye::server {
 
@@ -134,22 +135,39 @@ storage::StoreResult<SolveOutcome> SolveAndRecord(
   auto marked = store.UpdateSessionState(id, SessionState::kSolving, "", std::nullopt);
   if (!marked) return marked.status();
   // From here on, every path takes the session out of `solving`.
-  auto read = store.GetSessionPairs(id);  // the pairs and the revision they are at, one snapshot
-  if (!read) {
-    return RecordFailure(store, id, "the pairs could not be read: " + read.status().ToString(),
-                         read.status());
-  }
-  const storage::Session& session = read->session;
-  TestPauseAfterRead(trigger, session);
-  const storage::SolverSettings chosen = settings.value_or(session.spec.solver);
+  storage::Session session;
   SolveOutcome outcome;
-  SolverInput input = ToSolverInput(read->pairs);
-  input.repairs = StoredPoseRepairs(read->pairs, SessionUnits(session));
-  try {
-    outcome = SolveSession(session, input, chosen);
-  } catch (const std::exception& e) {  // std::bad_alloc on a huge session, a JSON error
-    outcome.state = SessionState::kFailed;
-    outcome.reason = std::string("the solve stopped: ") + e.what();
+  const auto solve_guarded = [&](const auto& solve) {
+    try {
+      outcome = solve();
+    } catch (const std::exception& e) {  // std::bad_alloc on a huge session, a JSON error
+      outcome.state = SessionState::kFailed;
+      outcome.reason = std::string("the solve stopped: ") + e.what();
+    }
+  };
+  storage::SolverSettings chosen;
+  if (marked->spec.intake == storage::Intake::kStream) {
+    auto read = store.GetSessionStreams(id);  // both streams and their revision, one snapshot
+    if (!read) {
+      return RecordFailure(store, id, "the streams could not be read: " + read.status().ToString(),
+                           read.status());
+    }
+    session = read->session;
+    TestPauseAfterRead(trigger, session);
+    chosen = settings.value_or(session.spec.solver);
+    solve_guarded([&] { return SolveStreamSession(*read, chosen); });
+  } else {
+    auto read = store.GetSessionPairs(id);  // the pairs and the revision they are at, one snapshot
+    if (!read) {
+      return RecordFailure(store, id, "the pairs could not be read: " + read.status().ToString(),
+                           read.status());
+    }
+    session = read->session;
+    TestPauseAfterRead(trigger, session);
+    chosen = settings.value_or(session.spec.solver);
+    SolverInput input = ToSolverInput(read->pairs);
+    input.repairs = StoredPoseRepairs(read->pairs, SessionUnits(session));
+    solve_guarded([&] { return SolveSession(session, input, chosen); });
   }
   if (outcome.state == SessionState::kSolved) {
     storage::NewSolve solve;

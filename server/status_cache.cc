@@ -3,6 +3,7 @@
 #include "server/session_solver.h"
 #include "server/solved_model.h"
 #include "server/stored_repairs.h"
+#include "server/stream_solver.h"
 #include "server/suggestions.h"
 
 namespace handeye::server {
@@ -35,14 +36,21 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Get(storage::Store& stor
 
 storage::StoreResult<SessionStatus> SessionStatusCache::Compute(storage::Store& store,
                                                                 const storage::Session& session) {
-  auto pairs = store.GetPairs(session.id);
-  if (!pairs) return pairs.status();
-  const SolverInput input = ToSolverInput(*pairs);
   SessionStatus status;
-  status.pose_count = static_cast<std::int64_t>(pairs->size());
-  status.excluded_count = input.excluded;
-  status.diagnostics = Readiness(session, input);
-  status.repairs = StoredPoseRepairs(*pairs, SessionUnits(session));
+  if (session.spec.intake == storage::Intake::kStream) {
+    auto streams = store.GetSessionStreams(session.id);
+    if (!streams) return streams.status();
+    status.pose_count = static_cast<std::int64_t>(streams->camera.size());
+    status.diagnostics = StreamReadiness(*streams);
+  } else {
+    auto pairs = store.GetPairs(session.id);
+    if (!pairs) return pairs.status();
+    const SolverInput input = ToSolverInput(*pairs);
+    status.pose_count = static_cast<std::int64_t>(pairs->size());
+    status.excluded_count = input.excluded;
+    status.diagnostics = Readiness(session, input);
+    status.repairs = StoredPoseRepairs(*pairs, SessionUnits(session));
+  }
   auto latest = store.LatestSolve(session.id);
   if (!latest) return latest.status();
   status.latest_solve = *latest ? SolveSummaryJson(**latest) : nlohmann::json(nullptr);

@@ -10,7 +10,9 @@ add_library(handeye_storage
   rows.cc
   schema.cc
   sqlite_error.cc
+  session_rows.cc
   sqlite_pairs.cc
+  sqlite_streams.cc
   sqlite_store.cc
 )
 target_include_directories(handeye_storage PUBLIC ${PROJECT_SOURCE_DIR})

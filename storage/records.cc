@@ -14,6 +14,8 @@ constexpr std::array<std::string_view, 7> kStateNames = {
 constexpr std::array<std::string_view, 2> kTriggerNames = {"auto", "manual"};
 constexpr std::array<std::string_view, 2> kConfigurationNames = {"eye_in_hand", "eye_to_hand"};
 constexpr std::array<std::string_view, 2> kPairingNames = {"all", "consecutive"};
+constexpr std::array<std::string_view, 2> kIntakeNames = {"pairs", "stream"};
+constexpr std::array<std::string_view, 2> kStreamKindNames = {"robot", "camera"};
 
 template <typename Enum, std::size_t N>
 std::string_view NameOf(const std::array<std::string_view, N>& names, Enum value) {
@@ -47,6 +49,15 @@ std::optional<Configuration> ParseConfiguration(std::string_view name) {
 std::string_view PairingName(Pairing pairing) { return NameOf(kPairingNames, pairing); }
 std::optional<Pairing> ParsePairing(std::string_view name) {
   return Parse<Pairing>(kPairingNames, name);
+}
+
+std::string_view IntakeName(Intake intake) { return NameOf(kIntakeNames, intake); }
+std::optional<Intake> ParseIntake(std::string_view name) {
+  return Parse<Intake>(kIntakeNames, name);
+}
+std::string_view StreamKindName(StreamKind kind) { return NameOf(kStreamKindNames, kind); }
+std::optional<StreamKind> ParseStreamKind(std::string_view name) {
+  return Parse<StreamKind>(kStreamKindNames, name);
 }
 
 const char* StorageErrorName(StorageError code) {

@@ -44,6 +44,17 @@ std::optional<Configuration> ParseConfiguration(std::string_view name);
 std::string_view PairingName(Pairing pairing);  // "all" | "consecutive"
 std::optional<Pairing> ParsePairing(std::string_view name);
 
+// What a session takes (issue 16): pose pairs, or two unsynchronised streams of timed samples
+// (the API's `"pairing": "stream"`), time-aligned by the solve.
+enum class Intake { kPairs, kStream };
+std::string_view IntakeName(Intake intake);  // "pairs" | "stream"
+std::optional<Intake> ParseIntake(std::string_view name);
+
+// The two streams of a stream session: the robot's T_base_flange, the camera's T_cam_target.
+enum class StreamKind { kRobot, kCamera };
+std::string_view StreamKindName(StreamKind kind);  // "robot" | "camera"
+std::optional<StreamKind> ParseStreamKind(std::string_view name);
+
 // The session's default solver choice (schema SolverSettings in api/openapi.yaml), as the API
 // spells it.
 struct SolverSettings {
@@ -67,7 +78,8 @@ struct SessionSpec {
   Configuration configuration = Configuration::kEyeInHand;
   std::string length_unit = "m";
   std::string angle_unit = "rad";
-  Pairing pairing = Pairing::kAll;
+  Pairing pairing = Pairing::kAll;  // stream sessions form all pairs of the samples they use
+  Intake intake = Intake::kPairs;
   SolverSettings solver;
   AutoSolveSettings auto_solve;
 };
@@ -79,6 +91,8 @@ struct Session {
   std::string state_reason;  // why the state is what it is, for a person ("needs 2 more motions")
   std::int64_t pair_count = 0;   // pairs stored, excluded ones included; the next pair's index
   std::int64_t solve_count = 0;  // solves stored; the latest solve's number
+  std::int64_t robot_sample_count = 0;  // stream sessions: samples stored per stream
+  std::int64_t camera_sample_count = 0;
   std::int64_t created_at_ms = 0;
   std::int64_t updated_at_ms = 0;
   // Starts at 1 and grows by one on every change to the session, its pairs or its solves (the HTTP
@@ -134,6 +148,30 @@ struct AppendOutcome {
   int duplicates = 0;         // pairs acknowledged but not stored
   std::int64_t revision = 0;  // the session's revision after the batch
   std::optional<PairConflict> conflict;
+};
+
+// One timed sample of a stream as handed to AppendStreamSamples. A stream holds at most one sample
+// per time: a resent sample (same `t_s`, same pose within kSamePoseTolerance) is a duplicate, a
+// different pose at a stored time a conflict.
+struct NewStreamSample {
+  double t_s = 0.0;           // on the sender's clock, seconds; finite
+  std::string received_json;  // the sample exactly as received (a JSON object)
+  Pose pose;                  // canonical, metres: T_base_flange (robot), T_cam_target (camera)
+};
+
+struct StreamSampleRecord {
+  std::int64_t index = 0;  // 0-based arrival order within its stream, dense
+  double t_s = 0.0;
+  std::string received_json;
+  Pose pose;
+  std::int64_t received_at_ms = 0;
+};
+
+// A stream session and both its streams (each in time order), read in one snapshot.
+struct SessionStreams {
+  Session session;
+  std::vector<StreamSampleRecord> robot;
+  std::vector<StreamSampleRecord> camera;
 };
 
 // A solve to record; the store assigns its number and time.

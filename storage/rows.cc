@@ -63,9 +63,11 @@ const char* const kSessionColumns =
     "id, name, configuration, length_unit, angle_unit, pairing, solver_method, "
     "solver_translation_norm, solver_refine, solver_options, auto_solve_enabled, "
     "auto_solve_min_rotation_deg, auto_solve_min_axis_angle_deg, state, state_reason, pair_count, "
-    "solve_count, created_at_ms, updated_at_ms, revision";
+    "solve_count, created_at_ms, updated_at_ms, revision, intake, robot_sample_count, "
+    "camera_sample_count";
 const char* const kPairColumns =
     "idx, client_id, received, t_base_flange, t_cam_target, excluded, received_at_ms";
+const char* const kStreamSampleColumns = "idx, t, received, pose, received_at_ms";
 const char* const kSolveColumns =
     "number, solve_trigger, method, options, calibration, created_at_ms, read_revision, stale";
 
@@ -92,6 +94,9 @@ Session ReadSession(const SQLite::Statement& row) {
   s.created_at_ms = row.getColumn(17).getInt64();
   s.updated_at_ms = row.getColumn(18).getInt64();
   s.revision = row.getColumn(19).getInt64();
+  s.spec.intake = ParseOrThrow(&ParseIntake, row.getColumn(20).getString(), "intake");
+  s.robot_sample_count = row.getColumn(21).getInt64();
+  s.camera_sample_count = row.getColumn(22).getInt64();
   return s;
 }
 
@@ -107,6 +112,17 @@ PairRecord ReadPair(const SQLite::Statement& row) {
   p.excluded = row.getColumn(5).getInt() != 0;
   p.received_at_ms = row.getColumn(6).getInt64();
   return p;
+}
+
+StreamSampleRecord ReadStreamSample(const SQLite::Statement& row) {
+  StreamSampleRecord sample;
+  sample.index = row.getColumn(0).getInt64();
+  sample.t_s = row.getColumn(1).getDouble();
+  sample.received_json = row.getColumn(2).getString();
+  const SQLite::Column pose = row.getColumn(3);
+  sample.pose = DecodePose(pose.getBlob(), pose.getBytes());
+  sample.received_at_ms = row.getColumn(4).getInt64();
+  return sample;
 }
 
 SolveRecord ReadSolve(const SQLite::Statement& row) {

@@ -21,12 +21,14 @@ std::string EncodePose(const Pose& T);
 Pose DecodePose(const void* data, int size);
 
 // Column lists for SELECTs whose rows the Read* functions below decode, in this order.
-extern const char* const kSessionColumns;  // from `sessions`
-extern const char* const kPairColumns;     // from `pairs`
-extern const char* const kSolveColumns;    // from `solves`
+extern const char* const kSessionColumns;       // from `sessions`
+extern const char* const kPairColumns;          // from `pairs`
+extern const char* const kStreamSampleColumns;  // from `stream_samples`
+extern const char* const kSolveColumns;         // from `solves`
 
 Session ReadSession(const SQLite::Statement& row);
 PairRecord ReadPair(const SQLite::Statement& row);
+StreamSampleRecord ReadStreamSample(const SQLite::Statement& row);
 SolveRecord ReadSolve(const SQLite::Statement& row);
 
 // The session with public id `id`, if there is one.

@@ -93,7 +93,30 @@ ALTER TABLE solves ADD COLUMN read_revision INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE solves ADD COLUMN stale INTEGER NOT NULL DEFAULT 0 CHECK (stale IN (0, 1));
 )sql";
 
-constexpr std::array<std::string_view, kSchemaVersion> kMigrations = {kV1, kV2, kV3, kV4};
+// Version 5: stream sessions (issue 16). `intake` says what a session takes: pose pairs, or two
+// unsynchronised streams of timed samples (robot T_base_flange, camera T_cam_target), each
+// sample keyed by its stream and its time on the sender's clock (`t`, seconds); `idx` is the
+// arrival order within the stream. Existing sessions take pairs.
+constexpr std::string_view kV5 = R"sql(
+ALTER TABLE sessions ADD COLUMN intake TEXT NOT NULL DEFAULT 'pairs'
+  CHECK (intake IN ('pairs', 'stream'));
+ALTER TABLE sessions ADD COLUMN robot_sample_count INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sessions ADD COLUMN camera_sample_count INTEGER NOT NULL DEFAULT 0;
+CREATE TABLE stream_samples (
+  session_seq INTEGER NOT NULL REFERENCES sessions (seq) ON DELETE CASCADE,
+  stream TEXT NOT NULL CHECK (stream IN ('robot', 'camera')),
+  idx INTEGER NOT NULL,
+  t REAL NOT NULL,
+  received TEXT NOT NULL
+    CHECK (CASE WHEN json_valid(received) THEN json_type(received) = 'object' ELSE 0 END),
+  pose BLOB NOT NULL CHECK (length(pose) = 128),
+  received_at_ms INTEGER NOT NULL,
+  PRIMARY KEY (session_seq, stream, idx)
+) WITHOUT ROWID;
+CREATE UNIQUE INDEX stream_samples_by_time ON stream_samples (session_seq, stream, t);
+)sql";
+
+constexpr std::array<std::string_view, kSchemaVersion> kMigrations = {kV1, kV2, kV3, kV4, kV5};
 
 }  // namespace
 

@@ -16,7 +16,7 @@ class Database;
 
 namespace handeye::storage {
 
-inline constexpr int kSchemaVersion = 4;
+inline constexpr int kSchemaVersion = 5;
 
 // The SQL of migration `to` (1 <= to <= kSchemaVersion): from version to - 1 to version to.
 std::string_view MigrationSql(int to);

@@ -7,6 +7,7 @@
 
 #include "storage/connection.h"
 #include "storage/rows.h"
+#include "storage/session_rows.h"
 #include "storage/sqlite_store.h"
 #include "storage/sqlite_store_access.h"
 
@@ -27,58 +28,6 @@ std::optional<SessionCounters> FindCounters(Connection& db, const std::string& i
   if (!query->executeStep()) return std::nullopt;
   return SessionCounters{query->getColumn(0).getInt64(), query->getColumn(1).getInt64(),
                          query->getColumn(2).getInt64(), query->getColumn(3).getInt64()};
-}
-
-// Marks the session changed: one more revision, updated now. Returns the new revision.
-std::int64_t Touch(Connection& db, std::int64_t seq) {
-  CachedStatement update = db.Prepare(R"sql(
-      UPDATE sessions SET revision = revision + 1, updated_at_ms = ? WHERE seq = ?
-      RETURNING revision)sql");
-  update->bind(1, NowMs());
-  update->bind(2, seq);
-  update->executeStep();
-  return update->getColumn(0).getInt64();
-}
-
-std::int64_t Revision(Connection& db, std::int64_t seq) {
-  CachedStatement query = db.Prepare("SELECT revision FROM sessions WHERE seq = ?");
-  query->bind(1, seq);
-  query->executeStep();
-  return query->getColumn(0).getInt64();
-}
-
-// Records that the session's pairs changed at `revision` (solves that read an older one are stale).
-void MarkPairsChanged(Connection& db, std::int64_t seq, std::int64_t revision) {
-  CachedStatement update = db.Prepare("UPDATE sessions SET pairs_revision = ? WHERE seq = ?");
-  update->bind(1, revision);
-  update->bind(2, seq);
-  update->exec();
-}
-
-Status NoSession(const std::string& id) { return Status::NotFound("no session '" + id + "'"); }
-
-Status CheckPage(int limit, const std::optional<std::int64_t>& after, const std::string& cursor) {
-  if (!after) return Status::Invalid("malformed cursor '" + cursor + "'");
-  if (limit < 1 || limit > kMaxPageSize) return Status::Invalid("limit out of [1, 1000]");
-  return Status::Ok();
-}
-
-// Reads up to `limit` rows of `query` with `read`; when a further row exists, the cursor names the
-// key (column `key_column`) of the last row kept.
-template <typename T>
-Page<T> CollectPage(SQLite::Statement& query, int limit, T (*read)(const SQLite::Statement&),
-                    int key_column) {
-  Page<T> page;
-  std::int64_t last_key = 0;
-  while (query.executeStep()) {
-    if (static_cast<int>(page.items.size()) == limit) {
-      page.next_cursor = MakeCursor(last_key);
-      break;
-    }
-    page.items.push_back(read(query));
-    last_key = query.getColumn(key_column).getInt64();
-  }
-  return page;
 }
 
 // What a pair of a batch repeats: a stored pair (its index), an earlier pair of the batch (its

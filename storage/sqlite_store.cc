@@ -256,8 +256,8 @@ StoreResult<Session> SqliteStore::CreateSession(const SessionSpec& spec) {
         INSERT INTO sessions (id, name, configuration, length_unit, angle_unit, pairing,
           solver_method, solver_translation_norm, solver_refine, solver_options, auto_solve_enabled,
           auto_solve_min_rotation_deg, auto_solve_min_axis_angle_deg, state, created_at_ms,
-          updated_at_ms, revision)
-        VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'collecting', ?, ?, 1))sql");
+          updated_at_ms, revision, intake)
+        VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'collecting', ?, ?, 1, ?))sql");
     int column = 0;
     insert->bind(++column, id);
     insert->bind(++column, spec.name);
@@ -274,6 +274,7 @@ StoreResult<Session> SqliteStore::CreateSession(const SessionSpec& spec) {
     insert->bind(++column, spec.auto_solve.min_axis_angle_deg);
     insert->bind(++column, now);
     insert->bind(++column, now);
+    insert->bind(++column, std::string(IntakeName(spec.intake)));
     insert->exec();
     return *LoadSession(db, id);
   });

@@ -93,6 +93,14 @@ class SqliteStore final : public Store {
   StoreResult<PairRecord> SetExcluded(const std::string& session_id, std::int64_t index,
                                       bool excluded) override;
 
+  StoreResult<AppendOutcome> AppendStreamSamples(
+      const std::string& session_id, StreamKind stream,
+      const std::vector<NewStreamSample>& samples) override;
+  StoreResult<Page<StreamSampleRecord>> ListStreamSamples(const std::string& session_id,
+                                                          StreamKind stream, int limit,
+                                                          const std::string& cursor) override;
+  StoreResult<SessionStreams> GetSessionStreams(const std::string& session_id) override;
+
   StoreResult<SolveRecord> AddSolve(const std::string& session_id, const NewSolve& solve) override;
   StoreResult<SolveRecord> GetSolve(const std::string& session_id, std::int64_t number) override;
   StoreResult<Page<SolveRecord>> ListSolves(const std::string& session_id, int limit,

@@ -74,6 +74,26 @@ class Store {
   virtual StoreResult<PairRecord> SetExcluded(const std::string& session_id, std::int64_t index,
                                               bool excluded) = 0;
 
+  // --- Stream samples (issue 16; sessions whose intake is kStream)
+
+  // Stores a batch of one stream's samples atomically, with the next dense indices of that
+  // stream. A sample at a time the stream already holds (or that an earlier sample of the batch
+  // has) with the same pose is a duplicate (`items` give the existing index); with another pose a
+  // conflict: nothing is stored and `conflict` names it (its `client_id` is the time, as text).
+  // kInvalid for a non-finite time or pose or a received_json that is not a JSON object; kConflict
+  // when the session takes pairs; kSessionFull when the stream would pass
+  // StoreOptions::max_samples_per_stream. A batch with new samples counts as a change of the
+  // session's pairs (stale solves).
+  virtual StoreResult<AppendOutcome> AppendStreamSamples(
+      const std::string& session_id, StreamKind stream,
+      const std::vector<NewStreamSample>& samples) = 0;
+  // In index (arrival) order.
+  virtual StoreResult<Page<StreamSampleRecord>> ListStreamSamples(const std::string& session_id,
+                                                                  StreamKind stream, int limit,
+                                                                  const std::string& cursor) = 0;
+  // The session and both streams in time order, one snapshot: the input of a stream solve.
+  virtual StoreResult<SessionStreams> GetSessionStreams(const std::string& session_id) = 0;
+
   // --- Solves
 
   // Appends a solve with the next number (and the state change it carries, if any). Stale solves
@@ -145,6 +165,8 @@ struct StoreOptions {
   std::int64_t max_page_count = 0;
   // Pairs a session may hold (AppendPairs fails with kSessionFull beyond); 0: no limit.
   std::int64_t max_pairs_per_session = 0;
+  // Samples one stream of a stream session may hold (kSessionFull beyond); 0: no limit.
+  std::int64_t max_samples_per_stream = 0;
 };
 
 // Opens (creating if allowed) the SQLite database at `path`, applies forward schema migrations,

@@ -89,6 +89,7 @@ if(HANDEYE_OPENCV_CORE_INCLUDE AND HANDEYE_OPENCV_CORE_LIBRARY)
                              ${HANDEYE_OPENCV_CORE_INCLUDE})
 endif()
 handeye_add_test(storage_test storage_test.cc LIBS handeye_storage)
+handeye_add_test(storage_streams_test storage_streams_test.cc LIBS handeye_storage)
 handeye_add_test(storage_open_test storage_open_test.cc LIBS handeye_storage SQLite::SQLite3
                  CONCURRENCY)
 # The crash test kills storage_crash_child again and again (HANDEYE_BINARY_DIR/tests/...).
@@ -136,6 +137,7 @@ target_link_libraries(daemon_tls_test PRIVATE OpenSSL::SSL)
 handeye_add_daemon_test(daemon_integrity_test CONCURRENCY)
 handeye_add_daemon_test(daemon_intake_test)
 target_compile_definitions(daemon_intake_test PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
+handeye_add_daemon_test(daemon_streams_test)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm

@@ -80,6 +80,14 @@ struct HttpReply {
     }
     return ::testing::AssertionSuccess();
   }
+  // The same, with an error at JSON pointer `path` in its `errors`.
+  ::testing::AssertionResult IsProblem(int expected_status, const std::string& path) const {
+    if (::testing::AssertionResult problem = IsProblem(expected_status); !problem) return problem;
+    for (const json& error : doc.value("errors", json::array())) {
+      if (error.value("path", "") == path) return ::testing::AssertionSuccess();
+    }
+    return ::testing::AssertionFailure() << "no error at " << path << "; body: " << body;
+  }
 };
 
 inline HttpReply ToReply(const httplib::Result& result) {
