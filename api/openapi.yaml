@@ -113,6 +113,8 @@ tags:
     description: Calibration sessions and their live status.
   - name: poses
     description: Pose pairs received for a session.
+  - name: streams
+    description: Unsynchronised robot and camera streams of a stream session, time-aligned by the solve.
   - name: solves
     description: Solving and the calibration history.
   - name: guidance
@@ -454,6 +456,139 @@ paths:
           $ref: '#/components/responses/ServiceUnavailable'
         '507':
           $ref: '#/components/responses/InsufficientStorage'
+
+  /v1/sessions/{id}/streams/{stream}:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+      - $ref: '#/components/parameters/Stream'
+    post:
+      tags: [streams]
+      operationId: addStreamSamples
+      summary: Add timed samples to a stream session's robot or camera stream
+      description: |
+        For sessions created with `"pairing": "stream"` (issue 16): the robot's poses
+        (`T_base_flange`, e.g. 100-500 Hz) and the camera's (`T_cam_target`, e.g. 10-30 Hz) arrive as
+        two streams, each sample with its time `t` in seconds on its sender's clock. The clocks need
+        not agree: the solve estimates their offset δ (robot time = camera time + δ) unless the
+        session fixes it (`time_offset_s`).
+
+        The same three request forms as `.../poses`: one `StreamSample`, an atomic
+        `{"samples": [...]}` (one invalid sample rejects the batch with `422`, errors naming e.g.
+        `/samples/3/t`), or `application/x-ndjson` with one sample per line (stored chunk by chunk,
+        answered line by line). A stream holds one sample per time: a sample resent with the same
+        `t` and pose is acknowledged as a duplicate with its index; another pose at a stored time is
+        `409` `conflict` naming `batch_index` and `t`, and nothing of the batch is stored. A stream
+        past `max_stream_samples` (200,000 by default) is `409` `session-full`. `201` means the
+        samples are durable; an accepted batch schedules a background solve once both streams hold
+        10 samples over overlapping times. A session that takes pairs answers `409`.
+      security:
+        - bearerAuth: [write]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              oneOf:
+                - $ref: '#/components/schemas/StreamSample'
+                - $ref: '#/components/schemas/StreamSampleBatch'
+            examples:
+              batch:
+                summary: Two robot samples
+                value:
+                  samples:
+                    - t: 1487321563.68
+                      pose: {translation: [0.6177, 0.0326, 0.8919], quaternion: {w: -0.4506, x: 0.5348, y: -0.5142, z: -0.4965}}
+                    - t: 1487321563.70
+                      pose: {translation: [0.6178, 0.0323, 0.8914], quaternion: {w: -0.4507, x: 0.5343, y: -0.5148, z: -0.4962}}
+          application/x-ndjson:
+            schema:
+              type: string
+              description: One `StreamSample` object per line.
+            example: |
+              {"t":1487321563.1803,"pose":{"translation":[0.4253,0.1668,0.7991],"quaternion":{"w":0.1270,"x":0.7209,"y":-0.6477,"z":-0.2116}}}
+      responses:
+        '201':
+          description: Stored (`IngestResult` for JSON requests, `NdjsonIngestResult` for NDJSON).
+          content:
+            application/json:
+              schema:
+                oneOf:
+                  - $ref: '#/components/schemas/IngestResult'
+                  - $ref: '#/components/schemas/NdjsonIngestResult'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/PairConflictOrSessionFull'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/UnprocessableEntity'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+        '507':
+          $ref: '#/components/responses/InsufficientStorage'
+    get:
+      tags: [streams]
+      operationId: listStreamSamples
+      summary: One stream's samples as received, in arrival order
+      parameters:
+        - $ref: '#/components/parameters/Limit'
+        - $ref: '#/components/parameters/Cursor'
+      responses:
+        '200':
+          description: One page of samples.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/StreamSampleList'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
+
+  /v1/sessions/{id}/streams:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    get:
+      tags: [streams]
+      operationId: getStreams
+      summary: Both streams at a glance, aligned by the latest solve's offset
+      description: >-
+        Each stream's sample count, time span and rate, the latest solve's `time_offset` (null
+        before one), and both angular-speed curves (rad/s; at most 600 points each) on the robot
+        clock, times relative to `t0`: the camera's shifted by δ, so that aligned streams overlay.
+        The dashboard draws these. `409` for a session that takes pairs.
+      responses:
+        '200':
+          description: The streams' summary.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/StreamView'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: The session takes pairs, not streams.
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          $ref: '#/components/responses/ServiceUnavailable'
 
   /v1/sessions/{id}/solve:
     parameters:
@@ -975,6 +1110,14 @@ components:
       schema:
         type: integer
         minimum: 0
+    Stream:
+      name: stream
+      in: path
+      required: true
+      description: '`robot` (`T_base_flange` samples) or `camera` (`T_cam_target` samples).'
+      schema:
+        type: string
+        enum: [robot, camera]
     SolveNumber:
       name: n
       in: path
@@ -1609,6 +1752,136 @@ components:
         pairs:
           type: array
           items: {$ref: '#/components/schemas/Pair'}
+    StreamSample:
+      type: object
+      description: One timed pose of a stream. Unknown fields are rejected.
+      required: [t, pose]
+      additionalProperties: false
+      properties:
+        t:
+          type: number
+          description: >-
+            Seconds on the sender's clock (any epoch; both streams' clocks may differ by an offset
+            the solve estimates). One sample per time in a stream.
+        pose:
+          allOf: [{$ref: '#/components/schemas/Pose'}]
+          description: >-
+            Robot stream: `T_base_flange`. Camera stream: `T_cam_target`. In the session's units.
+    StreamSampleBatch:
+      type: object
+      description: Samples of one stream stored atomically, all or none.
+      required: [samples]
+      additionalProperties: false
+      properties:
+        samples:
+          type: array
+          items: {$ref: '#/components/schemas/StreamSample'}
+    StoredStreamSample:
+      type: object
+      required: [index, t, pose, received_at, canonical]
+      properties:
+        index: {type: integer, minimum: 0, description: Arrival order within the stream.}
+        t: {type: number}
+        pose: {description: The pose as received.}
+        received_at: {type: string, format: date-time}
+        canonical:
+          $ref: '#/components/schemas/CanonicalPose'
+    StreamSampleList:
+      type: object
+      required: [samples, next_cursor]
+      properties:
+        samples:
+          type: array
+          items: {$ref: '#/components/schemas/StoredStreamSample'}
+        next_cursor:
+          $ref: '#/components/schemas/NextCursor'
+    StreamSummary:
+      type: object
+      required: [samples, first_t, last_t, rate_hz]
+      properties:
+        samples: {type: integer, minimum: 0}
+        first_t: {type: [number, 'null']}
+        last_t: {type: [number, 'null']}
+        rate_hz: {type: [number, 'null'], description: Mean sample rate over the span.}
+    TimeOffset:
+      type: object
+      description: >-
+        The clock offset δ between the streams: robot time = camera time + δ (seconds). `sd` is its
+        standard deviation; `estimated` is false when the session fixed it (`time_offset_s`).
+      required: [seconds, sd, estimated]
+      properties:
+        seconds: {type: number}
+        sd: {type: number, minimum: 0}
+        estimated: {type: boolean}
+    StreamCounts:
+      type: object
+      description: >-
+        Samples in each stream, and the camera samples the solve used: those where the robot pose
+        can be interpolated with confidence (robot samples on both sides within `max_robot_gap_s`,
+        moderate angular speed and acceleration), at most `max_samples`, chosen for rotation-axis
+        diversity.
+      required: [robot_samples, camera_samples, used]
+      properties:
+        robot_samples: {type: integer, minimum: 0}
+        camera_samples: {type: integer, minimum: 0}
+        used: {type: integer, minimum: 0}
+    StreamSettings:
+      type: object
+      description: A stream session's settings and sample counts.
+      required: [robot_samples, camera_samples, time_offset_s, max_offset_s, max_robot_gap_s, max_samples]
+      properties:
+        robot_samples: {type: integer, minimum: 0}
+        camera_samples: {type: integer, minimum: 0}
+        time_offset_s: {type: [number, 'null'], description: The fixed δ, or null when estimated.}
+        max_offset_s: {type: number}
+        max_robot_gap_s: {type: number}
+        max_samples: {type: integer}
+    StreamLimits:
+      type: object
+      additionalProperties: false
+      properties:
+        max_offset_s:
+          type: number
+          minimum: 0.001
+          maximum: 10
+          default: 1
+          description: The offset search range, ± seconds.
+        max_robot_gap_s:
+          type: number
+          minimum: 0.0001
+          maximum: 1
+          description: >-
+            A camera sample is used only when robot samples lie on both sides of its time within
+            this gap.
+        max_samples:
+          type: integer
+          minimum: 10
+          maximum: 5000
+          default: 300
+          description: The most camera samples a solve uses, chosen for rotation-axis diversity.
+    StreamView:
+      type: object
+      required: [robot, camera, time_offset, angular_speed]
+      properties:
+        robot: {$ref: '#/components/schemas/StreamSummary'}
+        camera: {$ref: '#/components/schemas/StreamSummary'}
+        time_offset:
+          oneOf:
+            - $ref: '#/components/schemas/TimeOffset'
+            - type: 'null'
+        angular_speed:
+          type: object
+          required: [t0, robot, camera]
+          properties:
+            t0: {type: number, description: The robot clock's origin of the curves' times.}
+            robot:
+              type: array
+              items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+              description: '[t - t0, rad/s] pairs.'
+            camera:
+              type: array
+              items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+              description: '[t + δ - t0, rad/s] pairs: the camera on the robot clock.'
     IngestResult:
       type: object
       description: Outcome of a JSON pose request (one pair or a batch).
@@ -1757,8 +2030,12 @@ components:
         `eye_to_hand`: camera fixed, target on the flange, X = `T_base_cam`, Y = `T_flange_target`.
     Pairing:
       type: string
-      enum: [all, consecutive]
-      description: Which stop pairs (i < j) form motions; `all` (as OpenCV does) or `(i, i+1)` only.
+      enum: [all, consecutive, stream]
+      description: >-
+        Which stop pairs (i < j) form motions; `all` (as OpenCV does) or `(i, i+1)` only. `stream`:
+        the session takes two unsynchronised streams of timed samples instead of pairs
+        (`.../streams/{stream}`), time-aligned by the solve; the camera samples it uses form all
+        pairs.
     Method:
       type: string
       enum: [idq, cdq, tsai, park]
@@ -1849,6 +2126,16 @@ components:
           description: Level of the verification χ² test (a drifted verdict when p < alpha).
         constraints:
           $ref: '#/components/schemas/Constraints'
+        time_offset_s:
+          type: number
+          minimum: -10
+          maximum: 10
+          description: >-
+            Stream sessions only: fixes the clock offset δ (robot time = camera time + δ, seconds)
+            instead of estimating it.
+        stream:
+          allOf: [{$ref: '#/components/schemas/StreamLimits'}]
+          description: Stream sessions only.
     Constraints:
       type: object
       description: >-
@@ -2055,6 +2342,11 @@ components:
             The latest solve's reported uncertainty is within `target`; `state_reason` then says
             "target reached after N stops". Before, a solved session's `readiness.reason` says
             "about N more stops to reach the target".
+        stream:
+          allOf: [{$ref: '#/components/schemas/StreamSettings'}]
+          description: >-
+            Stream sessions only (`pairing: stream`); their `pose_count` is the camera samples
+            stored.
     SessionDiagnostics:
       type: object
       description: The current pairs' motion diagnostics (as in the calibration document), live.
@@ -2086,6 +2378,8 @@ components:
         state: {$ref: '#/components/schemas/SessionState'}
         state_reason: {type: string}
         revision: {type: integer, minimum: 1}
+        robot_samples: {type: integer, minimum: 0, description: Stream sessions only.}
+        camera_samples: {type: integer, minimum: 0, description: Stream sessions only.}
     SessionList:
       type: object
       required: [sessions, next_cursor]
@@ -2473,6 +2767,14 @@ components:
             closed form of four-axis data), keyed by its name.
           additionalProperties:
             $ref: '#/components/schemas/Estimate'
+        time_offset:
+          allOf: [{$ref: '#/components/schemas/TimeOffset'}]
+          description: Stream sessions only.
+        stream:
+          allOf: [{$ref: '#/components/schemas/StreamCounts'}]
+          description: >-
+            Stream sessions only. Their per-pose residual rows are the camera samples used: the
+            index is the sample's position in time order, the id `t=<its time>`.
         observability:
           $ref: '#/components/schemas/Observability'
         frames:

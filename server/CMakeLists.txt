@@ -53,7 +53,7 @@ install(TARGETS handeyed RUNTIME DESTINATION bin)
 
 # The dashboard (server/ui/): its files become one generated ui_assets.cc (server/ui_assets.h),
 # regenerated whenever one of them changes; served at / and /ui/{file}.
-set(HANDEYE_UI_FILES index.html style.css app.js api.js geometry.js charts.js views.js guidance.js create.js)
+set(HANDEYE_UI_FILES index.html style.css app.js api.js geometry.js charts.js views.js guidance.js streams.js create.js)
 set(ui_inputs "")
 foreach(name IN LISTS HANDEYE_UI_FILES)
   list(APPEND ui_inputs ${CMAKE_CURRENT_SOURCE_DIR}/ui/${name})

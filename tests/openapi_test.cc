@@ -25,6 +25,8 @@ const std::vector<Route> kRoutes = {
     {"/v1/sessions/{id}", {"get", "delete"}},
     {"/v1/sessions/{id}/poses", {"get", "post"}},
     {"/v1/sessions/{id}/poses/{index}", {"patch"}},
+    {"/v1/sessions/{id}/streams/{stream}", {"get", "post"}},
+    {"/v1/sessions/{id}/streams", {"get"}},
     {"/v1/sessions/{id}/solve", {"post"}},
     {"/v1/sessions/{id}/calibration", {"get"}},
     {"/v1/sessions/{id}/solves", {"get"}},

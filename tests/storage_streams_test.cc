@@ -56,12 +56,12 @@ TEST_F(StreamStoreTest, StoresBothStreamsAndReadsThemInTimeOrder) {
       store_->ListStreamSamples(id_, StreamKind::kRobot, 2, "").value();
   ASSERT_EQ(first.items.size(), 2u);
   EXPECT_EQ(first.items[0].t_s, 2.0);  // arrival order
-  ASSERT_FALSE(first.next_cursor.empty());
+  ASSERT_TRUE(first.next_cursor.has_value());
   const Page<StreamSampleRecord> second =
-      store_->ListStreamSamples(id_, StreamKind::kRobot, 2, first.next_cursor).value();
+      store_->ListStreamSamples(id_, StreamKind::kRobot, 2, *first.next_cursor).value();
   ASSERT_EQ(second.items.size(), 1u);
   EXPECT_EQ(second.items[0].t_s, 3.0);
-  EXPECT_TRUE(second.next_cursor.empty());
+  EXPECT_FALSE(second.next_cursor.has_value());
 }
 
 TEST_F(StreamStoreTest, ResentSamplesAreDuplicatesAndChangeNothing) {

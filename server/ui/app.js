@@ -14,6 +14,7 @@ import {
   setToken,
 } from "./api.js";
 import { loadGuidance } from "./guidance.js";
+import { loadStreams } from "./streams.js";
 import { setUpCreateForm } from "./create.js";
 import {
   computeCoverage,
@@ -274,6 +275,16 @@ function noCalibrationNote(calibration, session) {
   return `No calibration yet: ${session.readiness.reason}.`;
 }
 
+// The calibration shown describes fewer data than the session holds: a solve is due or running.
+function calibrationIsStale(calibration, session, pairs) {
+  if (!calibration) return false;
+  if (session.stream) {
+    const solved = calibration.stream ? calibration.stream.camera_samples : 0;
+    return solved !== session.stream.camera_samples;
+  }
+  return calibration.pose_count !== pairs.filter((p) => !p.excluded).length;
+}
+
 async function pollSession() {
   const id = state.selectedId;
   let res;
@@ -291,7 +302,7 @@ async function pollSession() {
   }
   if (res.status === 304 || id !== state.selectedId) return; // unchanged: no work
   const session = res.body;
-  const [calibration, pairs, solves, guidance] = await Promise.all([
+  const [calibration, pairs, solves, guidance, streams] = await Promise.all([
     session.solve_count > 0
       ? get(`${sessionPath(id)}/calibration`)
           .then((r) => r.body)
@@ -300,6 +311,7 @@ async function pollSession() {
     getAll(`${sessionPath(id)}/poses`, "pairs"),
     getAll(`${sessionPath(id)}/solves`, "solves", 1000),
     loadGuidance(session),
+    loadStreams(session),
   ]);
   if (id !== state.selectedId) return;
   const model = state.model && state.model.session.id === id ? state.model : emptyModel(session);
@@ -307,6 +319,7 @@ async function pollSession() {
   model.pairs = pairs;
   model.solves = solves;
   model.guidance = guidance;
+  model.streams = streams;
   if (calibration && !calibration.error) {
     model.calibration = calibration;
     model.calibrationNote = "";
@@ -314,8 +327,7 @@ async function pollSession() {
     model.calibration = null;
     model.calibrationNote = noCalibrationNote(calibration, session);
   }
-  const usedStops = pairs.filter((p) => !p.excluded).length;
-  model.calibrationStale = Boolean(model.calibration) && model.calibration.pose_count !== usedStops;
+  model.calibrationStale = calibrationIsStale(model.calibration, session, pairs);
   model.coverage = computeCoverage(session, pairs);
   state.model = model;
   state.etag = res.etag;

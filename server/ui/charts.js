@@ -95,7 +95,15 @@ export function barChart(items, { width = 640, height = 150, unit = "", title = 
 // too, so that a history of one or two solves still shows.
 export function lineChart(
   series,
-  { width = 560, height = 170, title = "", xLabel = "", yLabel = "", minSpan = 1e-12 } = {},
+  {
+    width = 560,
+    height = 170,
+    title = "",
+    xLabel = "",
+    yLabel = "",
+    minSpan = 1e-12,
+    dots = true,
+  } = {},
 ) {
   const m = { l: 52, r: 12, t: 30, b: 34 };
   const root = svg("svg", {
@@ -183,7 +191,7 @@ export function lineChart(
         }),
       );
     }
-    for (const p of pts) {
+    for (const p of dots ? pts : []) {
       const dot = svg("circle", { cx: X(p[0]), cy: Y(p[1]), r: 2.6, class: `dot ${s.cls}` });
       dot.append(svg("title", {}, `${s.name} #${p[0]}: ${formatTick(p[1])}`));
       root.append(dot);

@@ -14,6 +14,7 @@ import {
   DEG,
 } from "./geometry.js";
 import { guidanceCard } from "./guidance.js";
+import { streamCard } from "./streams.js";
 
 // ---------------------------------------------------------------- small DOM and format helpers
 
@@ -188,6 +189,7 @@ export function renderSession(root, model, actions) {
   const f = frames(s.configuration);
   const unit = s.units.length;
   root.append(headCard(s, model, actions));
+  if (model.streams) root.append(streamCard(model.streams, model.calibration));
   if (model.calibration) {
     root.append(
       h(
