@@ -37,7 +37,11 @@ endif()
 if(HANDEYE_SANITIZE)
   # -O1 with line tables: all the sanitizers' reports need, and under half the compile time of
   # -O2 -g (full debug info's variable tracking dominates on the large test files).
-  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -gline-tables-only -DNDEBUG")
+  else()
+    set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+  endif()
   add_compile_options(-fsanitize=${HANDEYE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${HANDEYE_SANITIZE})
 endif()

@@ -13,7 +13,10 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Get(storage::Store& stor
   std::unique_lock lock(mutex_);
   for (;;) {
     auto it = entries_.find(session.id);
-    if (it != entries_.end() && it->second.revision == session.revision) return it->second.status;
+    if (it != entries_.end() && it->second.revision == session.revision) {
+      Touch(it);
+      return it->second.status;
+    }
     auto running = computing_.find(session.id);
     if (running == computing_.end() || running->second != session.revision) break;
     computed_.wait(lock);
@@ -27,8 +30,13 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Get(storage::Store& stor
     computing_.erase(running);
   }
   if (status) {
-    Entry& entry = entries_[session.id];
-    if (session.revision >= entry.revision) entry = {session.revision, *status};
+    auto [it, fresh] = entries_.try_emplace(session.id);
+    if (fresh) it->second.recency = recency_.insert(recency_.begin(), session.id);
+    if (session.revision >= it->second.revision) {
+      it->second.revision = session.revision;
+      it->second.status = *status;
+    }
+    Touch(it);
   }
   computed_.notify_all();
   return status;
@@ -73,7 +81,24 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Compute(storage::Store& 
 
 void SessionStatusCache::Forget(const std::string& session_id) {
   std::lock_guard lock(mutex_);
-  entries_.erase(session_id);
+  auto it = entries_.find(session_id);
+  if (it == entries_.end()) return;
+  recency_.erase(it->second.recency);
+  entries_.erase(it);
+}
+
+std::size_t SessionStatusCache::size() {
+  std::lock_guard lock(mutex_);
+  return entries_.size();
+}
+
+void SessionStatusCache::Touch(std::map<std::string, Entry>::iterator it) {
+  recency_.splice(recency_.begin(), recency_, it->second.recency);
+  while (entries_.size() > capacity_ && capacity_ > 0) {
+    const std::string oldest = recency_.back();
+    recency_.pop_back();
+    entries_.erase(oldest);
+  }
 }
 
 }  // namespace handeye::server

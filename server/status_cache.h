@@ -1,9 +1,13 @@
 // The live status of sessions (counts, readiness, latest solve), computed once per session
 // revision: polling an unchanged session costs one small read, never a re-diagnosis, and pollers
-// asking for a revision being computed wait for that computation instead of repeating it.
+// asking for a revision being computed wait for that computation instead of repeating it. The
+// cache holds at most `capacity` sessions, dropping the least recently asked for (a pass over
+// thousands of sessions would otherwise keep every status in memory for good).
 #pragma once
 
 #include <condition_variable>
+#include <cstddef>
+#include <list>
 #include <map>
 #include <mutex>
 #include <string>
@@ -15,20 +19,30 @@ namespace handeye::server {
 
 class SessionStatusCache {
  public:
+  static constexpr std::size_t kDefaultCapacity = 4096;
+  explicit SessionStatusCache(std::size_t capacity = kDefaultCapacity) : capacity_(capacity) {}
+
   // The status of `session` at its revision, computing it from the store on a miss.
   storage::StoreResult<SessionStatus> Get(storage::Store& store, const storage::Session& session);
   void Forget(const std::string& session_id);
+  std::size_t size();
 
  private:
   struct Entry {
     std::int64_t revision = 0;
     SessionStatus status;
+    std::list<std::string>::iterator recency;  // its place in recency_
   };
   storage::StoreResult<SessionStatus> Compute(storage::Store& store,
                                               const storage::Session& session);
+  // Marks `it` the most recently used; drops the least recently used beyond capacity_. Under
+  // mutex_.
+  void Touch(std::map<std::string, Entry>::iterator it);
 
+  const std::size_t capacity_;
   std::mutex mutex_;
   std::map<std::string, Entry> entries_;
+  std::list<std::string> recency_;                 // session ids, most recently used first
   std::map<std::string, std::int64_t> computing_;  // session id -> the revision being computed
   std::condition_variable computed_;
 };

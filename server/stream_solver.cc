@@ -40,8 +40,8 @@ SessionState StateOfError(ErrorCode code) {
 Diagnostics StreamReadiness(const storage::SessionStreams& streams) {
   Diagnostics diagnostics;
   const std::size_t robot = streams.robot.size(), camera = streams.camera.size();
-  if (robot < kMinStreamSamples || camera < kMinStreamSamples) {
-    diagnostics.reason = "needs " + std::to_string(kMinStreamSamples) +
+  if (robot < kStreamSamplesBeforeSolve || camera < kStreamSamplesBeforeSolve) {
+    diagnostics.reason = "needs " + std::to_string(kStreamSamplesBeforeSolve) +
                          " samples of each stream; has " + std::to_string(robot) + " robot and " +
                          std::to_string(camera) + " camera samples";
     return diagnostics;
