@@ -6,6 +6,7 @@ find_package(OpenSSL REQUIRED)
 
 add_library(handeye_server
   config.cc
+  config_keys.cc
   daemon.cc
   deadline_server.cc
   deadline_stream.cc

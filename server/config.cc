@@ -7,12 +7,15 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
+
+#include "server/config_keys.h"
 
 namespace handeye {
 
@@ -47,15 +50,9 @@ bool ParseListen(const std::string& listen, ServerConfig* config, std::string* e
   return true;
 }
 
-Role ParseRole(const std::string& name) {
-  if (name == "read") return Role::kRead;
-  if (name == "write") return Role::kWrite;
-  if (name == "admin") return Role::kAdmin;
-  throw std::runtime_error("tokens: role must be read, write or admin, got '" + name + "'");
-}
-
-// Applies a JSON config file; throws std::runtime_error naming the key on a bad value.
-void ApplyConfigFile(const std::string& path, ServerConfig* config) {
+// Applies a JSON config file through the key table; throws std::runtime_error naming the key on
+// a bad value.
+void ApplyConfigFile(const std::string& path, ServerConfig* config, std::string* listen) {
   std::ifstream file(path);
   if (!file) throw std::runtime_error("cannot open config file '" + path + "'");
   json doc;
@@ -65,71 +62,17 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
     throw std::runtime_error("config file '" + path + "': " + e.what());
   }
   if (!doc.is_object()) throw std::runtime_error("config file '" + path + "': expected an object");
-  for (const auto& [key, value] : doc.items()) {
+  const std::vector<ConfigKey> keys = ConfigKeys(listen);
+  for (const auto& [name, value] : doc.items()) {
+    const auto key = std::find_if(keys.begin(), keys.end(),
+                                  [&](const ConfigKey& k) { return k.file_key == name; });
     try {
-      if (key == "listen") {
-        std::string error;
-        if (!ParseListen(value.get<std::string>(), config, &error)) throw std::runtime_error(error);
-      } else if (key == "db")
-        config->db_path = value.get<std::string>();
-      else if (key == "log_format")
-        config->log_format = value.get<std::string>();
-      else if (key == "log_level")
-        config->log_level = value.get<std::string>();
-      else if (key == "threads")
-        config->threads = value.get<int>();
-      else if (key == "solver_threads")
-        config->solver_threads = value.get<int>();
-      else if (key == "solve_settle_ms")
-        config->solve_settle_ms = value.get<int>();
-      else if (key == "solve_max_delay_ms")
-        config->solve_max_delay_ms = value.get<int>();
-      else if (key == "max_pairs_per_session")
-        config->max_pairs_per_session = value.get<std::int64_t>();
-      else if (key == "max_stream_samples")
-        config->max_stream_samples = value.get<std::int64_t>();
-      else if (key == "body_limit_bytes")
-        config->body_limit_bytes = value.get<std::size_t>();
-      else if (key == "pose_tolerance")
-        config->pose_tolerance = value.get<double>();
-      else if (key == "read_timeout_s")
-        config->read_timeout_s = value.get<int>();
-      else if (key == "header_timeout_s")
-        config->header_timeout_s = value.get<int>();
-      else if (key == "request_timeout_s")
-        config->request_timeout_s = value.get<int>();
-      else if (key == "write_timeout_s")
-        config->write_timeout_s = value.get<int>();
-      else if (key == "keep_alive_max")
-        config->keep_alive_max = value.get<int>();
-      else if (key == "max_connections_per_client")
-        config->max_connections_per_client = value.get<int>();
-      else if (key == "allowed_hosts")
-        config->allowed_hosts = value.get<std::vector<std::string>>();
-      else if (key == "durability")
-        config->durability = value.get<std::string>();
-      else if (key == "insecure")
-        config->insecure = value.get<bool>();
-      else if (key == "tls_cert")
-        config->tls_cert = value.get<std::string>();
-      else if (key == "tls_key")
-        config->tls_key = value.get<std::string>();
-      else if (key == "tokens") {
-        config->tokens.clear();
-        for (const json& t : value) {
-          const std::string token = t.at("token").get<std::string>();
-          // An empty token would match an empty "Authorization: Bearer " header.
-          if (token.empty()) throw std::runtime_error("a token must not be empty");
-          config->tokens.push_back(
-              {token, ParseRole(t.value("role", "read")), t.value("name", "")});
-        }
-      } else {
-        throw std::runtime_error("unknown key");
-      }
+      if (key == keys.end()) throw std::runtime_error("unknown key");
+      key->from_file(value, *config);
     } catch (const json::exception& e) {
-      throw std::runtime_error("config file '" + path + "': " + key + ": " + e.what());
+      throw std::runtime_error("config file '" + path + "': " + name + ": " + e.what());
     } catch (const std::runtime_error& e) {
-      throw std::runtime_error("config file '" + path + "': " + key + ": " + e.what());
+      throw std::runtime_error("config file '" + path + "': " + name + ": " + e.what());
     }
   }
 }
@@ -221,8 +164,9 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
                                              std::ostream& err, int* exit_status) {
   ServerConfig config;
   config.config_file = FindConfigFile(argc, argv);
+  std::string listen = config.host + ":" + std::to_string(config.port);
   try {
-    if (!config.config_file.empty()) ApplyConfigFile(config.config_file, &config);
+    if (!config.config_file.empty()) ApplyConfigFile(config.config_file, &config, &listen);
   } catch (const std::exception& e) {
     err << "handeyed: " << e.what() << "\n";
     *exit_status = 2;
@@ -235,110 +179,13 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
       "config file, then defaults."};
   app.set_version_flag("--version", std::string("handeyed ") + HANDEYE_VERSION,
                        "Print the version and exit");
-  std::string listen = config.host + ":" + std::to_string(config.port);
-  app.add_option("--listen", listen, "HOST:PORT to listen on")
-      ->envname("HANDEYE_LISTEN")
-      ->capture_default_str();
-  app.add_option("--db", config.db_path, "SQLite database file (created on first start)")
-      ->envname("HANDEYE_DB")
-      ->capture_default_str();
   app.add_option("--config", config.config_file,
-                 "JSON config file (keys: listen, db, "
-                 "log_format, log_level, threads, solver_threads, solve_settle_ms, "
-                 "solve_max_delay_ms, max_pairs_per_session, max_stream_samples, body_limit_bytes, "
-                 "pose_tolerance, "
-                 "read_timeout_s, header_timeout_s, request_timeout_s, write_timeout_s, "
-                 "keep_alive_max, max_connections_per_client, allowed_hosts, durability, "
-                 "insecure, tls_cert, "
-                 "tls_key, tokens: [{token, role: read|write|admin, name}])")
+                 "JSON config file (keys: " + ConfigFileKeyList() + ")")
       ->envname("HANDEYE_CONFIG");
-  app.add_option("--log-format", config.log_format, "text or json (one JSON object per line)")
-      ->envname("HANDEYE_LOG_FORMAT")
-      ->check(CLI::IsMember({"text", "json"}))
-      ->capture_default_str();
-  app.add_option("--log-level", config.log_level, "trace, debug, info, warn, error")
-      ->envname("HANDEYE_LOG_LEVEL")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
-      ->capture_default_str();
-  app.add_option("--threads", config.threads, "HTTP worker threads")
-      ->envname("HANDEYE_THREADS")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--solver-threads", config.solver_threads, "Background solve workers")
-      ->envname("HANDEYE_SOLVER_THREADS")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--solve-settle-ms", config.solve_settle_ms,
-                 "Auto-solve: milliseconds without new poses before a session is solved")
-      ->envname("HANDEYE_SOLVE_SETTLE_MS")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_option("--solve-max-delay-ms", config.solve_max_delay_ms,
-                 "Auto-solve: longest wait in milliseconds while poses keep arriving")
-      ->envname("HANDEYE_SOLVE_MAX_DELAY_MS")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_option("--max-pairs-per-session", config.max_pairs_per_session,
-                 "Pose pairs a session may hold (409 session-full beyond)")
-      ->envname("HANDEYE_MAX_PAIRS_PER_SESSION")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--max-stream-samples", config.max_stream_samples,
-                 "Samples each stream of a stream session may hold (409 session-full beyond)")
-      ->envname("HANDEYE_MAX_STREAM_SAMPLES")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--body-limit", config.body_limit_bytes,
-                 "Largest request body in bytes (413 beyond)")
-      ->envname("HANDEYE_BODY_LIMIT")
-      ->capture_default_str();
-  app.add_option("--pose-tolerance", config.pose_tolerance,
-                 "Largest max |RᵀR - I| of a matrix and | |q| - 1 | of a quaternion accepted "
-                 "(projected onto the nearest rotation and reported; 422 beyond)")
-      ->envname("HANDEYE_POSE_TOLERANCE")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_option("--read-timeout", config.read_timeout_s, "Seconds to wait for a request")
-      ->envname("HANDEYE_READ_TIMEOUT")
-      ->capture_default_str();
-  app.add_option("--header-timeout", config.header_timeout_s,
-                 "Seconds from a request's first byte until its headers must be complete (408 "
-                 "beyond; over HTTPS too)")
-      ->envname("HANDEYE_HEADER_TIMEOUT")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--request-timeout", config.request_timeout_s,
-                 "Seconds from a request's first byte until all of it, body included, must have "
-                 "arrived (408 beyond; over HTTPS too)")
-      ->envname("HANDEYE_REQUEST_TIMEOUT")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--write-timeout", config.write_timeout_s, "Seconds to write a response")
-      ->envname("HANDEYE_WRITE_TIMEOUT")
-      ->capture_default_str();
-  app.add_option("--max-connections-per-client", config.max_connections_per_client,
-                 "Open connections one client address may hold (503 beyond)")
-      ->envname("HANDEYE_MAX_CONNECTIONS_PER_CLIENT")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--allowed-hosts", config.allowed_hosts,
-                 "Host header names served, comma-separated (421 for others; * for any). "
-                 "Default: localhost, 127.0.0.1, ::1, the listen address, the host name")
-      ->envname("HANDEYE_ALLOWED_HOSTS")
-      ->delimiter(',');
-  app.add_option("--durability", config.durability,
-                 "full: every acknowledged pose survives a power cut; normal: survives a crash of "
-                 "the daemon, not of the machine (faster)")
-      ->envname("HANDEYE_DURABILITY")
-      ->check(CLI::IsMember({"full", "normal"}))
-      ->capture_default_str();
-  app.add_flag("--insecure", config.insecure,
-               "Allow listening on a non-loopback address without API tokens")
-      ->envname("HANDEYE_INSECURE");
-  app.add_option("--tls-cert", config.tls_cert, "PEM certificate: serve HTTPS")
-      ->envname("HANDEYE_TLS_CERT");
-  app.add_option("--tls-key", config.tls_key, "PEM private key for --tls-cert")
-      ->envname("HANDEYE_TLS_KEY");
+  const std::vector<ConfigKey> keys = ConfigKeys(&listen);
+  for (const ConfigKey& key : keys) {
+    if (!key.flag.empty()) key.add(app, config, key);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
