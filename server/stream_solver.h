@@ -10,8 +10,9 @@ namespace handeye::server {
 // Fewest samples of each stream before a stream session is worth solving.
 inline constexpr std::size_t kStreamSamplesBeforeSolve = 10;
 
-// Readiness of a stream session: both streams hold kStreamSamplesBeforeSolve and their time spans overlap
-// within the session's offset search range. Whether the motion determines X is the solve's to say.
+// Readiness of a stream session: both streams hold kStreamSamplesBeforeSolve and their time spans
+// overlap within the session's offset search range. Whether the motion determines X is the solve's
+// to say.
 Diagnostics StreamReadiness(const storage::SessionStreams& streams);
 
 // The calibration of the streams, as SolveSession does for pairs. The document adds
