@@ -14,7 +14,7 @@ SimulatedRun SimulateScaraRun(const ScaraScenario& scenario, Rng& rng) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int k = 0; k < scenario.stops; ++k) {
     const double theta = DegToRad(scenario.max_turn_deg) * unit(rng);
-    const Eigen::Vector3d offset(unit(rng), unit(rng), unit(rng));
+    const Eigen::Vector3d offset = DrawVector(unit, rng);
     const Pose G = MakePose(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()) * mount,
                             centre + scenario.translation_range_m.cwiseProduct(offset));
     const Pose C =

@@ -6,7 +6,7 @@ Eigen::Vector3d RandomUnitVector(Rng& rng) {
   std::normal_distribution<double> normal(0.0, 1.0);
   Eigen::Vector3d v;
   do {
-    v = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    v = DrawVector(normal, rng);
   } while (v.norm() < 1e-6);
   return v.normalized();
 }
@@ -19,7 +19,7 @@ Eigen::Matrix3d RandomRotation(Rng& rng, double min_angle_rad, double max_angle_
 
 Pose RandomPose(Rng& rng, double max_angle_rad, double translation_range_m) {
   std::uniform_real_distribution<double> offset(-translation_range_m, translation_range_m);
-  const Eigen::Vector3d t(offset(rng), offset(rng), offset(rng));
+  const Eigen::Vector3d t = DrawVector(offset, rng);
   return MakePose(RandomRotation(rng, 0.0, max_angle_rad), t);
 }
 
@@ -27,8 +27,8 @@ Pose Perturb(const Pose& T, double rotation_sigma_deg, double translation_sigma_
   if (rotation_sigma_deg == 0.0 && translation_sigma_m == 0.0) return T;
   std::normal_distribution<double> rot(0.0, DegToRad(rotation_sigma_deg));
   std::normal_distribution<double> trans(0.0, translation_sigma_m);
-  const Eigen::Vector3d omega(rot(rng), rot(rng), rot(rng));
-  const Eigen::Vector3d dt(trans(rng), trans(rng), trans(rng));
+  const Eigen::Vector3d omega = DrawVector(rot, rng);
+  const Eigen::Vector3d dt = DrawVector(trans, rng);
   return T * MakePose(RotationFromRotationVector(omega), dt);
 }
 
@@ -42,7 +42,7 @@ Pose PerturbCamera(const Pose& C, const RunScenario& scenario, Rng& rng) {
   std::normal_distribution<double> rot(0.0, DegToRad(scenario.camera_rotation_noise_deg));
   std::normal_distribution<double> lateral(0.0, scenario.camera_translation_noise_m);
   std::normal_distribution<double> depth(0.0, *scenario.camera_depth_noise_m);
-  const Eigen::Vector3d omega(rot(rng), rot(rng), rot(rng));
+  const Eigen::Vector3d omega = DrawVector(rot, rng);
   const double nx = lateral(rng), ny = lateral(rng), nz = depth(rng);
   return MakePose(C.linear() * RotationFromRotationVector(omega),
                   C.translation() + Eigen::Vector3d(nx, ny, nz));
@@ -67,9 +67,10 @@ SimulatedRun SimulateRun(const RunScenario& scenario, Rng& rng) {
   for (int k = 0; k < scenario.stops; ++k) {
     std::uniform_real_distribution<double> offset(-scenario.translation_range_m,
                                                   scenario.translation_range_m);
-    const Pose G = MakePose(
-        flange_mean.linear() * RandomRotation(rng, 0.0, DegToRad(scenario.max_tilt_deg)),
-        flange_mean.translation() + Eigen::Vector3d(offset(rng), offset(rng), offset(rng)));
+    // The offset before the tilt: the order these were always drawn in (see DrawVector).
+    const Eigen::Vector3d position = flange_mean.translation() + DrawVector(offset, rng);
+    const Eigen::Matrix3d tilt = RandomRotation(rng, 0.0, DegToRad(scenario.max_tilt_deg));
+    const Pose G = MakePose(flange_mean.linear() * tilt, position);
     // eye-in-hand: G X C = Y  =>  C = inv(X) inv(G) Y;  eye-to-hand: inv(G) X C = Y  =>  C = inv(X)
     // G Y
     const Pose C =

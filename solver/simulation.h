@@ -16,6 +16,18 @@ namespace handeye {
 using Rng = std::mt19937_64;
 
 // Uniformly random unit axis.
+// Three draws of `distribution` as a vector, drawn z, then y, then x. Sequenced on purpose: draws
+// passed as a constructor's arguments happen in whatever order the compiler evaluates them (GCC
+// right to left, Clang left to right), which made the simulated data, and every figure measured
+// on them, depend on the compiler. This order is GCC's, so those figures stay as they were.
+template <typename Distribution>
+Eigen::Vector3d DrawVector(Distribution& distribution, Rng& rng) {
+  const double z = distribution(rng);
+  const double y = distribution(rng);
+  const double x = distribution(rng);
+  return {x, y, z};
+}
+
 Eigen::Vector3d RandomUnitVector(Rng& rng);
 // Rotation about a uniformly random axis by an angle uniform in [min_angle_rad, max_angle_rad].
 Eigen::Matrix3d RandomRotation(Rng& rng, double min_angle_rad, double max_angle_rad);
