@@ -29,6 +29,7 @@ add_library(handeye_solver
   refine_problem.cc
   noise_estimation.cc
   units_check.cc
+  timed_pose.cc pose_interpolation.cc time_offset.cc time_offset_fit.cc stream_selection.cc stream_simulation.cc stream.cc
 )
 target_include_directories(handeye_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP Ceres::ceres

@@ -1,0 +1,231 @@
+// Calibration from pose streams (issue 16, solver/stream.h): interpolation, the clock offset δ
+// (robot time = camera time + δ), the sample selection, the errors, simulated streams and the ETH
+// ASL raw streams.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <vector>
+
+#include "matrix_json.h"
+#include "solver/pose_interpolation.h"
+#include "solver/stream.h"
+#include "solver/stream_selection.h"
+#include "stream_csv.h"
+#include "test_support.h"
+
+namespace handeye {
+namespace {
+
+using testing::RotationError;
+using testing::TranslationError;
+
+// A constant-velocity motion: R(t) = R0 Exp(ω t) (ω in the flange frame), p(t) = p0 + v t.
+Pose ConstantVelocityPose(double t_s) {
+  const Eigen::Matrix3d R0 = RotationFromRotationVector(Eigen::Vector3d(0.3, -1.1, 0.7));
+  const Eigen::Vector3d omega(0.4, -0.2, 0.5), p0(0.5, -0.1, 0.8), v(0.05, 0.12, -0.03);
+  return MakePose(R0 * RotationFromRotationVector(omega * t_s), p0 + v * t_s);
+}
+
+TEST(PoseInterpolation, ExactOnConstantVelocity) {
+  Rng rng(3);
+  std::uniform_real_distribution<double> step(0.002, 0.03);
+  std::vector<double> t{0.0};
+  while (t.back() < 2.0) t.push_back(t.back() + step(rng));
+  std::vector<Pose> poses;
+  for (const double s : t) poses.push_back(ConstantVelocityPose(s));
+  const PoseTrajectory trajectory(t, poses);
+  std::uniform_real_distribution<double> when(0.0, t.back());
+  for (int k = 0; k < 200; ++k) {
+    const double s = when(rng);
+    EXPECT_TRUE(testing::PosesNear(trajectory.At(s), ConstantVelocityPose(s), 1e-12, 1e-12)) << s;
+  }
+  // At the samples themselves, and clamped outside.
+  EXPECT_TRUE(testing::PosesNear(trajectory.At(t[5]), poses[5], 1e-15, 1e-15));
+  EXPECT_TRUE(testing::PosesNear(trajectory.At(-1.0), poses.front(), 0.0, 0.0));
+  EXPECT_FALSE(trajectory.Segment(-1e-9).has_value());
+  EXPECT_FALSE(trajectory.Segment(t.back() + 1e-9).has_value());
+  // |ω| = 0.67 rad/s with no acceleration.
+  const AngularRates rates = AngularRatesAt(trajectory, 1.0);
+  EXPECT_NEAR(rates.speed_rad_s, Eigen::Vector3d(0.4, -0.2, 0.5).norm(), 1e-9);
+  EXPECT_NEAR(rates.accel_rad_s2, 0.0, 1e-8);
+}
+
+TEST(PoseInterpolation, TrustNeedsSamplesOnBothSidesAndSlowSteadyMotion) {
+  std::vector<double> t;
+  std::vector<Pose> poses;
+  for (int k = 0; k <= 100; ++k) {
+    if (k > 40 && k < 50) continue;  // a 0.1 s gap between 0.4 and 0.5 s
+    t.push_back(0.01 * k);
+    poses.push_back(ConstantVelocityPose(0.01 * k));
+  }
+  const PoseTrajectory trajectory(t, poses);
+  const InterpolationLimits limits{0.05, 1.0, 5.0};
+  EXPECT_EQ(CheckInterpolation(trajectory, 0.2, limits), InterpolationTrust::kTrusted);
+  EXPECT_EQ(CheckInterpolation(trajectory, 0.44, limits), InterpolationTrust::kGap);  // 0.06 s to 0.5
+  EXPECT_EQ(CheckInterpolation(trajectory, 0.45, limits), InterpolationTrust::kTrusted);  // 0.05 each side
+  EXPECT_EQ(CheckInterpolation(trajectory, 1.01, limits), InterpolationTrust::kOutsideStream);
+  EXPECT_EQ(CheckInterpolation(trajectory, 0.2, {0.05, 0.5, 5.0}),
+            InterpolationTrust::kFastRotation);
+}
+
+TEST(StreamInput, SortsAndKeepsTheFirstOfDuplicateTimes) {
+  const std::vector<TimedPose> stream = {{3.0, ConstantVelocityPose(3)},
+                                         {1.0, ConstantVelocityPose(1)},
+                                         {2.0, ConstantVelocityPose(2)},
+                                         {1.0, ConstantVelocityPose(7)}};
+  const SortedStream sorted = SortStream(stream, 1.0);
+  ASSERT_EQ(sorted.size(), 3U);
+  EXPECT_EQ(sorted.t_s, (std::vector<double>{0.0, 1.0, 2.0}));
+  EXPECT_EQ(sorted.input_index, (std::vector<int>{1, 2, 0}));
+  EXPECT_TRUE(testing::PosesNear(sorted.poses[0], ConstantVelocityPose(1), 0.0, 0.0));
+}
+
+TEST(AngularSpeed, CurveOfAConstantVelocityStreamOnItsOwnClock) {
+  std::vector<TimedPose> stream;
+  for (int k = 0; k < 100; ++k) {
+    stream.push_back({1.7e9 + 0.004 * k, ConstantVelocityPose(0.004 * k)});
+  }
+  const std::vector<AngularSpeedSample> curve = AngularSpeedCurve(stream);
+  ASSERT_GT(curve.size(), 20U);
+  for (const AngularSpeedSample& sample : curve) {
+    // Epoch seconds near 1.7e9 are spaced 2.4e-7 s apart: 2e-5 of a 12 ms step.
+    EXPECT_NEAR(sample.rad_per_s, Eigen::Vector3d(0.4, -0.2, 0.5).norm(), 5e-5);
+    EXPECT_GT(sample.t_s, 1.7e9);
+    EXPECT_LT(sample.t_s, 1.7e9 + 0.4);
+  }
+}
+
+StreamScenario Scenario(Configuration configuration, double offset_s, double robot_hz,
+                        double camera_hz, double duration_s = 30.0) {
+  StreamScenario scenario;
+  scenario.configuration = configuration;
+  scenario.time_offset_s = offset_s;
+  scenario.robot_rate_hz = robot_hz;
+  scenario.camera_rate_hz = camera_hz;
+  scenario.duration_s = duration_s;
+  return scenario;  // jitter 1 ms, camera 0.1° / 0.5 mm: the defaults
+}
+
+CalibrationOptions OptionsFor(Configuration configuration) {
+  CalibrationOptions options;
+  options.configuration = configuration;
+  return options;
+}
+
+TEST(StreamCalibration, FixedOffsetIsUsedAsGiven) {
+  Rng rng(11);
+  const SimulatedStream sim =
+      SimulateStream(Scenario(Configuration::kEyeInHand, 0.03, 200, 20, 20), rng);
+  StreamOptions stream;
+  stream.fixed_offset_s = 0.03;
+  const Result<StreamCalibration> result =
+      CalibrateStream(sim.robot, sim.camera, stream, OptionsFor(Configuration::kEyeInHand));
+  ASSERT_TRUE(result.ok()) << result.error().ToString();
+  EXPECT_FALSE(result->time_offset.estimated);
+  EXPECT_EQ(result->time_offset.seconds, 0.03);
+  EXPECT_EQ(result->time_offset.sd, 0.0);
+  EXPECT_EQ(result->counts.robot_samples, static_cast<int>(sim.robot.size()));
+  EXPECT_EQ(result->counts.camera_samples, static_cast<int>(sim.camera.size()));
+  EXPECT_EQ(result->counts.used, static_cast<int>(result->pairs.size()));
+  EXPECT_EQ(result->used_camera_times_s.size(), result->pairs.size());
+  EXPECT_TRUE(testing::PosesNear(result->calibration.estimate.X, sim.X, DegToRad(0.1), 1e-3));
+}
+
+TEST(StreamCalibration, NonOverlappingStreamsAreDegenerate) {
+  Rng rng(12);
+  SimulatedStream sim = SimulateStream(Scenario(Configuration::kEyeInHand, 0.0, 100, 20, 10), rng);
+  for (TimedPose& sample : sim.camera) sample.t_s += 60.0;  // a minute later on the camera clock
+  const Result<StreamCalibration> result =
+      CalibrateStream(sim.robot, sim.camera, {}, OptionsFor(Configuration::kEyeInHand));
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.error().code, ErrorCode::kDegenerate);
+  EXPECT_NE(result.error().message.find("do not overlap"), std::string::npos)
+      << result.error().message;
+  // With a fixed offset that does not bring them together, the same.
+  StreamOptions fixed;
+  fixed.fixed_offset_s = 0.5;
+  const Result<StreamCalibration> with_fixed =
+      CalibrateStream(sim.robot, sim.camera, fixed, OptionsFor(Configuration::kEyeInHand));
+  ASSERT_FALSE(with_fixed.ok());
+  EXPECT_EQ(with_fixed.error().code, ErrorCode::kDegenerate);
+}
+
+TEST(StreamCalibration, TooFewSamplesNameTheStream) {
+  Rng rng(13);
+  const SimulatedStream sim =
+      SimulateStream(Scenario(Configuration::kEyeInHand, 0.0, 100, 20, 5), rng);
+  const std::vector<TimedPose> two(sim.robot.begin(), sim.robot.begin() + 2);
+  const Result<StreamCalibration> result =
+      CalibrateStream(two, sim.camera, {}, OptionsFor(Configuration::kEyeInHand));
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.error().code, ErrorCode::kInvalidInput);
+  EXPECT_EQ(result.error().path, "/streams/robot");
+  const Result<StreamCalibration> camera_short =
+      CalibrateStream(sim.robot, std::span(sim.camera).first(2), {},
+                      OptionsFor(Configuration::kEyeInHand));
+  ASSERT_FALSE(camera_short.ok());
+  EXPECT_EQ(camera_short.error().path, "/streams/camera");
+  // A camera stream of three samples while the robot stands still: nothing to align.
+  std::vector<TimedPose> still(sim.robot.size(), sim.robot.front());
+  for (std::size_t k = 0; k < still.size(); ++k) still[k].t_s = sim.robot[k].t_s;
+  const Result<StreamCalibration> unmoving =
+      CalibrateStream(still, sim.camera, {}, OptionsFor(Configuration::kEyeInHand));
+  ASSERT_FALSE(unmoving.ok());
+  EXPECT_EQ(unmoving.error().code, ErrorCode::kDegenerate) << unmoving.error().ToString();
+}
+
+TEST(StreamCalibration, UnsortedInputGivesTheSortedResult) {
+  Rng rng(14);
+  const SimulatedStream sim =
+      SimulateStream(Scenario(Configuration::kEyeToHand, -0.04, 150, 25, 20), rng);
+  std::vector<TimedPose> robot = sim.robot, camera = sim.camera;
+  std::sort(robot.begin(), robot.end(),
+            [](const TimedPose& a, const TimedPose& b) { return a.t_s < b.t_s; });
+  Rng shuffle(15);
+  std::vector<TimedPose> robot_shuffled = robot, camera_shuffled = camera;
+  std::shuffle(robot_shuffled.begin(), robot_shuffled.end(), shuffle);
+  std::shuffle(camera_shuffled.begin(), camera_shuffled.end(), shuffle);
+  const CalibrationOptions options = OptionsFor(Configuration::kEyeToHand);
+  const Result<StreamCalibration> sorted = CalibrateStream(robot, camera, {}, options);
+  const Result<StreamCalibration> shuffled =
+      CalibrateStream(robot_shuffled, camera_shuffled, {}, options);
+  ASSERT_TRUE(sorted.ok()) << sorted.error().ToString();
+  ASSERT_TRUE(shuffled.ok()) << shuffled.error().ToString();
+  EXPECT_EQ(sorted->time_offset.seconds, shuffled->time_offset.seconds);
+  EXPECT_EQ(sorted->used_camera_times_s, shuffled->used_camera_times_s);
+  EXPECT_TRUE(testing::PosesNear(sorted->calibration.estimate.X, shuffled->calibration.estimate.X,
+                                 1e-12, 1e-12));
+  EXPECT_NEAR(sorted->time_offset.seconds, -0.04, 2e-3);
+}
+
+TEST(StreamCalibration, SelectionIsDeterministicAndSpreadOverTheStream) {
+  Rng rng(16);
+  const SimulatedStream sim =
+      SimulateStream(Scenario(Configuration::kEyeInHand, 0.02, 200, 30, 40), rng);
+  const CalibrationOptions options = OptionsFor(Configuration::kEyeInHand);
+  const Result<StreamCalibration> first = CalibrateStream(sim.robot, sim.camera, {}, options);
+  const Result<StreamCalibration> second = CalibrateStream(sim.robot, sim.camera, {}, options);
+  ASSERT_TRUE(first.ok()) << first.error().ToString();
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(first->used_camera_times_s, second->used_camera_times_s);
+  EXPECT_EQ(first->time_offset.seconds, second->time_offset.seconds);
+  ASSERT_EQ(first->counts.used, 300);  // 1,200 camera samples, capped
+  EXPECT_GT(first->counts.trustworthy, 300);
+  // Not the first 300 (ten seconds): spread over the 40 s.
+  const std::vector<double>& used = first->used_camera_times_s;
+  EXPECT_GT(used.back() - used.front(), 35.0);
+  EXPECT_TRUE(std::is_sorted(used.begin(), used.end()));
+  for (std::size_t k = 1; k < first->pairs.size(); ++k) {
+    EXPECT_LT(first->pairs[k - 1].index, first->pairs[k].index);
+  }
+}
+
+}  // namespace
+}  // namespace handeye
