@@ -29,6 +29,12 @@ std::optional<std::size_t> PoseTrajectory::Segment(double t_s) const {
   return i >= size() ? size() - 2 : i - 1;  // t_s == end_s: the last segment
 }
 
+std::size_t PoseTrajectory::NearestSegment(double t_s) const {
+  if (t_s <= start_s()) return 0;
+  if (t_s >= end_s()) return size() - 2;
+  return *Segment(t_s);
+}
+
 Pose PoseTrajectory::At(double t_s) const {
   if (size() == 1 || t_s <= start_s()) return poses_.front();
   if (t_s >= end_s()) return poses_.back();

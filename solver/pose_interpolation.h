@@ -27,6 +27,9 @@ class PoseTrajectory {
 
   // The segment i with t_i <= t <= t_{i+1}, or nothing outside [start_s, end_s].
   std::optional<std::size_t> Segment(double t_s) const;
+  // Segment(t_s), or the first or last segment outside [start_s, end_s] (for extrapolation, which
+  // keeps a fit of the time offset smooth where a sample's time + δ crosses an end). size() >= 2.
+  std::size_t NearestSegment(double t_s) const;
   // The interpolated pose (clamped to the first and last samples outside them).
   Pose At(double t_s) const;
   // Rotation vector of R_iᵀ R_{i+1} (rad, in sample i's own frame): segment i's rotation.

@@ -93,13 +93,12 @@ std::vector<PosePair> PairsAt(const PoseTrajectory& robot, const SortedStream& c
   return pairs;
 }
 
-// δ: coarse from the speed curves, fine jointly with X and Y.
-Result<TimeOffset> EstimateOffset(const PoseTrajectory& trajectory, const SortedStream& robot,
-                                  const SortedStream& camera, const StreamOptions& stream,
-                                  const InterpolationLimits& limits,
-                                  const CalibrationOptions& options) {
-  const std::optional<CoarseOffset> coarse = CoarseTimeOffset(
-      AngularSpeedCurve(robot), AngularSpeedCurve(camera), stream.max_offset_s);
+// The coarse δ from the speed curves.
+Result<CoarseOffset> CoarseOffsetOf(const SortedStream& robot, const SortedStream& camera,
+                                    const StreamOptions& stream) {
+  const std::optional<CoarseOffset> coarse =
+      CoarseTimeOffset(AngularSpeedCurve(robot, kCorrelationBaselineS),
+                       AngularSpeedCurve(camera, kCorrelationBaselineS), stream.max_offset_s);
   if (!coarse) {
     return Error::Degenerate(
         "the clock offset cannot be found: within ±" + Seconds(stream.max_offset_s) +
@@ -112,20 +111,27 @@ Result<TimeOffset> EstimateOffset(const PoseTrajectory& trajectory, const Sorted
         Seconds(coarse->seconds) + "): the clock offset is probably larger than ±" +
         Seconds(stream.max_offset_s) + "; raise max_offset_s or give the offset");
   }
-  const TrustedSamples trusted =
-      TrustworthySamples(trajectory, camera.t_s, coarse->seconds, limits);
+  return *coarse;
+}
+
+// The joint fit of X, Y and (unless fixed) δ from offset0_s: the closed form on the diverse
+// selection at offset0_s to start, then FitTimeOffset on up to kMaxOffsetFitSamples trusted
+// samples spread in time.
+Result<TimeOffsetFit> JointFit(const PoseTrajectory& trajectory, const SortedStream& camera,
+                               const StreamOptions& stream, const InterpolationLimits& limits,
+                               const CalibrationOptions& options, double offset0_s,
+                               bool estimate_offset) {
+  const TrustedSamples trusted = TrustworthySamples(trajectory, camera.t_s, offset0_s, limits);
   if (trusted.counts.trusted < kMinUsableSamples) {
-    return TooFewTrusted(trusted.counts, static_cast<int>(camera.size()), coarse->seconds, stream);
+    return TooFewTrusted(trusted.counts, static_cast<int>(camera.size()), offset0_s, stream);
   }
-  // The start: the closed form on the pairs at the coarse δ.
   const std::vector<std::size_t> selected =
       SelectDiverseSamples(camera.poses, trusted.camera, stream.max_samples);
   CalibrationOptions closed_form = options;
   closed_form.refine = false;
   const Result<Calibration> start =
-      Calibrate(PairsAt(trajectory, camera, selected, coarse->seconds), closed_form);
+      Calibrate(PairsAt(trajectory, camera, selected, offset0_s), closed_form);
   if (!start) return start.error();
-
   const std::vector<std::size_t> fit_samples =
       EvenlySpacedSamples(trusted.camera, kMaxOffsetFitSamples);
   std::vector<double> t_s;
@@ -136,19 +142,28 @@ Result<TimeOffset> EstimateOffset(const PoseTrajectory& trajectory, const Sorted
     t_s.push_back(camera.t_s[k]);
     poses.push_back(camera.poses[k]);
   }
-  const Result<TimeOffsetFit> fit =
-      FitTimeOffset(trajectory, t_s, poses, options.configuration, start->estimate.X, start->Y,
-                    coarse->seconds, options.refinement.noise);
-  if (!fit) return fit.error();
-  TimeOffset offset;
-  offset.seconds = fit->offset_s;
-  offset.sd = fit->sd_s;
-  offset.estimated = true;
-  offset.coarse_seconds = coarse->seconds;
-  offset.correlation = coarse->correlation;
-  offset.samples = fit->samples;
-  offset.outliers = fit->outliers;
-  return offset;
+  return FitTimeOffset(trajectory, t_s, poses, options.configuration, start->estimate.X, start->Y,
+                       offset0_s, options.refinement.noise, estimate_offset);
+}
+
+// The trusted samples that agree with the joint fit (χ²₆ within kOffsetOutlierChi2): a camera
+// pose that is off (a misdetection, motion blur) is not offered to the selection.
+std::vector<std::size_t> ConsistentSamples(const PoseTrajectory& trajectory,
+                                           const SortedStream& camera,
+                                           std::span<const std::size_t> trusted,
+                                           Configuration configuration, const TimeOffsetFit& fit) {
+  std::vector<double> t_s;
+  std::vector<Pose> poses;
+  for (const std::size_t k : trusted) {
+    t_s.push_back(camera.t_s[k]);
+    poses.push_back(camera.poses[k]);
+  }
+  const std::vector<double> chi2 = SampleChi2(trajectory, t_s, poses, configuration, fit);
+  std::vector<std::size_t> consistent;
+  for (std::size_t k = 0; k < trusted.size(); ++k) {
+    if (chi2[k] <= kOffsetOutlierChi2) consistent.push_back(trusted[k]);
+  }
+  return consistent;
 }
 
 }  // namespace
@@ -202,22 +217,41 @@ Result<StreamCalibration> CalibrateStream(std::span<const TimedPose> robot,
   const InterpolationLimits limits{stream.max_robot_gap_s, stream.max_angular_speed_rad_s,
                                    stream.max_angular_accel_rad_s2};
   StreamCalibration result;
+  double offset0_s = 0.0;
   if (stream.fixed_offset_s) {
-    result.time_offset.seconds = *stream.fixed_offset_s;
+    offset0_s = *stream.fixed_offset_s;
   } else {
-    Result<TimeOffset> offset =
-        EstimateOffset(trajectory, robot_sorted, camera_sorted, stream, limits, options);
-    if (!offset) return offset.error();
-    result.time_offset = *offset;
+    const Result<CoarseOffset> coarse = CoarseOffsetOf(robot_sorted, camera_sorted, stream);
+    if (!coarse) return coarse.error();
+    offset0_s = coarse->seconds;
+    result.time_offset.coarse_seconds = coarse->seconds;
+    result.time_offset.correlation = coarse->correlation;
   }
+  const bool estimate = !stream.fixed_offset_s;
+  const Result<TimeOffsetFit> fit =
+      JointFit(trajectory, camera_sorted, stream, limits, options, offset0_s, estimate);
+  if (!fit) return fit.error();
+  const double offset_s = estimate ? fit->offset_s : offset0_s;
+  result.time_offset.seconds = offset_s;
+  result.time_offset.estimated = estimate;
+  result.time_offset.sd = estimate ? fit->sd_s : 0.0;
+  result.time_offset.samples = fit->samples;
+  result.time_offset.outliers = fit->outliers;
 
-  const double offset_s = result.time_offset.seconds;
   const TrustedSamples trusted = TrustworthySamples(trajectory, camera_sorted.t_s, offset_s, limits);
   if (trusted.counts.trusted < kMinUsableSamples) {
     return TooFewTrusted(trusted.counts, static_cast<int>(camera_sorted.size()), offset_s, stream);
   }
+  const std::vector<std::size_t> consistent =
+      ConsistentSamples(trajectory, camera_sorted, trusted.camera, options.configuration, *fit);
+  if (consistent.size() < static_cast<std::size_t>(kMinUsableSamples)) {
+    return Error::Degenerate("only " + std::to_string(consistent.size()) + " of the " +
+                             std::to_string(trusted.counts.trusted) +
+                             " trustworthy camera samples agree with the joint fit of X, Y and "
+                             "the clock offset (at least 3 are needed)");
+  }
   const std::vector<std::size_t> selected =
-      SelectDiverseSamples(camera_sorted.poses, trusted.camera, stream.max_samples);
+      SelectDiverseSamples(camera_sorted.poses, consistent, stream.max_samples);
   result.pairs = PairsAt(trajectory, camera_sorted, selected, offset_s);
   for (const std::size_t k : selected) {
     result.used_camera_times_s.push_back(camera_sorted.t_s[k] + reference_s);
@@ -226,7 +260,8 @@ Result<StreamCalibration> CalibrateStream(std::span<const TimedPose> robot,
   if (!calibration) return calibration.error();
   result.calibration = std::move(calibration).value();
   result.counts = {static_cast<int>(robot.size()), static_cast<int>(camera.size()),
-                   static_cast<int>(result.pairs.size()), trusted.counts.trusted};
+                   static_cast<int>(result.pairs.size()), trusted.counts.trusted,
+                   static_cast<int>(consistent.size())};
   result.duration_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   return result;

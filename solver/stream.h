@@ -6,8 +6,9 @@
 //    (solver/time_offset.h), then fine jointly with X and Y by least squares over the camera
 //    samples against the robot interpolated at camera time + δ (solver/time_offset_fit.h).
 // 3. The camera samples whose robot pose at camera time + δ can be trusted
-//    (solver/pose_interpolation.h), at most max_samples of them spread over the orientations seen
-//    (solver/stream_selection.h), paired with the interpolated robot poses.
+//    (solver/pose_interpolation.h) and that agree with the joint fit of X, Y and δ (χ²₆ within 30;
+//    with a fixed δ the fit is of X and Y alone), at most max_samples of them spread over the
+//    orientations seen (solver/stream_selection.h), paired with the interpolated robot poses.
 // 4. Calibrate (solver/calibrate.h) on those pairs: residuals, refinement, noise, outliers and
 //    uncertainty as for any data set.
 #pragma once
@@ -54,6 +55,7 @@ struct StreamCounts {
   int camera_samples = 0;  // n, as given
   int used = 0;            // k: the pairs calibrated
   int trustworthy = 0;     // camera samples whose robot pose at camera time + δ can be trusted
+  int consistent = 0;      // of those, the ones that agree with the joint fit (the selection's pool)
 };
 
 struct StreamCalibration {

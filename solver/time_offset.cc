@@ -86,14 +86,15 @@ double Correlation(const std::vector<double>& camera, const std::vector<double>&
 
 }  // namespace
 
-std::vector<AngularSpeedSample> AngularSpeedCurve(const SortedStream& stream) {
+std::vector<AngularSpeedSample> AngularSpeedCurve(const SortedStream& stream,
+                                                  double min_baseline_s) {
   std::vector<AngularSpeedSample> curve;
   if (stream.size() < 2) return curve;
   curve.reserve(stream.size());
   std::size_t a = 0;
   for (std::size_t b = 1; b < stream.size(); ++b) {
     const double dt = stream.t_s[b] - stream.t_s[a];
-    if (dt < kMinSpeedBaselineS) continue;
+    if (dt < min_baseline_s) continue;
     const double angle = RotationDistance(stream.poses[a].linear(), stream.poses[b].linear());
     curve.push_back({0.5 * (stream.t_s[a] + stream.t_s[b]), angle / dt});
     a = b;

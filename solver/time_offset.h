@@ -21,11 +21,17 @@ struct AngularSpeedSample {
 // over a 4 ms period would be 35 % noise in the speed.
 inline constexpr double kMinSpeedBaselineS = 0.01;
 
+// The coarse search correlates speeds over steps of at least this: a camera's frame-to-frame
+// rotation noise (ETH's SR300: ~0.3° per frame) over 33 ms is ~0.2 rad/s of speed noise, more than
+// a calibration motion's typical 0.1–0.5 rad/s; over 0.1 s it is a third of that.
+inline constexpr double kCorrelationBaselineS = 0.1;
+
 // The angular-speed curve of a stream (any order; duplicate times keep the first), times on the
 // stream's own clock: for the dashboard, which plots the camera's shifted by δ over the robot's.
 std::vector<AngularSpeedSample> AngularSpeedCurve(std::span<const TimedPose> stream);
-// The same for a sorted stream, times relative to its reference.
-std::vector<AngularSpeedSample> AngularSpeedCurve(const SortedStream& stream);
+// The same for a sorted stream, times relative to its reference, steps of min_baseline_s at least.
+std::vector<AngularSpeedSample> AngularSpeedCurve(const SortedStream& stream,
+                                                  double min_baseline_s = kMinSpeedBaselineS);
 
 struct CoarseOffset {
   double seconds = 0.0;      // δ, robot time = camera time + δ

@@ -38,7 +38,7 @@ struct GroupWeights {
 };
 
 // One camera sample against the robot pose interpolated at its camera time + δ (the segment is
-// chosen at δ's value; within it the pose is differentiable in δ).
+// chosen at δ's value; within it the pose is differentiable in δ). robot->size() >= 2.
 struct OffsetSampleCost {
   const PoseTrajectory* robot;
   double t_camera_s;
@@ -49,9 +49,9 @@ struct OffsetSampleCost {
   template <typename T>
   bool operator()(const T* x, const T* y, const T* offset, T* r) const {
     const T t = T(t_camera_s) + offset[0];
-    const std::optional<std::size_t> segment = robot->Segment(ScalarPart(t));
-    if (!segment) return false;
-    const std::size_t i = *segment;
+    // Outside the robot stream the end segment extrapolates: no wall for the minimiser there (the
+    // samples used in the end are checked at the final δ).
+    const std::size_t i = robot->NearestSegment(ScalarPart(t));
     const std::vector<double>& times = robot->times_s();
     const std::vector<Pose>& poses = robot->poses();
     const T s = (t - T(times[i])) / T(times[i + 1] - times[i]);
@@ -78,8 +78,12 @@ struct Unknowns {
 class OffsetProblem {
  public:
   OffsetProblem(const PoseTrajectory& robot, std::span<const double> camera_t_s,
-                std::span<const Pose> camera_poses, bool in_hand)
-      : robot_(robot), camera_t_s_(camera_t_s), camera_poses_(camera_poses), in_hand_(in_hand) {}
+                std::span<const Pose> camera_poses, bool in_hand, bool estimate_offset)
+      : robot_(robot),
+        camera_t_s_(camera_t_s),
+        camera_poses_(camera_poses),
+        in_hand_(in_hand),
+        estimate_offset_(estimate_offset) {}
 
   // Least squares over the samples `use` (time order) with weights w, in place on `u`.
   bool Solve(const std::vector<std::size_t>& use, const GroupWeights& w, Unknowns& u) {
@@ -89,6 +93,7 @@ class OffsetProblem {
     problem_->AddParameterBlock(u.x.data(), 7, new refine_detail::LeftPoseManifold);
     problem_->AddParameterBlock(u.y.data(), 7, new refine_detail::LeftPoseManifold);
     problem_->AddParameterBlock(&u.offset_s, 1);
+    if (!estimate_offset_) problem_->SetParameterBlockConstant(&u.offset_s);
     for (const std::size_t k : use) {
       auto* cost = new ceres::AutoDiffCostFunction<OffsetSampleCost, 6, 7, 7, 1>(
           new OffsetSampleCost{&robot_, camera_t_s_[k], camera_poses_[k], in_hand_, &weights_});
@@ -144,6 +149,7 @@ class OffsetProblem {
   std::span<const double> camera_t_s_;
   std::span<const Pose> camera_poses_;
   bool in_hand_;
+  bool estimate_offset_;
   GroupWeights weights_;
   std::unique_ptr<ceres::Problem> problem_;
   std::vector<ceres::ResidualBlockId> residual_blocks_;
@@ -191,16 +197,22 @@ std::optional<double> OffsetVariance(const Eigen::VectorXd& r, const Eigen::Matr
 Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const double> camera_t_s,
                                     std::span<const Pose> camera_T_cam_target,
                                     Configuration configuration, const Pose& X0, const Pose& Y0,
-                                    double offset0_s, const NoiseModel& prior) {
+                                    double offset0_s, const NoiseModel& prior,
+                                    bool estimate_offset) {
   OffsetProblem problem(robot, camera_t_s, camera_T_cam_target,
-                        configuration == Configuration::kEyeInHand);
+                        configuration == Configuration::kEyeInHand, estimate_offset);
   Unknowns u{refine_detail::ToBlock(X0), refine_detail::ToBlock(Y0), offset0_s};
   std::vector<std::size_t> use(camera_t_s.size());
   for (std::size_t k = 0; k < use.size(); ++k) use[k] = k;
   const double rr = DegToRad(prior.robot_rotation_deg), cr = DegToRad(prior.camera_rotation_deg);
   GroupWeights w{1.0 / std::hypot(cr, rr),
                  1.0 / std::hypot(prior.camera_translation_m, prior.robot_translation_m)};
-  if (!problem.Solve(use, w, u)) return Error::Numerical("the clock offset fit did not converge");
+  // Rotation alone first: the translation residuals (outliers of centimetres in real data, lever
+  // arms) give the joint cost local minima a few tens of ms apart, the rotation residuals (the
+  // AX = XB angle mismatch) a single one over the coarse step's uncertainty.
+  if (!problem.Solve(use, {w.rotation, 0.0}, u) || !problem.Solve(use, w, u)) {
+    return Error::Numerical("the clock offset fit did not converge");
+  }
 
   // Robust scatter of each group, then the samples far outside it left out.
   std::vector<std::optional<Vector6d>> residual(use.size());
@@ -243,21 +255,41 @@ Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const
       w.translation = 1.0 / std::max(fit.translation_sigma_m, 1e-12);
     }
   }
-  Eigen::VectorXd r;
-  Eigen::MatrixXd J;
-  if (!problem.Linearise(r, J)) return Error::Numerical("the clock offset fit's Jacobian failed");
-  const std::optional<double> variance = OffsetVariance(r, J);
-  if (!variance) {
-    return Error::Degenerate(
-        "the clock offset is not determined: the streams do not rotate enough while both record");
-  }
   fit.X = refine_detail::FromBlockPose(u.x);
   fit.Y = refine_detail::FromBlockPose(u.y);
   fit.offset_s = u.offset_s;
-  fit.sd_s = std::sqrt(*variance);
+  if (estimate_offset) {
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    if (!problem.Linearise(r, J)) return Error::Numerical("the clock offset fit's Jacobian failed");
+    const std::optional<double> variance = OffsetVariance(r, J);
+    if (!variance) {
+      return Error::Degenerate(
+          "the clock offset is not determined: the streams do not rotate enough while both record");
+    }
+    fit.sd_s = std::sqrt(*variance);
+  }
   fit.samples = static_cast<int>(kept.size());
   fit.outliers = static_cast<int>(use.size() - kept.size());
   return fit;
+}
+
+std::vector<double> SampleChi2(const PoseTrajectory& robot, std::span<const double> camera_t_s,
+                               std::span<const Pose> camera_T_cam_target,
+                               Configuration configuration, const TimeOffsetFit& fit) {
+  const GroupWeights w{1.0 / std::max(fit.rotation_sigma_rad, 1e-12),
+                       1.0 / std::max(fit.translation_sigma_m, 1e-12)};
+  const PoseBlock x = refine_detail::ToBlock(fit.X), y = refine_detail::ToBlock(fit.Y);
+  std::vector<double> chi2;
+  chi2.reserve(camera_t_s.size());
+  for (std::size_t k = 0; k < camera_t_s.size(); ++k) {
+    const OffsetSampleCost cost{&robot, camera_t_s[k], camera_T_cam_target[k],
+                                configuration == Configuration::kEyeInHand, &w};
+    Vector6d r;
+    cost(x.data(), y.data(), &fit.offset_s, r.data());
+    chi2.push_back(r.squaredNorm());
+  }
+  return chi2;
 }
 
 }  // namespace handeye

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "solver/geometry.h"
 #include "solver/motions.h"
@@ -37,9 +38,18 @@ inline constexpr double kOffsetOutlierChi2 = 30.0;
 // added), then each of rotation and translation is weighted by its own residual scatter (robust
 // first, to find outliers, then from the kept samples). camera_t_s on the camera's clock, from
 // the trajectory's origin; every camera_t_s + offset0_s inside the trajectory.
+// With estimate_offset false δ stays offset0_s (sd 0): X and Y and the scatter alone, for the
+// consistency screen below.
 Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const double> camera_t_s,
                                     std::span<const Pose> camera_T_cam_target,
                                     Configuration configuration, const Pose& X0, const Pose& Y0,
-                                    double offset0_s, const NoiseModel& prior);
+                                    double offset0_s, const NoiseModel& prior,
+                                    bool estimate_offset = true);
+
+// Each camera sample's whitened squared residual at the fit's X, Y and δ, whitened by the fit's
+// scatter (≈ χ² with 6 degrees of freedom for a sample consistent with the others).
+std::vector<double> SampleChi2(const PoseTrajectory& robot, std::span<const double> camera_t_s,
+                               std::span<const Pose> camera_T_cam_target,
+                               Configuration configuration, const TimeOffsetFit& fit);
 
 }  // namespace handeye

@@ -227,5 +227,117 @@ TEST(StreamCalibration, SelectionIsDeterministicAndSpreadOverTheStream) {
   }
 }
 
+
+// (a) Simulated continuous motion. Tolerances: δ within 2 ms of the truth. The fine fit's own
+// standard error is 0.1–0.3 ms here (hundreds of samples while the flange turns at ~0.5 rad/s,
+// 0.1° camera noise: 1.7 mrad / 0.5 rad/s ≈ 3.5 ms per sample and axis, averaged over ~1,000
+// samples x 3 axes), so 2 ms leaves room for the interpolation's and the jitter's bias. X within
+// 1.3x the error of the same solve given the true δ (plus 0.002° / 0.02 mm, so that two nearly
+// equal tiny errors do not fail on their ratio): at a δ error of 0.2 ms the interpolated robot
+// poses move by 0.1 mrad, a tenth of the camera noise, so the two solves differ by far less than
+// the 30 % allowed.
+struct SimulatedCase {
+  double offset_s;
+  double robot_hz;
+  double camera_hz;
+  unsigned seed;
+};
+
+class SimulatedStreamTest : public ::testing::TestWithParam<Configuration> {};
+
+TEST_P(SimulatedStreamTest, OffsetWithin2msAndXAsGoodAsWithTheTrueOffset) {
+  const Configuration configuration = GetParam();
+  std::vector<SimulatedCase> cases = {{-0.080, 100, 15, 1}, {-0.035, 250, 30, 2},
+                                      {0.0, 200, 20, 3},    {0.050, 125, 25, 4},
+                                      {0.080, 250, 15, 5},  {0.080, 100, 30, 6}};
+  if (testing::kSanitized) cases.resize(2);
+  const CalibrationOptions options = OptionsFor(configuration);
+  for (const SimulatedCase& c : cases) {
+    Rng rng(c.seed + (configuration == Configuration::kEyeToHand ? 100 : 0));
+    const SimulatedStream sim = SimulateStream(
+        Scenario(configuration, c.offset_s, c.robot_hz, c.camera_hz, testing::kSanitized ? 15 : 30),
+        rng);
+    const auto started = std::chrono::steady_clock::now();
+    const Result<StreamCalibration> estimated = CalibrateStream(sim.robot, sim.camera, {}, options);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    StreamOptions truth;
+    truth.fixed_offset_s = sim.time_offset_s;
+    const Result<StreamCalibration> given = CalibrateStream(sim.robot, sim.camera, truth, options);
+    ASSERT_TRUE(estimated.ok()) << estimated.error().ToString();
+    ASSERT_TRUE(given.ok()) << given.error().ToString();
+    const double offset_error_s = estimated->time_offset.seconds - sim.time_offset_s;
+    const Pose& X = estimated->calibration.estimate.X;
+    const Pose& X_given = given->calibration.estimate.X;
+    const double rotation = RotationError(X, sim.X), rotation_given = RotationError(X_given, sim.X);
+    const double translation = TranslationError(X, sim.X);
+    const double translation_given = TranslationError(X_given, sim.X);
+    std::cout << testing::ConfigurationLabel(configuration) << " δ " << c.offset_s * 1e3
+              << " ms, robot " << c.robot_hz << " Hz, camera " << c.camera_hz
+              << " Hz: δ error " << offset_error_s * 1e3 << " ms (sd "
+              << estimated->time_offset.sd * 1e3 << " ms, coarse error "
+              << (estimated->time_offset.coarse_seconds - sim.time_offset_s) * 1e3
+              << " ms), X error " << RadToDeg(rotation) << "° / " << translation * 1e3
+              << " mm, with the true δ " << RadToDeg(rotation_given) << "° / "
+              << translation_given * 1e3 << " mm (ratios " << rotation / rotation_given << ", "
+              << translation / translation_given << "), used " << estimated->counts.used << " of "
+              << estimated->counts.camera_samples << ", " << seconds << " s\n";
+    EXPECT_LT(std::abs(offset_error_s), 2e-3) << c.offset_s;
+    EXPECT_LE(rotation, 1.3 * rotation_given + DegToRad(0.002)) << c.offset_s;
+    EXPECT_LE(translation, 1.3 * translation_given + 0.02e-3) << c.offset_s;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Configurations, SimulatedStreamTest,
+                         ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
+                         testing::ConfigurationName());
+
+// (b) The ETH ASL raw streams (tests/data/ethz_raw, BSD-3-Clause): the robot's T_base_hinge at
+// 50 Hz, the camera's T_target_ir at 30 Hz (inverted here to T_ir_target). The reference δ is
+// -17 ms (the offset that minimises the AX = XB angle mismatch; the example data set's pairs were
+// interpolated at it) and the reference X Park–Martin's on those 169 pairs; the refined solve of
+// the pairs alone lands 0.29° / 4.7 mm from it.
+TEST(EthRawStreams, OffsetNearMinus17msAndXNearTheReference) {
+  const std::filesystem::path data(HANDEYE_TEST_DATA_DIR);
+  const std::vector<TimedPose> robot = testing::ReadPoseStreamCsv(
+      data / "ethz_raw" / "robot_arm_complete_bag_color_and_ir_base_link_sr300_hinge.csv");
+  std::vector<TimedPose> camera =
+      testing::ReadPoseStreamCsv(data / "ethz_raw" / "robot_arm_complete_bag_color_and_ir_target_ir.csv");
+  ASSERT_EQ(robot.size(), 2817U);
+  ASSERT_EQ(camera.size(), 1703U);
+  for (TimedPose& sample : camera) sample.pose = sample.pose.inverse();  // T_target_cam -> T_cam_target
+  std::ifstream reference_file(data / "ethz_sr300_reference.json");
+  const Pose reference_X = testing::PoseFromMatrixJson(
+      nlohmann::json::parse(reference_file).at("reference_X").at("matrix"));
+
+  const auto started = std::chrono::steady_clock::now();
+  const Result<StreamCalibration> result =
+      CalibrateStream(robot, camera, {}, OptionsFor(Configuration::kEyeInHand));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  ASSERT_TRUE(result.ok()) << result.error().ToString();
+  const Pose& X = result->calibration.estimate.X;
+  std::cout << "ETH: δ " << result->time_offset.seconds * 1e3 << " ms (sd "
+            << result->time_offset.sd * 1e3 << " ms, coarse "
+            << result->time_offset.coarse_seconds * 1e3 << " ms, correlation "
+            << result->time_offset.correlation << ", " << result->time_offset.samples
+            << " samples, " << result->time_offset.outliers << " outliers), X "
+            << RadToDeg(RotationError(X, reference_X)) << "° / "
+            << TranslationError(X, reference_X) * 1e3 << " mm from the reference, used "
+            << result->counts.used << " of " << result->counts.trustworthy << " trustworthy of "
+            << result->counts.camera_samples << ", " << seconds << " s\n";
+  EXPECT_NEAR(result->time_offset.seconds, -0.017, 0.010);
+  EXPECT_TRUE(result->time_offset.estimated);
+  EXPECT_GT(result->time_offset.sd, 0.0);
+  EXPECT_TRUE(testing::PosesNear(X, reference_X, DegToRad(0.6), 10e-3));
+  EXPECT_EQ(result->counts.robot_samples, 2817);
+  EXPECT_EQ(result->counts.camera_samples, 1703);
+  EXPECT_LE(result->counts.used, 300);
+  // The daemon calls this on every auto-solve: well under two seconds in Release.
+  if (!testing::kSanitized) {
+    EXPECT_LT(seconds, 2.0);
+  }
+}
+
 }  // namespace
 }  // namespace handeye
