@@ -72,7 +72,8 @@ AngularRates AngularRatesAt(const PoseTrajectory& trajectory, double t_s) {
   AngularRates rates;
   rates.speed_rad_s = std::max(w_before.norm(), w_after.norm());
   const double between_midpoints_s = 0.5 * ((t[b] + t[d]) - (t[a] + t[c]));
-  if (between_midpoints_s > 0.0) rates.accel_rad_s2 = (w_after - w_before).norm() / between_midpoints_s;
+  if (between_midpoints_s > 0.0)
+    rates.accel_rad_s2 = (w_after - w_before).norm() / between_midpoints_s;
   return rates;
 }
 

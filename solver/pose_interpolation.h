@@ -44,9 +44,9 @@ class PoseTrajectory {
 // When an interpolated robot pose is close enough to the true one. A timing error e turns into a
 // pose error of about |ω| e, and linear interpolation errs by about |α| h² / 8 over a gap h.
 struct InterpolationLimits {
-  double max_gap_s = 0.05;                 // a robot sample on each side within this
-  double max_angular_speed_rad_s = 1.0;    // |ω| near the time
-  double max_angular_accel_rad_s2 = 5.0;   // |α| near the time
+  double max_gap_s = 0.05;                // a robot sample on each side within this
+  double max_angular_speed_rad_s = 1.0;   // |ω| near the time
+  double max_angular_accel_rad_s2 = 5.0;  // |α| near the time
 };
 
 // Angular velocities for the limits are taken over this much on each side of the time: over

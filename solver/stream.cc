@@ -206,7 +206,8 @@ Result<StreamCalibration> CalibrateStream(std::span<const TimedPose> robot,
         << reference_s + robot_start << ", the camera's " << camera_sorted.size() << " span "
         << camera_end - camera_start << " s from its clock's " << reference_s + camera_start;
     if (stream.fixed_offset_s) {
-      out << ", and the given offset " << *stream.fixed_offset_s << " s does not bring them together";
+      out << ", and the given offset " << *stream.fixed_offset_s
+          << " s does not bring them together";
     } else {
       out << ", more than max_offset_s = " << stream.max_offset_s << " s apart";
     }
@@ -238,7 +239,8 @@ Result<StreamCalibration> CalibrateStream(std::span<const TimedPose> robot,
   result.time_offset.samples = fit->samples;
   result.time_offset.outliers = fit->outliers;
 
-  const TrustedSamples trusted = TrustworthySamples(trajectory, camera_sorted.t_s, offset_s, limits);
+  const TrustedSamples trusted =
+      TrustworthySamples(trajectory, camera_sorted.t_s, offset_s, limits);
   if (trusted.counts.trusted < kMinUsableSamples) {
     return TooFewTrusted(trusted.counts, static_cast<int>(camera_sorted.size()), offset_s, stream);
   }

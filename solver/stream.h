@@ -55,7 +55,7 @@ struct StreamCounts {
   int camera_samples = 0;  // n, as given
   int used = 0;            // k: the pairs calibrated
   int trustworthy = 0;     // camera samples whose robot pose at camera time + δ can be trusted
-  int consistent = 0;      // of those, the ones that agree with the joint fit (the selection's pool)
+  int consistent = 0;  // of those, the ones that agree with the joint fit (the selection's pool)
 };
 
 struct StreamCalibration {

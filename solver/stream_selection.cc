@@ -77,7 +77,8 @@ std::vector<std::size_t> EvenlySpacedSamples(std::span<const std::size_t> candid
   if (candidates.size() <= count) return {candidates.begin(), candidates.end()};
   std::vector<std::size_t> spaced;
   spaced.reserve(count);
-  for (std::size_t k = 0; k < count; ++k) spaced.push_back(candidates[k * candidates.size() / count]);
+  for (std::size_t k = 0; k < count; ++k)
+    spaced.push_back(candidates[k * candidates.size() / count]);
   return spaced;
 }
 

@@ -22,8 +22,8 @@ struct Wave {
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     for (int h = 0; h < kHarmonics; ++h) {
       for (int axis = 0; axis < 3; ++axis) {
-        v(axis) += amplitude[h](axis) *
-                   std::sin(2.0 * kPi * frequency_hz[h](axis) * t_s + phase[h](axis));
+        v(axis) +=
+            amplitude[h](axis) * std::sin(2.0 * kPi * frequency_hz[h](axis) * t_s + phase[h](axis));
       }
     }
     return v;
@@ -65,15 +65,15 @@ SimulatedStream SimulateStream(const StreamScenario& scenario, Rng& rng) {
   };
 
   std::normal_distribution<double> jitter(0.0, scenario.timestamp_jitter_s);
-  const auto robot_samples = static_cast<int>(std::floor(scenario.duration_s * scenario.robot_rate_hz));
+  const auto robot_samples =
+      static_cast<int>(std::floor(scenario.duration_s * scenario.robot_rate_hz));
   stream.robot.reserve(static_cast<std::size_t>(robot_samples) + 1);
   for (int k = 0; k <= robot_samples; ++k) {
     const double t_s = k / scenario.robot_rate_hz;
     const double stamp_error_s = scenario.timestamp_jitter_s > 0.0 ? jitter(rng) : 0.0;
-    stream.robot.push_back(
-        {scenario.start_time_s + t_s + stamp_error_s,
-         Perturb(flange_at(t_s), scenario.robot_rotation_sigma_deg,
-                 scenario.robot_translation_sigma_m, rng)});
+    stream.robot.push_back({scenario.start_time_s + t_s + stamp_error_s,
+                            Perturb(flange_at(t_s), scenario.robot_rotation_sigma_deg,
+                                    scenario.robot_translation_sigma_m, rng)});
   }
 
   // The camera's first frame somewhere within its first period.
@@ -90,9 +90,9 @@ SimulatedStream SimulateStream(const StreamScenario& scenario, Rng& rng) {
     const Pose C = in_hand ? Pose(stream.X.inverse() * G.inverse() * stream.Y)
                            : Pose(stream.X.inverse() * G * stream.Y);
     // Camera clock = robot clock - δ.
-    stream.camera.push_back({scenario.start_time_s + t_s - scenario.time_offset_s,
-                             Perturb(C, scenario.camera_rotation_sigma_deg,
-                                     scenario.camera_translation_sigma_m, rng)});
+    stream.camera.push_back(
+        {scenario.start_time_s + t_s - scenario.time_offset_s,
+         Perturb(C, scenario.camera_rotation_sigma_deg, scenario.camera_translation_sigma_m, rng)});
   }
   return stream;
 }

@@ -20,9 +20,9 @@ struct StreamScenario {
   double camera_rate_hz = 20.0;
   double time_offset_s = 0.0;        // δ: robot time = camera time + δ
   double timestamp_jitter_s = 1e-3;  // σ of the robot's timestamps about its true sampling times
-  double camera_rotation_sigma_deg = 0.1;    // per axis, in the camera frame
+  double camera_rotation_sigma_deg = 0.1;  // per axis, in the camera frame
   double camera_translation_sigma_m = 0.5e-3;
-  double robot_rotation_sigma_deg = 0.0;     // per axis, in the flange frame
+  double robot_rotation_sigma_deg = 0.0;  // per axis, in the flange frame
   double robot_translation_sigma_m = 0.0;
   // Scale of the motion: each rotation-vector axis is a sum of three sinusoids (periods of about
   // 20, 9 and 5 s) of amplitude up to this; |ω| then peaks near 1 rad/s at 0.25 rad.

@@ -9,7 +9,8 @@ namespace handeye {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// The grid's points at most (its step grows beyond): bounds the correlation's cost, O(points · lags).
+// The grid's points at most (its step grows beyond): bounds the correlation's cost, O(points ·
+// lags).
 constexpr double kMaxGridPoints = 40000;
 // A curve is not interpolated over a gap longer than this (a dropped stretch of the stream).
 constexpr double kMaxCurveGapS = 0.25;

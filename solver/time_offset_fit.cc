@@ -230,8 +230,8 @@ Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const
   for (const std::size_t k : use) {
     if (!residual[k]) continue;
     const Vector6d& e = *residual[k];
-    const double chi2 = (e.head<3>() * w.rotation).squaredNorm() +
-                        (e.tail<3>() * w.translation).squaredNorm();
+    const double chi2 =
+        (e.head<3>() * w.rotation).squaredNorm() + (e.tail<3>() * w.translation).squaredNorm();
     if (chi2 <= kOffsetOutlierChi2) kept.push_back(k);
   }
   if (kept.size() < 3) return Error::Numerical("the clock offset fit kept fewer than 3 samples");
@@ -239,7 +239,8 @@ Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const
   // Least squares on the kept samples, reweighted once by their own scatter.
   TimeOffsetFit fit;
   for (int pass = 0; pass < 2; ++pass) {
-    if (!problem.Solve(kept, w, u)) return Error::Numerical("the clock offset fit did not converge");
+    if (!problem.Solve(kept, w, u))
+      return Error::Numerical("the clock offset fit did not converge");
     double rotation_ss = 0.0, translation_ss = 0.0;
     for (const std::size_t k : kept) {
       const std::optional<Vector6d> e = problem.Residual(k, u);

@@ -26,7 +26,7 @@ struct TimeOffsetFit {
   double sd_s = 0.0;
   int samples = 0;   // camera samples in the final fit
   int outliers = 0;  // left out of it: whitened squared residual above kOffsetOutlierChi2
-  double rotation_sigma_rad = 0.0;     // residual scatter of the final fit, per axis
+  double rotation_sigma_rad = 0.0;  // residual scatter of the final fit, per axis
   double translation_sigma_m = 0.0;
 };
 

@@ -19,7 +19,8 @@ SortedStream SortStream(std::span<const TimedPose> stream, double reference_s) {
   for (const int k : order) {
     const TimedPose& sample = stream[static_cast<std::size_t>(k)];
     // Duplicates compare equal on the sender's clock, before the reference is subtracted.
-    if (!sorted.empty() && sample.t_s == stream[static_cast<std::size_t>(sorted.input_index.back())].t_s) {
+    if (!sorted.empty() &&
+        sample.t_s == stream[static_cast<std::size_t>(sorted.input_index.back())].t_s) {
       continue;
     }
     sorted.t_s.push_back(sample.t_s - reference_s);

@@ -24,8 +24,8 @@ inline std::vector<TimedPose> ReadPoseStreamCsv(const std::filesystem::path& pat
     std::istringstream fields(line);
     double t = 0, x = 0, y = 0, z = 0, qx = 0, qy = 0, qz = 0, qw = 0;
     if (!(fields >> t >> x >> y >> z >> qx >> qy >> qz >> qw)) continue;
-    stream.push_back({t, MakePose(RotationFromQuat(QuatWxyz(qw, qx, qy, qz)),
-                                  Eigen::Vector3d(x, y, z))});
+    stream.push_back(
+        {t, MakePose(RotationFromQuat(QuatWxyz(qw, qx, qy, qz)), Eigen::Vector3d(x, y, z))});
   }
   return stream;
 }
