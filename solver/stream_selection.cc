@@ -44,7 +44,7 @@ std::vector<std::size_t> SelectDiverseSamples(std::span<const Pose> camera_T_cam
   t.reserve(n);
   for (const std::size_t k : candidates) {
     q.emplace_back(camera_T_cam_target[k].linear());
-    t.push_back(camera_T_cam_target[k].translation());
+    t.emplace_back(camera_T_cam_target[k].translation());
   }
   const auto distance = [&](std::size_t a, std::size_t b) {
     const double dot = std::min(1.0, std::abs(q[a].dot(q[b])));

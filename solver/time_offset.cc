@@ -145,7 +145,7 @@ std::optional<CoarseOffset> CoarseTimeOffset(std::span<const AngularSpeedSample>
   offset.grid_s = grid_s;
   const auto b = static_cast<std::size_t>(best);
   offset.correlation = score[b];
-  double lag = static_cast<double>(best - max_lag);
+  auto lag = static_cast<double>(best - max_lag);
   offset.at_edge = b == 0 || b + 1 == score.size();
   if (!offset.at_edge && !std::isnan(score[b - 1]) && !std::isnan(score[b + 1])) {
     // The vertex of the parabola through the peak and its neighbours.

@@ -39,6 +39,7 @@ TEST(PoseInterpolation, ExactOnConstantVelocity) {
   std::vector<double> t{0.0};
   while (t.back() < 2.0) t.push_back(t.back() + step(rng));
   std::vector<Pose> poses;
+  poses.reserve(t.size());
   for (const double s : t) poses.push_back(ConstantVelocityPose(s));
   const PoseTrajectory trajectory(t, poses);
   std::uniform_real_distribution<double> when(0.0, t.back());
@@ -91,6 +92,7 @@ TEST(StreamInput, SortsAndKeepsTheFirstOfDuplicateTimes) {
 
 TEST(AngularSpeed, CurveOfAConstantVelocityStreamOnItsOwnClock) {
   std::vector<TimedPose> stream;
+  stream.reserve(100);
   for (int k = 0; k < 100; ++k) {
     stream.push_back({1.7e9 + 0.004 * k, ConstantVelocityPose(0.004 * k)});
   }
