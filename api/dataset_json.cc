@@ -3,9 +3,12 @@
 #include <cmath>
 #include <exception>
 #include <map>
+#include <optional>
+#include <utility>
 
 #include "api/constraints_json.h"
 #include "api/json_text.h"
+#include "api/stream_json.h"
 
 namespace handeye {
 namespace {
@@ -23,12 +26,68 @@ Result<T> ParseStringField(const json& j, const std::string& path, const char* k
   return value;
 }
 
+// Exactly one of "pairs" or both streams; the stream settings only with the streams.
+std::optional<Error> CheckPairsOrStreams(const json& doc) {
+  const bool robot = doc.contains("robot_stream");
+  const bool camera = doc.contains("camera_stream");
+  if (doc.contains("pairs")) {
+    for (const char* key : {"robot_stream", "camera_stream", "time_offset_s", "stream"}) {
+      if (!doc.contains(key)) continue;
+      return Error::InvalidInput(JsonPointerChild("", key),
+                                 "a dataset has either \"pairs\" or \"robot_stream\" and "
+                                 "\"camera_stream\" (with \"time_offset_s\", \"stream\"), "
+                                 "not both");
+    }
+    return std::nullopt;
+  }
+  if (!robot && !camera) {
+    for (const char* key : {"time_offset_s", "stream"}) {
+      if (!doc.contains(key)) continue;
+      return Error::InvalidInput(JsonPointerChild("", key),
+                                 "applies only to a stream dataset (\"robot_stream\" and "
+                                 "\"camera_stream\" instead of \"pairs\")");
+    }
+    return Error::InvalidInput("/pairs",
+                               "is required (or \"robot_stream\" and \"camera_stream\" for a "
+                               "stream dataset)");
+  }
+  if (!robot) {
+    return Error::InvalidInput("/robot_stream",
+                               "is required with \"camera_stream\": a stream dataset has both");
+  }
+  if (!camera) {
+    return Error::InvalidInput("/camera_stream",
+                               "is required with \"robot_stream\": a stream dataset has both");
+  }
+  return std::nullopt;
+}
+
+// "robot_stream", "camera_stream" and the stream settings into *dataset.
+std::optional<Error> ParseStreams(const json& doc, const PoseParseOptions& options,
+                                  Dataset* dataset) {
+  dataset->has_streams = true;
+  for (const char* key : {"robot_stream", "camera_stream"}) {
+    const std::string path = JsonPointerChild("", key);
+    auto samples = ParseStreamSamples(doc[key], dataset->units, path, options, &dataset->repairs);
+    if (!samples) return samples.error();
+    if (samples->size() < kMinStreamSampleCount) {
+      return Error::InvalidInput(path, "has " + std::to_string(samples->size()) +
+                                           " samples: a stream needs at least " +
+                                           std::to_string(kMinStreamSampleCount));
+    }
+    (std::string_view(key) == "robot_stream" ? dataset->robot_stream : dataset->camera_stream) =
+        std::move(*samples);
+  }
+  return ParseStreamSettings(doc, &dataset->stream);
+}
+
 Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& options) {
   if (!doc.is_object()) return TypeError("", "dataset object", doc);
   for (const auto& [key, value] : doc.items()) {
     static const char* const kKnown[] = {
-        "configuration", "units",       "pairing",     "pairs", "name",
-        "description",   "reference_X", "constraints", "noise", "frames"};
+        "configuration", "units",         "pairing",       "pairs", "name",
+        "description",   "reference_X",   "constraints",   "noise", "frames",
+        "robot_stream",  "camera_stream", "time_offset_s", "stream"};
     bool known = false;
     for (const char* name : kKnown) known = known || key == name;
     if (!known) {
@@ -74,7 +133,11 @@ Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& o
     dataset.frames = *frames;
   }
 
-  if (!doc.contains("pairs")) return Error::InvalidInput("/pairs", "is required");
+  if (auto e = CheckPairsOrStreams(doc)) return *e;
+  if (!doc.contains("pairs")) {
+    if (auto e = ParseStreams(doc, options, &dataset)) return *e;
+    return dataset;
+  }
   const json& pairs = doc["pairs"];
   if (!pairs.is_array()) return TypeError("/pairs", "array of pose pairs", pairs);
   std::map<std::string, std::size_t> first_with_id;

@@ -7,9 +7,16 @@
 //    "noise": "auto"|{"camera": {...}, "robot": {...}},       optional (api/noise_json.h)
 //    "frames": {"base", "flange", "camera", "target"},        optional, for exports (api/frames.h)
 //    "pairs": [{"robot": POSE, "camera": POSE, "id"?: string, "timestamp"?: string|number}, ...],
+//      or, a stream dataset (issue 16), instead of "pairs":
+//    "robot_stream": [{"t": seconds, "pose": POSE}, ...],     T_base_flange on the robot's clock
+//    "camera_stream": [{"t": seconds, "pose": POSE}, ...],    T_cam_target on the camera's clock
+//    "time_offset_s"?: δ,                                     fixes robot time = camera time + δ
+//    "stream"?: {"max_offset_s", "max_robot_gap_s", "max_samples"}   (api/stream_json.h)
 //    "constraints"?: {"x_translation_along_axis"|"y_translation_along_axis": v}   four-axis data
 //                                                             (api/constraints_json.h)
 //    "name"?, "description"?, "reference_X"?                  metadata, accepted and ignored}
+//
+// Exactly one of "pairs" or both streams; "time_offset_s" and "stream" only with the streams.
 //
 // Errors are InvalidInput with the JSON pointer of the offending field (see api/pose_json.h); a
 // missing required field is reported at the path it should have had, e.g. "/configuration".
@@ -27,6 +34,7 @@
 #include "solver/four_axis.h"
 #include "solver/motions.h"
 #include "solver/status.h"
+#include "solver/stream.h"
 
 namespace handeye {
 
@@ -40,6 +48,11 @@ struct Dataset {
   NoiseSpec noise;               // "auto" unless the document fixes components
   PoseRepairs repairs;           // the rotations intake projected (api/pose_repairs.h)
   Frames frames;                 // the cell's frame names, for exports
+  // A stream dataset: `pairs` and `ids` empty, the samples in document order, metres.
+  bool has_streams = false;
+  std::vector<TimedPose> robot_stream;   // T_base_flange, robot clock
+  std::vector<TimedPose> camera_stream;  // T_cam_target, camera clock
+  StreamOptions stream;                  // defaults, then "time_offset_s" and "stream"
 };
 
 // "eye_in_hand" / "eye_to_hand" and "all" / "consecutive". Errors have an empty path.

@@ -1,6 +1,7 @@
 #include "api/stream_json.h"
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 namespace handeye {
@@ -49,6 +50,70 @@ Result<std::vector<TimedPose>> ParseStreamSamples(const json& samples, const Uni
     out.push_back(*sample);
   }
   return out;
+}
+
+namespace {
+
+std::string Text(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+// `object[key]` (when present) into *out, a number of seconds within [min, max].
+std::optional<Error> ReadSeconds(const json& object, const std::string& path, const char* key,
+                                 double min, double max, double* out) {
+  if (!object.contains(key)) return std::nullopt;
+  const std::string field = JsonPointerChild(path, key);
+  const json& value = object[key];
+  if (!value.is_number()) return TypeError(field, "number (seconds)", value);
+  const double seconds = value.get<double>();
+  if (!std::isfinite(seconds) || seconds < min || seconds > max) {
+    return Error::InvalidInput(
+        field, "must be a number of seconds from " + Text(min) + " to " + Text(max));
+  }
+  *out = seconds;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Error> ParseStreamSettings(const json& doc, StreamOptions* options) {
+  if (doc.contains("time_offset_s")) {
+    double offset = 0.0;
+    if (auto e = ReadSeconds(doc, "", "time_offset_s", -kMaxStreamOffsetSeconds,
+                             kMaxStreamOffsetSeconds, &offset)) {
+      return e;
+    }
+    options->fixed_offset_s = offset;
+  }
+  if (!doc.contains("stream")) return std::nullopt;
+  const json& limits = doc["stream"];
+  if (!limits.is_object()) return TypeError("/stream", "object", limits);
+  for (const auto& [key, value] : limits.items()) {
+    if (key != "max_offset_s" && key != "max_robot_gap_s" && key != "max_samples") {
+      return Error::InvalidInput(
+          JsonPointerChild("/stream", key),
+          "unknown field '" + key + "' (max_offset_s, max_robot_gap_s, max_samples)");
+    }
+  }
+  if (auto e = ReadSeconds(limits, "/stream", "max_offset_s", 0.001, kMaxStreamOffsetSeconds,
+                           &options->max_offset_s)) {
+    return e;
+  }
+  if (auto e = ReadSeconds(limits, "/stream", "max_robot_gap_s", 0.0001, 1.0,
+                           &options->max_robot_gap_s)) {
+    return e;
+  }
+  if (limits.contains("max_samples")) {
+    const json& value = limits["max_samples"];
+    if (!value.is_number_integer() || value.get<std::int64_t>() < 10 ||
+        value.get<std::int64_t>() > 5000) {
+      return Error::InvalidInput("/stream/max_samples", "must be an integer from 10 to 5000");
+    }
+    options->max_samples = value.get<int>();
+  }
+  return std::nullopt;
 }
 
 void AddStreamResult(json& document, const StreamCalibration& calibration) {

@@ -3,7 +3,9 @@
 // T_base_flange, the camera stream's T_cam_target.
 #pragma once
 
+#include <cstddef>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,18 @@ Result<std::vector<TimedPose>> ParseStreamSamples(const nlohmann::json& samples,
                                                   const std::string& path,
                                                   const PoseParseOptions& options = {},
                                                   PoseRepairs* repairs = nullptr);
+
+// The longest clock offset a document may fix or search (seconds), as the daemon's
+// server/stream_settings.cc: beyond, the streams are not of one run.
+inline constexpr double kMaxStreamOffsetSeconds = 10.0;
+// Fewer samples than this in a stream cannot form a motion (the stream solver refuses them too).
+inline constexpr std::size_t kMinStreamSampleCount = 3;
+
+// A document's optional stream settings onto *options, validated as the daemon validates a stream
+// session's (server/stream_settings.cc): "time_offset_s" (the fixed δ, |δ| <= 10 s) and "stream":
+// {"max_offset_s" in [0.001, 10], "max_robot_gap_s" in [0.0001, 1], "max_samples" an integer in
+// [10, 5000]}. Fields absent leave *options as they are. Errors name the field.
+std::optional<Error> ParseStreamSettings(const nlohmann::json& doc, StreamOptions* options);
 
 // Adds what a stream calibration says beyond Calibrate's document: "time_offset": {"seconds",
 // "sd", "estimated"} (robot time = camera time + δ, seconds) and "stream": {"robot_samples",

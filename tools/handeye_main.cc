@@ -8,6 +8,7 @@
 #include "tools/backup_command.h"
 #include "tools/paper_experiments.h"
 #include "tools/scara_experiment.h"
+#include "tools/simulate_stream_command.h"
 #include "tools/solve_command.h"
 #include "tools/suggest_command.h"
 
@@ -67,6 +68,16 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
                    "within it a rotation is projected onto the nearest one and the repair reported")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  solve
+      ->add_option("--time-offset-s", options.time_offset_s,
+                   "Stream datasets: fix the clock offset δ (robot time = camera time + δ), "
+                   "seconds, instead of estimating it (overrides the document's time_offset_s)")
+      ->check(CLI::Range(-10.0, 10.0));
+  solve
+      ->add_option("--max-offset-s", options.max_offset_s,
+                   "Stream datasets: search δ within ± this many seconds, 0.001 to 10 (overrides "
+                   "the document's stream.max_offset_s; default 1)")
+      ->check(CLI::Range(0.001, 10.0));
   // A bool, not an int flag: CLI11 set an int flag's target to 0 when absent (no indentation).
   solve->add_flag("--compact", flags.compact, "Print the document on one line (default: indented)");
   solve
@@ -93,8 +104,41 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
   });
 }
 
+// `handeye simulate stream`: a synthetic stream dataset for `handeye solve`.
+void AddSimulateStreamCommand(CLI::App& simulate, handeye::SimulateStreamOptions& options,
+                              std::string& configuration, int& status) {
+  CLI::App* stream = simulate.add_subcommand(
+      "stream",
+      "Write a synthetic stream dataset (JSON, metres and radians): a robot stream and a camera "
+      "stream on clocks offset by a known δ, the true X as reference_X; input for handeye solve");
+  stream->add_option("--configuration", configuration, "eye_in_hand (default) or eye_to_hand")
+      ->check(CLI::IsMember({"eye_in_hand", "eye_to_hand"}));
+  stream->add_option("--duration-s", options.duration_s, "Length of the recording, seconds")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  stream->add_option("--robot-rate-hz", options.robot_rate_hz, "Robot pose rate")
+      ->check(CLI::Range(1.0, 2000.0))
+      ->capture_default_str();
+  stream->add_option("--camera-rate-hz", options.camera_rate_hz, "Camera pose rate")
+      ->check(CLI::Range(1.0, 200.0))
+      ->capture_default_str();
+  stream
+      ->add_option("--time-offset-ms", options.time_offset_ms,
+                   "The true clock offset δ (robot time = camera time + δ), milliseconds")
+      ->check(CLI::Range(-10000.0, 10000.0))
+      ->capture_default_str();
+  stream->add_option("--seed", options.seed, "Random seed")->capture_default_str();
+  stream->add_option("--out", options.out, "Write to this file instead of stdout");
+  stream->callback([&] {
+    if (!configuration.empty()) options.configuration = *handeye::ParseConfiguration(configuration);
+    status = handeye::RunSimulateStreamCommand(options, std::cout, std::cerr);
+  });
+}
+
 void AddSimulateCommand(CLI::App& app, handeye::PaperExperimentOptions& options,
-                        handeye::ScaraExperimentOptions& scara_options, int& status) {
+                        handeye::ScaraExperimentOptions& scara_options,
+                        handeye::SimulateStreamOptions& stream_options,
+                        std::string& stream_configuration, int& status) {
   CLI::App* simulate = app.add_subcommand("simulate", "Simulation experiments");
   simulate->require_subcommand(1);
   CLI::App* paper = simulate->add_subcommand(
@@ -112,6 +156,7 @@ void AddSimulateCommand(CLI::App& app, handeye::PaperExperimentOptions& options,
   scara->add_option("--seed", scara_options.seed, "Random seed");
   scara->add_option("--out", scara_options.out_dir, "Output directory");
   scara->callback([&] { status = handeye::RunScaraExperiment(scara_options, std::cout); });
+  AddSimulateStreamCommand(*simulate, stream_options, stream_configuration, status);
 }
 
 void AddBackupCommand(CLI::App& app, std::string& db, std::string& out, int& status) {
@@ -154,7 +199,10 @@ int main(int argc, char** argv) {
   handeye::ScaraExperimentOptions scara_options;
   SolveFlags solve_flags;
   AddSolveCommand(app, solve_options, solve_flags, status);
-  AddSimulateCommand(app, paper_options, scara_options, status);
+  handeye::SimulateStreamOptions stream_options;
+  std::string stream_configuration;
+  AddSimulateCommand(app, paper_options, scara_options, stream_options, stream_configuration,
+                     status);
   std::string backup_db, backup_out;
   AddBackupCommand(app, backup_db, backup_out, status);
   handeye::SuggestCommandOptions suggest_options;

@@ -11,12 +11,14 @@
 #include <iostream>
 #include <iterator>
 #include <sstream>
+#include <utility>
 
 #include "api/calibration_json.h"
 #include "api/dataset_json.h"
 #include "api/frames.h"
 #include "api/noise_json.h"
 #include "solver/calibrate.h"
+#include "tools/solve_stream.h"
 
 namespace handeye {
 
@@ -71,6 +73,26 @@ int WriteOutput(const std::string& path, const std::string& text, std::ostream& 
   return kExitOk;
 }
 
+// The exit status of a failed parse or solve, its reason written: 2 for bad input (with the field's
+// path), 3 when the data cannot determine X or contradict themselves, 1 otherwise.
+int ReportError(const Error& e, std::ostream& err) {
+  switch (e.code) {
+    case ErrorCode::kInvalidInput:
+      err << "handeye solve: invalid input: " << (e.path.empty() ? "" : e.path + ": ") << e.message
+          << "\n";
+      return kExitBadInput;
+    case ErrorCode::kDegenerate:
+      err << "handeye solve: degenerate data: " << e.message << "\n";
+      return kExitDegenerate;
+    case ErrorCode::kInconsistent:
+      err << "handeye solve: inconsistent data: " << e.message << "\n";
+      return kExitDegenerate;
+    default:
+      err << "handeye solve: " << e.ToString() << "\n";
+      return kExitFailure;
+  }
+}
+
 }  // namespace
 
 int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::ostream& out,
@@ -82,12 +104,7 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
   parse_options.normalize_quaternion = options.normalize_quaternions;
   parse_options.tolerance = options.pose_tolerance;
   Result<Dataset> dataset = ParseDatasetText(text, parse_options);
-  if (!dataset) {
-    const Error& e = dataset.error();
-    err << "handeye solve: invalid input: " << (e.path.empty() ? "" : e.path + ": ") << e.message
-        << "\n";
-    return kExitBadInput;
-  }
+  if (!dataset) return ReportError(dataset.error(), err);
   CalibrationOptions calibration_options;
   calibration_options.configuration = dataset->configuration;
   calibration_options.pairing = options.pairing.value_or(dataset->pairing);
@@ -131,21 +148,28 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
     return kExitBadInput;
   }
   ApplyNoiseSpec(noise, calibration_options.refinement);
-  Result<Calibration> calibration = Calibrate(dataset->pairs, calibration_options);
-  if (!calibration) {
-    const Error& e = calibration.error();
-    if (e.code == ErrorCode::kDegenerate) {
-      err << "handeye solve: degenerate data: " << e.message << "\n";
-      return kExitDegenerate;
+
+  nlohmann::json document;
+  std::string summary_addition;  // what the summary export adds for a stream solve
+  if (dataset->has_streams) {
+    Result<StreamOptions> stream = StreamOptionsFor(*dataset, options);
+    if (!stream) return ReportError(stream.error(), err);
+    Result<StreamCalibration> solved = SolveStreams(*dataset, *stream, calibration_options);
+    if (!solved) return ReportError(solved.error(), err);
+    document = StreamCalibrationDocument(*solved, *dataset);
+    summary_addition = StreamSummaryText(*solved);
+  } else {
+    for (const auto& [flag, given] : {std::pair{"--time-offset-s", options.time_offset_s},
+                                      std::pair{"--max-offset-s", options.max_offset_s}}) {
+      if (!given) continue;
+      err << "handeye solve: invalid input: " << flag
+          << " applies only to a stream dataset (\"robot_stream\" and \"camera_stream\")\n";
+      return kExitBadInput;
     }
-    if (e.code == ErrorCode::kInconsistent) {
-      err << "handeye solve: inconsistent data: " << e.message << "\n";
-      return kExitDegenerate;
-    }
-    err << "handeye solve: " << e.ToString() << "\n";
-    return kExitFailure;
+    Result<Calibration> calibration = Calibrate(dataset->pairs, calibration_options);
+    if (!calibration) return ReportError(calibration.error(), err);
+    document = CalibrationToJson(*calibration, dataset->units.length, dataset->ids);
   }
-  nlohmann::json document = CalibrationToJson(*calibration, dataset->units.length, dataset->ids);
   AddPoseRepairs(document, dataset->repairs);
   document["frames"] = FramesToJson(dataset->frames);
   if (!options.include_motions) DropMotionResiduals(document);
@@ -159,6 +183,7 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
       return kExitFailure;
     }
     result = std::move(*exported);
+    if (options.format == ExportFormat::kSummary) result += summary_addition;
   }
   return WriteOutput(options.output, result, out, err);
 }

@@ -31,6 +31,10 @@ struct SolveCommandOptions {
   // Four-axis data: override the document's `constraints`, in its length unit (at most one).
   std::optional<double> x_translation_along_axis;
   std::optional<double> y_translation_along_axis;
+  // Stream datasets (issue 16): fix the clock offset δ (robot time = camera time + δ, seconds),
+  // or bound its search; both override the document's.
+  std::optional<double> time_offset_s;
+  std::optional<double> max_offset_s;
   double pose_tolerance = kDefaultPoseTolerance;  // api/pose_repairs.h
   bool include_motions = false;  // the per-motion residuals (left out by default: 1.2 MB at 169)
   int indent = 2;                // -1: one line
