@@ -71,6 +71,8 @@ handeye_add_test(real_data_test real_data_test.cc LIBS nlohmann_json::nlohmann_j
 handeye_add_test(solve_command_test solve_command_test.cc LIBS handeye_cli)
 add_dependencies(solve_command_test handeye)
 target_compile_definitions(solve_command_test PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
+handeye_add_test(stream_cli_test stream_cli_test.cc LIBS handeye_cli)
+add_dependencies(stream_cli_test handeye)
 handeye_add_test(opencv_crosscheck_test opencv_crosscheck_test.cc LIBS nlohmann_json::nlohmann_json)
 # The opencv export read by cv::FileStorage, where OpenCV's core module is installed (Debian's
 # libopencv-core-dev; OpenCV is not a dependency: export_readback_test reads it everywhere).
