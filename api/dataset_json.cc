@@ -30,23 +30,22 @@ Result<T> ParseStringField(const json& j, const std::string& path, const char* k
 std::optional<Error> CheckPairsOrStreams(const json& doc) {
   const bool robot = doc.contains("robot_stream");
   const bool camera = doc.contains("camera_stream");
-  if (doc.contains("pairs")) {
-    for (const char* key : {"robot_stream", "camera_stream", "time_offset_s", "stream"}) {
-      if (!doc.contains(key)) continue;
-      return Error::InvalidInput(JsonPointerChild("", key),
-                                 "a dataset has either \"pairs\" or \"robot_stream\" and "
-                                 "\"camera_stream\" (with \"time_offset_s\", \"stream\"), "
-                                 "not both");
-    }
-    return std::nullopt;
+  const bool pairs = doc.contains("pairs");
+  if (pairs && (robot || camera)) {
+    return Error::InvalidInput(robot ? "/robot_stream" : "/camera_stream",
+                               "a dataset has either \"pairs\" or \"robot_stream\" and "
+                               "\"camera_stream\", not both");
   }
-  if (!robot && !camera) {
+  if (pairs || (!robot && !camera)) {
     for (const char* key : {"time_offset_s", "stream"}) {
       if (!doc.contains(key)) continue;
       return Error::InvalidInput(JsonPointerChild("", key),
                                  "applies only to a stream dataset (\"robot_stream\" and "
                                  "\"camera_stream\" instead of \"pairs\")");
     }
+  }
+  if (pairs) return std::nullopt;
+  if (!robot && !camera) {
     return Error::InvalidInput("/pairs",
                                "is required (or \"robot_stream\" and \"camera_stream\" for a "
                                "stream dataset)");

@@ -21,6 +21,7 @@
 #include "test_support.h"
 #include "tools/simulate_stream_command.h"
 #include "tools/solve_command.h"
+#include "tools/suggest_command.h"
 
 namespace handeye {
 namespace {
@@ -155,7 +156,8 @@ TEST(StreamDataset, StreamSettingsWithPairsAreRefused) {
     auto parsed = ParseDataset(doc);
     ASSERT_FALSE(parsed.ok()) << key;
     EXPECT_EQ(parsed.error().path, std::string("/") + key);
-    EXPECT_NE(parsed.error().message.find("not both"), std::string::npos) << parsed.error().message;
+    EXPECT_NE(parsed.error().message.find("applies only to a stream dataset"), std::string::npos)
+        << parsed.error().message;
   }
 }
 
@@ -310,6 +312,14 @@ TEST(StreamSolveCommand, ExportsStillWorkAndTheSummaryGivesTheOffset) {
     EXPECT_FALSE(run.out.empty());
     EXPECT_EQ(run.out.find("Clock offset"), std::string::npos);  // only the summary says it
   }
+}
+
+TEST(StreamSolveCommand, SuggestRefusesAStreamDataset) {
+  const json dataset = SimulatedStreamDataset(ShortStream(0.0, Configuration::kEyeInHand));
+  std::istringstream in(dataset.dump());
+  std::ostringstream out, err;
+  EXPECT_EQ(RunSuggestCommand(SuggestCommandOptions{}, in, out, err), kExitBadInput);
+  EXPECT_NE(err.str().find("/robot_stream"), std::string::npos) << err.str();
 }
 
 TEST(SimulateStream, WritesAValidStreamDatasetWithTheTruth) {

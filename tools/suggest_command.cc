@@ -60,6 +60,11 @@ int RunSuggestCommand(const SuggestCommandOptions& options, std::istream& in, st
         << "\n";
     return kExitBadInput;
   }
+  if (dataset->has_streams) {  // stops are what it plans: a stream has none
+    err << "handeye suggest: invalid input: /robot_stream: suggest plans robot stops and needs "
+           "\"pairs\"; a stream dataset is solved with handeye solve\n";
+    return kExitBadInput;
+  }
   if (dataset->pairs.empty()) {
     err << "handeye suggest: no stops: the default plan starts from the first stop\n";
     return kExitBadInput;
