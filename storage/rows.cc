@@ -65,6 +65,7 @@ const char* const kSessionColumns =
     "auto_solve_min_rotation_deg, auto_solve_min_axis_angle_deg, state, state_reason, pair_count, "
     "solve_count, created_at_ms, updated_at_ms, revision, intake, robot_sample_count, "
     "camera_sample_count";
+const int kSessionColumnCount = 23;
 const char* const kPairColumns =
     "idx, client_id, received, t_base_flange, t_cam_target, excluded, received_at_ms";
 const char* const kStreamSampleColumns = "idx, t, received, pose, received_at_ms";

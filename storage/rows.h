@@ -21,7 +21,10 @@ std::string EncodePose(const Pose& T);
 Pose DecodePose(const void* data, int size);
 
 // Column lists for SELECTs whose rows the Read* functions below decode, in this order.
-extern const char* const kSessionColumns;       // from `sessions`
+extern const char* const kSessionColumns;  // from `sessions`
+// The number of columns in kSessionColumns: a SELECT that adds columns after them reads the first
+// at this index.
+extern const int kSessionColumnCount;
 extern const char* const kPairColumns;          // from `pairs`
 extern const char* const kStreamSampleColumns;  // from `stream_samples`
 extern const char* const kSolveColumns;         // from `solves`

@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include "storage/rows.h"
 #include "storage_test_support.h"
 
 namespace handeye::storage::testing {
@@ -132,6 +133,12 @@ TEST_F(StreamStoreTest, SamplesSurviveReopenAndDeleteTakesThem) {
   ASSERT_EQ(store_->GetSessionStreams(id_)->camera.size(), 1u);
   ASSERT_OK(store_->DeleteSession(id_));
   EXPECT_EQ(store_->GetSessionStreams(id_).status().code(), StorageError::kNotFound);
+}
+
+// Schema v5 added session columns; a list that reads the key after them must find it there.
+TEST(SessionColumns, TheCountMatchesTheList) {
+  const std::string columns = kSessionColumns;
+  EXPECT_EQ(std::count(columns.begin(), columns.end(), ',') + 1, kSessionColumnCount);
 }
 
 TEST(StreamStoreLimit, AStreamPastItsLimitIsSessionFull) {

@@ -6,10 +6,9 @@ target_include_directories(handeye_paper_experiments PUBLIC ${PROJECT_SOURCE_DIR
 target_link_libraries(handeye_paper_experiments PUBLIC handeye_solver PRIVATE handeye_warnings)
 
 # `handeye solve` as a library, so tests can run it in-process.
-# `handeye simulate stream` is here too (a dataset generator, no experiment): its stand-in copy of
-# the stream simulation goes once solver/stream_simulation.h lands (stream_simulation_stand_in.h).
+# `handeye simulate stream` is here too (a dataset generator, no experiment).
 add_library(handeye_cli solve_command.cc solve_stream.cc suggest_command.cc
-                        simulate_stream_command.cc stream_simulation_stand_in.cc)
+                        simulate_stream_command.cc)
 target_include_directories(handeye_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handeye_cli PUBLIC handeye_api PRIVATE handeye_warnings)
 

@@ -9,8 +9,8 @@
 
 #include "api/dataset_json.h"
 #include "solver/geometry.h"
+#include "solver/stream_simulation.h"
 #include "tools/solve_command.h"
-#include "tools/stream_simulation_stand_in.h"
 
 namespace handeye {
 
