@@ -168,6 +168,32 @@ std::vector<std::size_t> ConsistentSamples(const PoseTrajectory& trajectory,
 
 }  // namespace
 
+namespace {
+
+// The refinement's noise model for interpolated pairs. Their errors are not the independent
+// per-stop robot and camera noise that variance-component estimation separates: the robot side is
+// an interpolation at camera time + δ, whose error (timing jitter times speed, interpolation
+// error, δ's own error) is shared by neighbouring samples and enters through both sides. So the
+// camera's σ are the joint fit's own residual scatter over every trusted sample (rotation and
+// translation each), the robot's the prior's, and the model is used as given up to the overall
+// χ² scale - unless the user fixed components, whose values are then kept and tested as usual.
+CalibrationOptions StreamRefinement(CalibrationOptions options, const TimeOffsetFit& fit) {
+  RefineOptions& refine = options.refinement;
+  bool user_fixed = false;
+  for (const bool fixed : refine.noise_fixed) user_fixed = user_fixed || fixed;
+  if (user_fixed || !refine.estimate_noise) return options;
+  if (fit.rotation_sigma_rad > 0.0 && fit.translation_sigma_m > 0.0) {
+    refine.noise.camera_rotation_deg = RadToDeg(fit.rotation_sigma_rad);
+    refine.noise.camera_translation_m = fit.translation_sigma_m;
+    refine.noise.camera_translation_depth_m = fit.translation_sigma_m;
+  }
+  refine.estimate_noise = false;
+  refine.estimate_scale = true;
+  return options;
+}
+
+}  // namespace
+
 Result<StreamCalibration> CalibrateStream(std::span<const TimedPose> robot,
                                           std::span<const TimedPose> camera,
                                           const StreamOptions& stream,
@@ -258,7 +284,7 @@ Result<StreamCalibration> CalibrateStream(std::span<const TimedPose> robot,
   for (const std::size_t k : selected) {
     result.used_camera_times_s.push_back(camera_sorted.t_s[k] + reference_s);
   }
-  Result<Calibration> calibration = Calibrate(result.pairs, options);
+  Result<Calibration> calibration = Calibrate(result.pairs, StreamRefinement(options, *fit));
   if (!calibration) return calibration.error();
   result.calibration = std::move(calibration).value();
   result.counts = {static_cast<int>(robot.size()), static_cast<int>(camera.size()),
