@@ -25,6 +25,7 @@
 #include "server/deadline_server.h"
 #include "server/httplib_include.h"
 #include "server/tls_session.h"
+#include "storage/open_store.h"
 
 namespace {
 
@@ -165,14 +166,16 @@ int main(int argc, char** argv) {
   store_options.reader_connections = std::min(config->threads, 16);
   store_options.max_pairs_per_session = config->max_pairs_per_session;
   store_options.max_samples_per_stream = config->max_stream_samples;
+  const bool postgres = handeye::storage::IsPostgresUri(config->db_path);
   const std::filesystem::path db_dir = std::filesystem::path(config->db_path).parent_path();
-  if (!db_dir.empty()) {
+  if (!postgres && !db_dir.empty()) {
     std::error_code ignored;
     std::filesystem::create_directories(db_dir, ignored);
   }
-  auto store = handeye::storage::OpenSqliteStore(config->db_path, store_options);
+  const std::string db_name = handeye::storage::DisplayDbName(config->db_path);
+  auto store = handeye::storage::OpenStore(config->db_path, store_options);
   if (!store) {
-    spdlog::critical("cannot open database {}: {}", config->db_path, store.status().ToString());
+    spdlog::critical("cannot open database {}: {}", db_name, store.status().ToString());
     return 1;
   }
   handeye::server::DaemonContext context(*config, std::move(*store));
@@ -198,7 +201,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   spdlog::info("handeyed listening on {}://{}:{} (database {})",
-               config->tls_cert.empty() ? "http" : "https", config->host, port, config->db_path);
+               config->tls_cert.empty() ? "http" : "https", config->host, port, db_name);
   server->listen_after_bind();
 
   signal_thread.join();

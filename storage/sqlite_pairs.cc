@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "storage/connection.h"
+#include "storage/content_compare.h"
 #include "storage/rows.h"
 #include "storage/session_rows.h"
 #include "storage/sqlite_store.h"
@@ -37,24 +38,6 @@ struct Repeat {
   std::optional<std::size_t> earlier_position;
   std::optional<PairConflict> conflict;
 };
-
-double LargestDifference(const Pose& a, const Pose& b) {
-  return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff();
-}
-
-// "" when the two are the same content (AppendPairs), else how they differ.
-std::string ContentDifference(const Pose& robot_a, const Pose& camera_a, const Pose& robot_b,
-                              const Pose& camera_b, bool b_excluded) {
-  const double robot = LargestDifference(robot_a, robot_b);
-  const double camera = LargestDifference(camera_a, camera_b);
-  // Written so that a NaN difference counts as different.
-  if (!(robot <= kSamePoseTolerance) || !(camera <= kSamePoseTolerance)) {
-    return "a different pose (robot matrices differ by up to " + std::to_string(robot) +
-           ", camera matrices by up to " + std::to_string(camera) + ")";
-  }
-  if (b_excluded) return "the same poses, but the stored pair is excluded";
-  return "";
-}
 
 std::vector<Repeat> FindRepeats(Connection& db, std::int64_t session_seq,
                                 const std::vector<NewPair>& pairs) {

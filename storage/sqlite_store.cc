@@ -306,7 +306,7 @@ StoreResult<Page<Session>> SqliteStore::ListSessions(int limit, const std::strin
         break;
       }
       page.items.push_back(ReadSession(*query));
-      last_seq = query->getColumn(20).getInt64();
+      last_seq = query->getColumn(23).getInt64();  // seq, after the 23 session columns
     }
     return page;
   });

@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -117,6 +118,11 @@ class SqliteStore final : public Store {
   Status BackupTo(const std::string& path) override;
   Status Ping() override;
 
+  // One daemon per file: claims live in this process (storage/sqlite_claims.cc).
+  StoreResult<bool> ClaimSolve(const std::string& session_id, std::chrono::seconds lease) override;
+  Status ReleaseSolve(const std::string& session_id) override;
+  bool SharedByProcesses() const override { return false; }
+
   // How many writes have been committed in how many groups (transactions), for tests and metrics.
   struct GroupCommitStats {
     std::int64_t writes = 0;
@@ -172,6 +178,9 @@ class SqliteStore final : public Store {
   std::condition_variable gathered_;
 
   ConnectionPool readers_;
+
+  std::mutex claims_mutex_;
+  std::set<std::string> claims_;  // guarded by claims_mutex_: sessions being solved
 };
 
 }  // namespace handeye::storage

@@ -3,9 +3,9 @@
 
 #include <cmath>
 #include <map>
-#include <sstream>
 
 #include "storage/connection.h"
+#include "storage/content_compare.h"
 #include "storage/rows.h"
 #include "storage/session_rows.h"
 #include "storage/sqlite_store.h"
@@ -29,22 +29,6 @@ std::optional<StreamSession> FindStreamSession(Connection& db, const std::string
   return StreamSession{query->getColumn(0).getInt64(),
                        ParseIntake(query->getColumn(1).getString()).value_or(Intake::kPairs),
                        query->getColumn(2).getInt64(), query->getColumn(3).getInt64()};
-}
-
-// The time as the API wrote it: shortest round-trip text, so a conflict names the sample exactly.
-std::string TimeText(double t_s) {
-  std::ostringstream text;
-  text.precision(17);
-  text << t_s;
-  return text.str();
-}
-
-double LargestDifference(const Pose& a, const Pose& b) {
-  return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff();
-}
-
-bool SamePose(const Pose& a, const Pose& b) {
-  return LargestDifference(a, b) <= kSamePoseTolerance;  // false for NaN
 }
 
 const char* CountColumn(StreamKind stream) {

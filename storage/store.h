@@ -13,6 +13,7 @@
 //   (empty for the first page; a malformed cursor is kInvalid).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -137,6 +138,20 @@ class Store {
   virtual Status BackupTo(const std::string& path) = 0;
   // Ok when the database answers a query (for /readyz).
   virtual Status Ping() = 0;
+
+  // --- Solve claims (issue 17: several daemons on one database)
+
+  // Claims the background solve of `session_id` for `lease`: true when granted, false while
+  // another claim on it is live (another daemon, or another thread of this one, is solving it).
+  // A claim ends with ReleaseSolve or when its lease has passed (the claim of a killed daemon).
+  // kNotFound is not checked: a claim names a session id only.
+  virtual StoreResult<bool> ClaimSolve(const std::string& session_id,
+                                       std::chrono::seconds lease) = 0;
+  // Ends this store's claim on `session_id` (nothing when it holds none).
+  virtual Status ReleaseSolve(const std::string& session_id) = 0;
+  // True when other processes may write the same database at once (PostgreSQL): the daemon then
+  // looks for sessions left unsolved periodically, not only at start.
+  virtual bool SharedByProcesses() const = 0;
 };
 
 enum class Durability {

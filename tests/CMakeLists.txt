@@ -90,6 +90,9 @@ if(HANDEYE_OPENCV_CORE_INCLUDE AND HANDEYE_OPENCV_CORE_LIBRARY)
 endif()
 handeye_add_test(storage_test storage_test.cc LIBS handeye_storage)
 handeye_add_test(storage_streams_test storage_streams_test.cc LIBS handeye_storage)
+# The PostgreSQL store alone (tests/postgres_fixture.h starts a server per binary; skipped where
+# PostgreSQL is not installed). storage_test and storage_streams_test run on both engines.
+handeye_add_test(storage_postgres_test storage_postgres_test.cc LIBS handeye_storage CONCURRENCY)
 handeye_add_test(storage_open_test storage_open_test.cc LIBS handeye_storage SQLite::SQLite3
                  CONCURRENCY)
 # The crash test kills storage_crash_child again and again (HANDEYE_BINARY_DIR/tests/...).

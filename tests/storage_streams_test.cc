@@ -15,10 +15,12 @@ NewStreamSample Sample(double t_s, int stop) {
           SamplePose(stop)};
 }
 
-class StreamStoreTest : public ::testing::Test {
+// Every test runs on both engines (Sqlite, Postgres).
+class StreamStoreTest : public ::testing::TestWithParam<Engine> {
  protected:
   void SetUp() override {
-    store_ = MustOpen(dir_.File("handeye.db"));
+    if (database_.db.empty()) GTEST_SKIP() << database_.skip_reason;
+    store_ = MustOpen(database_.db);
     ASSERT_NE(store_, nullptr);
     SessionSpec spec = SampleSpec("streams");
     spec.intake = Intake::kStream;
@@ -26,12 +28,13 @@ class StreamStoreTest : public ::testing::Test {
     ASSERT_OK(session);
     id_ = session->id;
   }
-  TempDir dir_;
+  TestDatabase database_{GetParam()};
   std::unique_ptr<Store> store_;
   std::string id_;
 };
+INSTANTIATE_TEST_SUITE_P(Engines, StreamStoreTest, kEngines, EngineName());
 
-TEST_F(StreamStoreTest, StoresBothStreamsAndReadsThemInTimeOrder) {
+TEST_P(StreamStoreTest, StoresBothStreamsAndReadsThemInTimeOrder) {
   // Arrival order is not time order: the read for a solve sorts by time.
   ASSERT_OK(store_->AppendStreamSamples(id_, StreamKind::kRobot,
                                         {Sample(2.0, 2), Sample(1.0, 1), Sample(3.0, 3)}));
@@ -64,7 +67,7 @@ TEST_F(StreamStoreTest, StoresBothStreamsAndReadsThemInTimeOrder) {
   EXPECT_FALSE(second.next_cursor.has_value());
 }
 
-TEST_F(StreamStoreTest, ResentSamplesAreDuplicatesAndChangeNothing) {
+TEST_P(StreamStoreTest, ResentSamplesAreDuplicatesAndChangeNothing) {
   ASSERT_OK(store_->AppendStreamSamples(id_, StreamKind::kRobot, {Sample(1.0, 1), Sample(2.0, 2)}));
   const std::int64_t revision = store_->GetSession(id_)->revision;
   const AppendOutcome again =
@@ -81,7 +84,7 @@ TEST_F(StreamStoreTest, ResentSamplesAreDuplicatesAndChangeNothing) {
   EXPECT_EQ(camera.accepted, 1);
 }
 
-TEST_F(StreamStoreTest, AnotherPoseAtAStoredTimeIsAConflictAndStoresNothing) {
+TEST_P(StreamStoreTest, AnotherPoseAtAStoredTimeIsAConflictAndStoresNothing) {
   ASSERT_OK(store_->AppendStreamSamples(id_, StreamKind::kRobot, {Sample(1.0, 1)}));
   const std::int64_t revision = store_->GetSession(id_)->revision;
   const AppendOutcome stored_clash =
@@ -100,7 +103,7 @@ TEST_F(StreamStoreTest, AnotherPoseAtAStoredTimeIsAConflictAndStoresNothing) {
   EXPECT_EQ(store_->GetSession(id_)->revision, revision);
 }
 
-TEST_F(StreamStoreTest, RefusesBadSamplesAndPairSessionsWholeBatch) {
+TEST_P(StreamStoreTest, RefusesBadSamplesAndPairSessionsWholeBatch) {
   NewStreamSample bad_time = Sample(std::numeric_limits<double>::quiet_NaN(), 1);
   EXPECT_EQ(store_->AppendStreamSamples(id_, StreamKind::kRobot, {Sample(1.0, 1), bad_time})
                 .status()
@@ -125,20 +128,24 @@ TEST_F(StreamStoreTest, RefusesBadSamplesAndPairSessionsWholeBatch) {
             StorageError::kNotFound);
 }
 
-TEST_F(StreamStoreTest, SamplesSurviveReopenAndDeleteTakesThem) {
+TEST_P(StreamStoreTest, SamplesSurviveReopenAndDeleteTakesThem) {
   ASSERT_OK(store_->AppendStreamSamples(id_, StreamKind::kCamera, {Sample(0.25, 3)}));
   store_.reset();
-  store_ = MustOpen(dir_.File("handeye.db"));
+  store_ = MustOpen(database_.db);
   ASSERT_EQ(store_->GetSessionStreams(id_)->camera.size(), 1u);
   ASSERT_OK(store_->DeleteSession(id_));
   EXPECT_EQ(store_->GetSessionStreams(id_).status().code(), StorageError::kNotFound);
 }
 
-TEST(StreamStoreLimit, AStreamPastItsLimitIsSessionFull) {
-  TempDir dir;
+class StreamStoreLimit : public ::testing::TestWithParam<Engine> {};
+INSTANTIATE_TEST_SUITE_P(Engines, StreamStoreLimit, kEngines, EngineName());
+
+TEST_P(StreamStoreLimit, AStreamPastItsLimitIsSessionFull) {
+  const TestDatabase database(GetParam());
+  if (database.db.empty()) GTEST_SKIP() << database.skip_reason;
   StoreOptions options;
   options.max_samples_per_stream = 3;
-  auto store = OpenSqliteStore(dir.File("handeye.db"), options);
+  auto store = OpenStore(database.db, options);
   ASSERT_OK(store);
   SessionSpec spec = SampleSpec("limited");
   spec.intake = Intake::kStream;

@@ -10,10 +10,12 @@
 namespace handeye::storage::testing {
 namespace {
 
-class StoreTest : public ::testing::Test {
+// Every test runs on both engines (Sqlite, Postgres).
+class StoreTest : public ::testing::TestWithParam<Engine> {
  protected:
   void SetUp() override {
-    store_ = MustOpen(dir_.File("handeye.db"));
+    if (database_.db.empty()) GTEST_SKIP() << database_.skip_reason;
+    store_ = MustOpen(database_.db);
     ASSERT_NE(store_, nullptr);
   }
   std::string NewSessionId(const std::string& name = "cell 4") {
@@ -23,15 +25,18 @@ class StoreTest : public ::testing::Test {
   }
   Session Get(const std::string& id) { return store_->GetSession(id).value(); }
 
-  TempDir dir_;
+  TestDatabase database_{GetParam()};
   std::unique_ptr<Store> store_;
 };
 
-using Sessions = StoreTest;
-using Pairs = StoreTest;
-using Solves = StoreTest;
+class Sessions : public StoreTest {};
+class Pairs : public StoreTest {};
+class Solves : public StoreTest {};
+INSTANTIATE_TEST_SUITE_P(Engines, Sessions, kEngines, EngineName());
+INSTANTIATE_TEST_SUITE_P(Engines, Pairs, kEngines, EngineName());
+INSTANTIATE_TEST_SUITE_P(Engines, Solves, kEngines, EngineName());
 
-TEST_F(Sessions, CreateAndRead) {
+TEST_P(Sessions, CreateAndRead) {
   SessionSpec spec = SampleSpec("bench cell");
   spec.configuration = Configuration::kEyeToHand;
   spec.length_unit = "mm";
@@ -65,13 +70,13 @@ TEST_F(Sessions, CreateAndRead) {
   EXPECT_EQ(read.solve_count, 0);
 }
 
-TEST_F(Sessions, IdsAreUnique) {
+TEST_P(Sessions, IdsAreUnique) {
   std::set<std::string> ids;
   for (int i = 0; i < 50; ++i) ids.insert(NewSessionId());
   EXPECT_EQ(ids.size(), 50u);
 }
 
-TEST_F(Sessions, InvalidSpecIsRejected) {
+TEST_P(Sessions, InvalidSpecIsRejected) {
   SessionSpec spec = SampleSpec();
   spec.length_unit = "furlong";
   EXPECT_TRUE(store_->CreateSession(spec).status().IsInvalid());
@@ -80,7 +85,7 @@ TEST_F(Sessions, InvalidSpecIsRejected) {
   EXPECT_TRUE(store_->CreateSession(spec).status().IsInvalid());
 }
 
-TEST_F(Sessions, ListPagesInCreationOrderWithStableCursors) {
+TEST_P(Sessions, ListPagesInCreationOrderWithStableCursors) {
   std::vector<std::string> created;
   for (int i = 0; i < 7; ++i) created.push_back(NewSessionId("s" + std::to_string(i)));
   std::vector<std::string> listed;
@@ -97,7 +102,7 @@ TEST_F(Sessions, ListPagesInCreationOrderWithStableCursors) {
   EXPECT_EQ(pages, 3);
 }
 
-TEST_F(Sessions, DeleteRemovesSessionPairsAndSolves) {
+TEST_P(Sessions, DeleteRemovesSessionPairsAndSolves) {
   const std::string doomed = NewSessionId();
   const std::string kept = NewSessionId();
   ASSERT_OK(store_->AppendPairs(doomed, SampleBatch(0, 3, "p")));
@@ -110,7 +115,7 @@ TEST_F(Sessions, DeleteRemovesSessionPairsAndSolves) {
   EXPECT_EQ(store_->GetPairs(kept)->size(), 2u);
 }
 
-TEST_F(Sessions, StateUpdatesBumpRevisionAndDetectConflicts) {
+TEST_P(Sessions, StateUpdatesBumpRevisionAndDetectConflicts) {
   const std::string id = NewSessionId();
   const StoreResult<Session> ready =
       store_->UpdateSessionState(id, SessionState::kReady, "enough motions", std::nullopt);
@@ -124,7 +129,7 @@ TEST_F(Sessions, StateUpdatesBumpRevisionAndDetectConflicts) {
   EXPECT_EQ(Get(id).revision, 3);
 }
 
-TEST_F(Sessions, EveryCallOnAnUnknownSessionIsNotFound) {
+TEST_P(Sessions, EveryCallOnAnUnknownSessionIsNotFound) {
   const std::string id = "nosuchsession000";
   EXPECT_TRUE(store_->GetSession(id).status().IsNotFound());
   EXPECT_TRUE(store_->DeleteSession(id).IsNotFound());
@@ -139,7 +144,7 @@ TEST_F(Sessions, EveryCallOnAnUnknownSessionIsNotFound) {
   EXPECT_TRUE(store_->LatestSolve(id).status().IsNotFound());
 }
 
-TEST_F(Sessions, BadLimitsAndCursorsAreInvalid) {
+TEST_P(Sessions, BadLimitsAndCursorsAreInvalid) {
   const std::string id = NewSessionId();
   EXPECT_TRUE(store_->ListSessions(0, "").status().IsInvalid());
   EXPECT_TRUE(store_->ListSessions(kMaxPageSize + 1, "").status().IsInvalid());
@@ -148,7 +153,7 @@ TEST_F(Sessions, BadLimitsAndCursorsAreInvalid) {
   EXPECT_TRUE(store_->ListSolves(id, 10, "12abc").status().IsInvalid());
 }
 
-TEST_F(Pairs, AppendAssignsDenseIndicesAndKeepsEverythingExactly) {
+TEST_P(Pairs, AppendAssignsDenseIndicesAndKeepsEverythingExactly) {
   const std::string id = NewSessionId();
   const StoreResult<AppendOutcome> first = store_->AppendPairs(id, SampleBatch(0, 3, "a"));
   ASSERT_OK(first);
@@ -178,7 +183,7 @@ TEST_F(Pairs, AppendAssignsDenseIndicesAndKeepsEverythingExactly) {
 }
 
 // A batch with one bad pair in the middle stores nothing at all.
-TEST_F(Pairs, ABadPairRollsBackTheWholeBatch) {
+TEST_P(Pairs, ABadPairRollsBackTheWholeBatch) {
   struct Case {
     const char* what;
     void (*spoil)(NewPair&);
@@ -213,7 +218,7 @@ TEST_F(Pairs, ABadPairRollsBackTheWholeBatch) {
   EXPECT_EQ(retry->items[0].index, 2);
 }
 
-TEST_F(Pairs, DuplicateIdsAreAcknowledgedWithTheirIndexAndNotStoredTwice) {
+TEST_P(Pairs, DuplicateIdsAreAcknowledgedWithTheirIndexAndNotStoredTwice) {
   const std::string id = NewSessionId();
   ASSERT_OK(store_->AppendPairs(id, {SamplePair(0, "stop-0"), SamplePair(1, "stop-1")}));
   // A retry of stop-1, a new stop-2 given twice in one batch, and two pairs without ids.
@@ -236,7 +241,7 @@ TEST_F(Pairs, DuplicateIdsAreAcknowledgedWithTheirIndexAndNotStoredTwice) {
   EXPECT_EQ(store_->AppendPairs(other, {SamplePair(0, "stop-1")})->accepted, 1);
 }
 
-TEST_F(Pairs, AllDuplicateBatchChangesNothing) {
+TEST_P(Pairs, AllDuplicateBatchChangesNothing) {
   const std::string id = NewSessionId();
   ASSERT_OK(store_->AppendPairs(id, SampleBatch(0, 3, "p")));
   const Session before = Get(id);
@@ -248,7 +253,7 @@ TEST_F(Pairs, AllDuplicateBatchChangesNothing) {
   EXPECT_EQ(Get(id).updated_at_ms, before.updated_at_ms);
 }
 
-TEST_F(Pairs, ListPagesInIndexOrder) {
+TEST_P(Pairs, ListPagesInIndexOrder) {
   const std::string id = NewSessionId();
   ASSERT_OK(store_->AppendPairs(id, SampleBatch(0, 10, "")));
   std::vector<std::int64_t> indices;
@@ -264,7 +269,7 @@ TEST_F(Pairs, ListPagesInIndexOrder) {
   EXPECT_FALSE(store_->ListPairs(id, 10, "")->next_cursor.has_value());
 }
 
-TEST_F(Pairs, ExclusionTogglesAndCountsAsAChangeOnlyWhenItIsOne) {
+TEST_P(Pairs, ExclusionTogglesAndCountsAsAChangeOnlyWhenItIsOne) {
   const std::string id = NewSessionId();
   ASSERT_OK(store_->AppendPairs(id, SampleBatch(0, 3, "")));
   const std::int64_t revision = Get(id).revision;
@@ -283,7 +288,7 @@ TEST_F(Pairs, ExclusionTogglesAndCountsAsAChangeOnlyWhenItIsOne) {
   EXPECT_TRUE(store_->SetExcluded(id, 3, true).status().IsNotFound());
 }
 
-TEST_F(Solves, HistoryIsNumberedAndListedNewestFirst) {
+TEST_P(Solves, HistoryIsNumberedAndListedNewestFirst) {
   const std::string id = NewSessionId();
   EXPECT_EQ(store_->LatestSolve(id).value(), std::nullopt);
   for (int n = 1; n <= 5; ++n) {
@@ -318,7 +323,7 @@ TEST_F(Solves, HistoryIsNumberedAndListedNewestFirst) {
   EXPECT_EQ(numbers, (std::vector<std::int64_t>{5, 4, 3, 2, 1}));
 }
 
-TEST_F(Solves, ASolveCarriesItsStateChangeInTheSameTransaction) {
+TEST_P(Solves, ASolveCarriesItsStateChangeInTheSameTransaction) {
   const std::string id = NewSessionId();
   NewSolve solve{SolveTrigger::kAuto, "idq", "{}", "{}", SessionState::kSolved, "rms 0.1 deg", {}};
   ASSERT_OK(store_->AddSolve(id, solve));

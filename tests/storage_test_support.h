@@ -1,5 +1,6 @@
-// Fixture helpers shared by the storage tests: a fresh database file per test, sample sessions and
-// pose pairs, and checks of the invariants every store must keep.
+// Fixture helpers shared by the storage tests: a fresh database per test (a SQLite file, or a
+// database on the binary's PostgreSQL server: the contract suites run on both engines), sample
+// sessions and pose pairs, and checks of the invariants every store must keep.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "postgres_fixture.h"
+#include "storage/open_store.h"
 #include "storage/store.h"
 
 namespace handeye::storage::testing {
@@ -35,6 +38,34 @@ class TempDir {
 
  private:
   std::filesystem::path path_;
+};
+
+// The engines a contract suite runs on (INSTANTIATE_TEST_SUITE_P(..., kEngines, EngineName())).
+enum class Engine { kSqlite, kPostgres };
+inline const auto kEngines = ::testing::Values(Engine::kSqlite, Engine::kPostgres);
+struct EngineName {
+  std::string operator()(const ::testing::TestParamInfo<Engine>& info) const {
+    return info.param == Engine::kSqlite ? "Sqlite" : "Postgres";
+  }
+};
+
+// A fresh, empty database of one engine for one test: a file in a TempDir, or a new database on
+// the binary's PostgreSQL server. `db` is what OpenStore takes; empty when the engine is absent,
+// and then `skip_reason` says why.
+struct TestDatabase {
+  explicit TestDatabase(Engine engine) {
+    if (engine == Engine::kSqlite) {
+      db = dir.File("handeye.db");
+    } else if (handeye::testing::PostgresServer* server =
+                   handeye::testing::PostgresServer::Shared()) {
+      db = server->Database();
+    } else {
+      skip_reason = handeye::testing::PostgresServer::SkipReason();
+    }
+  }
+  TempDir dir;
+  std::string db;
+  std::string skip_reason;
 };
 
 // Pose number `stop` of a made-up run: a rotation of 0.1 * stop rad about a tilted axis,
@@ -71,8 +102,9 @@ inline SessionSpec SampleSpec(const std::string& name = "cell 4") {
   return spec;
 }
 
-inline std::unique_ptr<Store> MustOpen(const std::string& path, const StoreOptions& options = {}) {
-  StoreResult<std::unique_ptr<Store>> store = OpenSqliteStore(path, options);
+// `db`: a SQLite path or a PostgreSQL URI (storage/open_store.h).
+inline std::unique_ptr<Store> MustOpen(const std::string& db, const StoreOptions& options = {}) {
+  StoreResult<std::unique_ptr<Store>> store = OpenStore(db, options);
   EXPECT_TRUE(store.ok()) << store.status().ToString();
   return store.ok() ? std::move(store).value() : nullptr;
 }

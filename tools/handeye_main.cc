@@ -116,7 +116,10 @@ void AddSimulateCommand(CLI::App& app, handeye::PaperExperimentOptions& options,
 
 void AddBackupCommand(CLI::App& app, std::string& db, std::string& out, int& status) {
   CLI::App* backup = app.add_subcommand(
-      "backup", "Copy a handeyed database consistently, even while the daemon runs");
+      "backup",
+      "Copy a handeyed SQLite database consistently, even while the daemon runs. A PostgreSQL "
+      "database (--db postgresql://...) is backed up with pg_dump instead: pg_dump "
+      "--format=custom --file=handeye.dump 'postgresql://user@host:port/dbname'");
   backup->add_option("DB", db, "The database file (e.g. ./data/handeye.db)")->required();
   backup->add_option("OUT", out, "The copy to write (replaced atomically)")->required();
   backup->callback([&] { status = handeye::RunBackupCommand(db, out, std::cerr); });

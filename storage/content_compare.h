@@ -1,0 +1,22 @@
+// How a resent pair or sample is told from a different one (store.h AppendPairs and
+// AppendStreamSamples), shared by both engines so that their answers and messages agree. Internal.
+#pragma once
+
+#include <string>
+
+#include "storage/records.h"
+
+namespace handeye::storage {
+
+// The largest entry-by-entry difference of two poses (NaN when either has a NaN).
+double LargestDifference(const Pose& a, const Pose& b);
+// Within kSamePoseTolerance entry by entry; false for NaN.
+bool SamePose(const Pose& a, const Pose& b);
+// "" when a new pair (robot_a, camera_a) has the same content as a stored or earlier one
+// (robot_b, camera_b, excluded or not), else how they differ, for a person.
+std::string ContentDifference(const Pose& robot_a, const Pose& camera_a, const Pose& robot_b,
+                              const Pose& camera_b, bool b_excluded);
+// A sample's time as the API wrote it: shortest round-trip text, so a conflict names it exactly.
+std::string TimeText(double t_s);
+
+}  // namespace handeye::storage

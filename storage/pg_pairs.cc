@@ -1,0 +1,376 @@
+// PgStore: pose pairs, solves and verifications. Each write locks the session's row first
+// (storage/pg_statements.h LockSession); the batch rules are SQLite's (storage/sqlite_pairs.cc).
+#include <limits>
+#include <map>
+#include <pqxx/transaction>
+#include <string_view>
+#include <unordered_map>
+
+#include "storage/content_compare.h"
+#include "storage/pg_rows.h"
+#include "storage/pg_statements.h"
+#include "storage/pg_store.h"
+#include "storage/pg_store_access.h"
+#include "storage/rows.h"
+#include "storage/session_rows.h"
+
+namespace handeye::storage {
+namespace {
+
+// A stored pair that a batch's client id names.
+struct StoredPair {
+  std::int64_t index = 0;
+  Pose robot;
+  Pose camera;
+  bool excluded = false;
+};
+
+// The stored pairs holding the batch's client ids, in one query.
+std::unordered_map<std::string, StoredPair> StoredPairsWithIds(pqxx::transaction_base& tx,
+                                                               std::int64_t seq,
+                                                               const std::vector<NewPair>& pairs) {
+  std::vector<std::string> ids;
+  for (const NewPair& pair : pairs) {
+    if (pair.client_id) ids.push_back(*pair.client_id);
+  }
+  std::unordered_map<std::string, StoredPair> stored;
+  if (ids.empty()) return stored;
+  const pqxx::result rows = tx.exec_params(R"sql(
+      SELECT client_id, idx, t_base_flange, t_cam_target, excluded FROM pairs
+      WHERE session_seq = $1 AND client_id = ANY($2::text[]))sql",
+                                           seq, PgTextArray(ids));
+  for (const pqxx::row& row : rows) {
+    stored.emplace(row[0].as<std::string>(),
+                   StoredPair{row[1].as<std::int64_t>(), ReadPgPose(row[2]), ReadPgPose(row[3]),
+                              row[4].as<bool>()});
+  }
+  return stored;
+}
+
+// What a pair of a batch repeats: a stored pair (its index), an earlier pair of the batch (its
+// position), or nothing; or the conflict when its id is taken by different content.
+struct Repeat {
+  std::int64_t stored_index = -1;
+  std::optional<std::size_t> earlier_position;
+  std::optional<PairConflict> conflict;
+};
+
+std::vector<Repeat> FindRepeats(pqxx::transaction_base& tx, std::int64_t seq,
+                                const std::vector<NewPair>& pairs) {
+  const std::unordered_map<std::string, StoredPair> stored = StoredPairsWithIds(tx, seq, pairs);
+  std::vector<Repeat> repeats(pairs.size());
+  std::unordered_map<std::string_view, std::size_t> first;  // client id -> first position
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const NewPair& pair = pairs[i];
+    if (!pair.client_id) continue;
+    Repeat& repeat = repeats[i];
+    if (auto seen = first.find(*pair.client_id); seen != first.end()) {
+      const NewPair& earlier = pairs[seen->second];
+      const std::string difference =
+          ContentDifference(pair.T_base_flange, pair.T_cam_target, earlier.T_base_flange,
+                            earlier.T_cam_target, /*b_excluded=*/false);
+      if (!difference.empty()) {
+        repeat.conflict = PairConflict{i, *pair.client_id, -1, seen->second,
+                                       "pair " + std::to_string(seen->second) +
+                                           " of the batch has this id with " + difference};
+        return repeats;
+      }
+      repeat.earlier_position = seen->second;
+      continue;
+    }
+    first.emplace(*pair.client_id, i);
+    const auto found = stored.find(*pair.client_id);
+    if (found == stored.end()) continue;
+    const StoredPair& match = found->second;
+    const std::string difference = ContentDifference(pair.T_base_flange, pair.T_cam_target,
+                                                     match.robot, match.camera, match.excluded);
+    if (!difference.empty()) {
+      repeat.conflict = PairConflict{
+          i, *pair.client_id, match.index, 0,
+          "stored pair " + std::to_string(match.index) + " has this id with " + difference};
+      return repeats;
+    }
+    repeat.stored_index = match.index;
+  }
+  return repeats;
+}
+
+std::vector<PairRecord> ReadAllPairs(pqxx::transaction_base& tx, std::int64_t seq) {
+  static const std::string kSql =
+      std::string("SELECT ") + kPairColumns + " FROM pairs WHERE session_seq = $1 ORDER BY idx";
+  const pqxx::result rows = tx.exec_params(kSql, seq);
+  std::vector<PairRecord> pairs;
+  pairs.reserve(rows.size());
+  for (const pqxx::row& row : rows) pairs.push_back(ReadPgPair(row));
+  return pairs;
+}
+
+}  // namespace
+
+// --- Pose pairs ----------------------------------------------------------------------------------
+
+StoreResult<AppendOutcome> PgStore::AppendPairs(const std::string& session_id,
+                                                const std::vector<NewPair>& pairs) {
+  return Write("append pairs", [&](pqxx::dbtransaction& tx) -> StoreResult<AppendOutcome> {
+    const std::optional<LockedSession> session = LockSession(tx, session_id);
+    if (!session) return NoSession(session_id);
+    const auto where = [](std::size_t i) { return "pair " + std::to_string(i) + " of the batch"; };
+    // First pass, before anything is written: what each pair repeats, and whether one conflicts.
+    const std::vector<Repeat> repeats = FindRepeats(tx, session->seq, pairs);
+    AppendOutcome outcome;
+    std::int64_t fresh = 0;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const NewPair& pair = pairs[i];
+      if (!pair.T_base_flange.matrix().allFinite() || !pair.T_cam_target.matrix().allFinite()) {
+        return Status::Invalid(where(i) + ": pose has a non-finite entry");
+      }
+      if (pair.client_id && pair.client_id->size() > kMaxClientIdBytes) {
+        return Status::Invalid(where(i) + ": id of " + std::to_string(pair.client_id->size()) +
+                               " bytes, at most " + std::to_string(kMaxClientIdBytes));
+      }
+      if (repeats[i].conflict) {
+        outcome.conflict = repeats[i].conflict;
+        outcome.revision = session->revision;
+        return outcome;  // nothing written
+      }
+      if (repeats[i].stored_index < 0 && !repeats[i].earlier_position) ++fresh;
+    }
+    const std::int64_t limit = options_.max_pairs_per_session;
+    if (limit > 0 && session->pair_count + fresh > limit) {
+      return Status::SessionFull(
+          "session '" + session_id + "' holds " + std::to_string(session->pair_count) +
+          " pairs: " + std::to_string(fresh) + " more would pass the limit of " +
+          std::to_string(limit) + " (max_pairs_per_session)");
+    }
+    const std::int64_t now = NowMs();
+    outcome.items.reserve(pairs.size());
+    std::int64_t next_index = session->pair_count;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const NewPair& pair = pairs[i];
+      if (repeats[i].earlier_position) {
+        outcome.items.push_back({outcome.items[*repeats[i].earlier_position].index, true});
+        continue;
+      }
+      if (repeats[i].stored_index >= 0) {
+        outcome.items.push_back({repeats[i].stored_index, true});
+        continue;
+      }
+      try {
+        tx.exec_prepared(kInsertPair, session->seq, next_index,
+                         pair.client_id ? pair.client_id->c_str() : nullptr, pair.received_json,
+                         PgPose(pair.T_base_flange), PgPose(pair.T_cam_target), now);
+      } catch (const pqxx::sql_error& e) {          // e.g. received_json is not a JSON object
+        return StatusFromPgException(e, where(i));  // rolls the batch back
+      }
+      outcome.items.push_back({next_index, false});
+      ++next_index;
+      ++outcome.accepted;
+    }
+    outcome.duplicates = static_cast<int>(pairs.size()) - outcome.accepted;
+    if (outcome.accepted == 0) {
+      outcome.revision = session->revision;
+      return outcome;
+    }
+    // The count and the revision in one statement: a batch is a write to the session.
+    outcome.revision = tx.exec_params1(R"sql(
+        UPDATE sessions SET pair_count = $1, revision = revision + 1, pairs_revision = revision + 1,
+          updated_at_ms = $2 WHERE seq = $3 RETURNING revision)sql",
+                                       next_index, now, session->seq)[0]
+                           .as<std::int64_t>();
+    return outcome;
+  });
+}
+
+StoreResult<Page<PairRecord>> PgStore::ListPairs(const std::string& session_id, int limit,
+                                                 const std::string& cursor) {
+  const std::optional<std::int64_t> after = ParseCursor(cursor, -1);
+  if (Status valid = CheckPage(limit, after, cursor); !valid.ok()) return valid;
+  return Read("list pairs", [&](pqxx::dbtransaction& tx) -> StoreResult<Page<PairRecord>> {
+    const std::optional<std::int64_t> seq = FindPgSessionSeq(tx, session_id);
+    if (!seq) return NoSession(session_id);
+    static const std::string kSql = std::string("SELECT ") + kPairColumns +
+                                    " FROM pairs WHERE session_seq = $1 AND idx > $2 "
+                                    "ORDER BY idx LIMIT $3";
+    return CollectPgPage<PairRecord>(tx.exec_params(kSql, *seq, *after, limit + 1), limit,
+                                     &ReadPgPair, 0);
+  });
+}
+
+StoreResult<std::vector<PairRecord>> PgStore::GetPairs(const std::string& session_id) {
+  return Read("get pairs", [&](pqxx::dbtransaction& tx) -> StoreResult<std::vector<PairRecord>> {
+    const std::optional<std::int64_t> seq = FindPgSessionSeq(tx, session_id);
+    if (!seq) return NoSession(session_id);
+    return ReadAllPairs(tx, *seq);
+  });
+}
+
+StoreResult<SessionPairs> PgStore::GetSessionPairs(const std::string& session_id) {
+  return Read("get session pairs", [&](pqxx::dbtransaction& tx) -> StoreResult<SessionPairs> {
+    static const std::string kSql =
+        std::string("SELECT ") + kSessionColumns + ", seq FROM sessions WHERE id = $1";
+    const pqxx::result rows = tx.exec_params(kSql, session_id);
+    if (rows.empty()) return NoSession(session_id);
+    return SessionPairs{ReadPgSession(rows[0]), ReadAllPairs(tx, rows[0][23].as<std::int64_t>())};
+  });
+}
+
+StoreResult<PairRecord> PgStore::SetExcluded(const std::string& session_id, std::int64_t index,
+                                             bool excluded) {
+  return Write("set excluded", [&](pqxx::dbtransaction& tx) -> StoreResult<PairRecord> {
+    const std::optional<LockedSession> session = LockSession(tx, session_id);
+    if (!session) return NoSession(session_id);
+    static const std::string kSql =
+        std::string("SELECT ") + kPairColumns + " FROM pairs WHERE session_seq = $1 AND idx = $2";
+    const pqxx::result rows = tx.exec_params(kSql, session->seq, index);
+    if (rows.empty()) {
+      return Status::NotFound("session '" + session_id + "' has no pair " + std::to_string(index));
+    }
+    PairRecord pair = ReadPgPair(rows[0]);
+    if (pair.excluded == excluded) return pair;
+    tx.exec_params("UPDATE pairs SET excluded = $1 WHERE session_seq = $2 AND idx = $3", excluded,
+                   session->seq, index);
+    TouchSession(tx, session->seq, /*pairs_changed=*/true);
+    pair.excluded = excluded;
+    return pair;
+  });
+}
+
+// --- Solves --------------------------------------------------------------------------------------
+
+StoreResult<SolveRecord> PgStore::AddSolve(const std::string& session_id, const NewSolve& solve) {
+  return Write("add solve", [&](pqxx::dbtransaction& tx) -> StoreResult<SolveRecord> {
+    const std::optional<LockedSession> session = LockSession(tx, session_id);
+    if (!session) return NoSession(session_id);
+    SolveRecord record{session->solve_count + 1, solve.trigger,          solve.method,
+                       solve.options_json,       solve.calibration_json, NowMs()};
+    record.read_revision = solve.read_revision.value_or(0);
+    // Checked under the session's lock: no batch of any daemon can come between.
+    record.stale = solve.read_revision && *solve.read_revision < session->pairs_revision;
+    tx.exec_params(R"sql(
+        INSERT INTO solves (session_seq, number, solve_trigger, method, options, calibration,
+          created_at_ms, read_revision, stale) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9))sql",
+                   session->seq, record.number, std::string(SolveTriggerName(record.trigger)),
+                   record.method, record.options_json, record.calibration_json,
+                   record.created_at_ms, record.read_revision, record.stale);
+    tx.exec_params("UPDATE sessions SET solve_count = $1 WHERE seq = $2", record.number,
+                   session->seq);
+    if (record.stale) {
+      tx.exec_params(
+          "UPDATE sessions SET state = 'ready', state_reason = $1 WHERE seq = $2 AND state = "
+          "'solving'",
+          "the pairs changed while solve " + std::to_string(record.number) +
+              " ran (it read revision " + std::to_string(record.read_revision) + ")",
+          session->seq);
+    } else if (solve.new_state) {
+      tx.exec_params("UPDATE sessions SET state = $1, state_reason = $2 WHERE seq = $3",
+                     std::string(SessionStateName(*solve.new_state)), solve.new_state_reason,
+                     session->seq);
+    }
+    TouchSession(tx, session->seq, /*pairs_changed=*/false);
+    return record;
+  });
+}
+
+StoreResult<SolveRecord> PgStore::GetSolve(const std::string& session_id, std::int64_t number) {
+  return Read("get solve", [&](pqxx::dbtransaction& tx) -> StoreResult<SolveRecord> {
+    const std::optional<std::int64_t> seq = FindPgSessionSeq(tx, session_id);
+    if (!seq) return NoSession(session_id);
+    static const std::string kSql = std::string("SELECT ") + kSolveColumns +
+                                    " FROM solves WHERE session_seq = $1 AND number = $2";
+    const pqxx::result rows = tx.exec_params(kSql, *seq, number);
+    if (rows.empty()) {
+      return Status::NotFound("session '" + session_id + "' has no solve " +
+                              std::to_string(number));
+    }
+    return ReadPgSolve(rows[0]);
+  });
+}
+
+StoreResult<Page<SolveRecord>> PgStore::ListSolves(const std::string& session_id, int limit,
+                                                   const std::string& cursor) {
+  const std::optional<std::int64_t> before =
+      ParseCursor(cursor, std::numeric_limits<std::int64_t>::max());
+  if (Status valid = CheckPage(limit, before, cursor); !valid.ok()) return valid;
+  return Read("list solves", [&](pqxx::dbtransaction& tx) -> StoreResult<Page<SolveRecord>> {
+    const std::optional<std::int64_t> seq = FindPgSessionSeq(tx, session_id);
+    if (!seq) return NoSession(session_id);
+    static const std::string kSql = std::string("SELECT ") + kSolveColumns +
+                                    " FROM solves WHERE session_seq = $1 AND number < $2 "
+                                    "ORDER BY number DESC LIMIT $3";
+    return CollectPgPage<SolveRecord>(tx.exec_params(kSql, *seq, *before, limit + 1), limit,
+                                      &ReadPgSolve, 0);
+  });
+}
+
+StoreResult<std::optional<SolveRecord>> PgStore::LatestSolve(const std::string& session_id) {
+  using Latest = std::optional<SolveRecord>;
+  return Read("latest solve", [&](pqxx::dbtransaction& tx) -> StoreResult<Latest> {
+    const std::optional<std::int64_t> seq = FindPgSessionSeq(tx, session_id);
+    if (!seq) return NoSession(session_id);
+    static const std::string kSql = std::string("SELECT ") + kSolveColumns +
+                                    " FROM solves WHERE session_seq = $1 AND NOT stale "
+                                    "ORDER BY number DESC LIMIT 1";
+    const pqxx::result rows = tx.exec_params(kSql, *seq);
+    if (rows.empty()) return Latest();
+    return Latest(ReadPgSolve(rows[0]));
+  });
+}
+
+// --- Verifications -------------------------------------------------------------------------------
+
+StoreResult<VerificationRecord> PgStore::AddVerification(const std::string& session_id,
+                                                         const NewVerification& verification) {
+  return Write("add verification", [&](pqxx::dbtransaction& tx) -> StoreResult<VerificationRecord> {
+    const std::optional<LockedSession> session = LockSession(tx, session_id);
+    if (!session) return NoSession(session_id);
+    // Dense under the session's lock.
+    const pqxx::row next = tx.exec_params1(
+        "SELECT COALESCE(MAX(idx) + 1, 0) FROM verifications WHERE session_seq = $1", session->seq);
+    VerificationRecord record{next[0].as<std::int64_t>(), verification.solve_number,
+                              verification.received_json, verification.result_json,
+                              verification.drifted,       NowMs()};
+    tx.exec_params(R"sql(
+        INSERT INTO verifications (session_seq, idx, solve_number, received, result, drifted,
+          created_at_ms) VALUES ($1, $2, $3, $4, $5, $6, $7))sql",
+                   session->seq, record.index, record.solve_number, record.received_json,
+                   record.result_json, record.drifted, record.created_at_ms);
+    TouchSession(tx, session->seq, /*pairs_changed=*/false);
+    return record;
+  });
+}
+
+StoreResult<Page<VerificationRecord>> PgStore::ListVerifications(const std::string& session_id,
+                                                                 int limit,
+                                                                 const std::string& cursor) {
+  const std::optional<std::int64_t> after = ParseCursor(cursor, -1);
+  if (Status valid = CheckPage(limit, after, cursor); !valid.ok()) return valid;
+  return Read("list verifications",
+              [&](pqxx::dbtransaction& tx) -> StoreResult<Page<VerificationRecord>> {
+                const std::optional<std::int64_t> seq = FindPgSessionSeq(tx, session_id);
+                if (!seq) return NoSession(session_id);
+                static const std::string kSql =
+                    std::string("SELECT ") + kPgVerificationColumns +
+                    " FROM verifications WHERE session_seq = $1 AND idx > $2 ORDER BY idx LIMIT $3";
+                return CollectPgPage<VerificationRecord>(
+                    tx.exec_params(kSql, *seq, *after, limit + 1), limit, &ReadPgVerification, 0);
+              });
+}
+
+StoreResult<std::vector<Verdict>> PgStore::VerdictsOfSolve(const std::string& session_id,
+                                                           std::int64_t solve_number) {
+  return Read("verdicts", [&](pqxx::dbtransaction& tx) -> StoreResult<std::vector<Verdict>> {
+    const std::optional<std::int64_t> seq = FindPgSessionSeq(tx, session_id);
+    if (!seq) return NoSession(session_id);
+    const pqxx::result rows = tx.exec_params(
+        "SELECT drifted, created_at_ms FROM verifications WHERE session_seq = $1 AND "
+        "solve_number = $2 ORDER BY idx",
+        *seq, solve_number);
+    std::vector<Verdict> verdicts;
+    for (const pqxx::row& row : rows) {
+      verdicts.push_back({row[0].as<bool>(), row[1].as<std::int64_t>()});
+    }
+    return verdicts;
+  });
+}
+
+}  // namespace handeye::storage

@@ -1,0 +1,137 @@
+#include "storage/pg_rows.h"
+
+#include <charconv>
+#include <pqxx/field>
+
+#include "storage/rows.h"
+#include "storage/sqlite_error.h"  // CorruptRow
+
+namespace handeye::storage {
+namespace {
+
+template <typename Enum>
+Enum ParseOrThrow(std::optional<Enum> (*parse)(std::string_view), const pqxx::field& field,
+                  const char* column) {
+  const std::string text = field.as<std::string>();
+  const std::optional<Enum> value = parse(text);
+  if (!value) throw CorruptRow(std::string("unknown ") + column + " '" + text + "'");
+  return *value;
+}
+
+}  // namespace
+
+const char* const kPgVerificationColumns =
+    "idx, solve_number, received, result, drifted, created_at_ms";
+
+Pose ReadPgPose(const pqxx::field& field) {
+  const pqxx::binarystring blob(field);
+  return DecodePose(blob.data(), static_cast<int>(blob.size()));
+}
+
+pqxx::binarystring PgPose(const Pose& T) {
+  const std::string blob = EncodePose(T);
+  return pqxx::binarystring(blob.data(), blob.size());
+}
+
+Session ReadPgSession(const pqxx::row& row) {
+  Session s;
+  s.id = row[0].as<std::string>();
+  s.spec.name = row[1].as<std::string>();
+  s.spec.configuration = ParseOrThrow(&ParseConfiguration, row[2], "configuration");
+  s.spec.length_unit = row[3].as<std::string>();
+  s.spec.angle_unit = row[4].as<std::string>();
+  s.spec.pairing = ParseOrThrow(&ParsePairing, row[5], "pairing");
+  s.spec.solver.method = row[6].as<std::string>();
+  s.spec.solver.translation_norm = row[7].as<std::string>();
+  s.spec.solver.refine = row[8].as<bool>();
+  s.spec.solver.options_json = row[9].as<std::string>();
+  s.spec.auto_solve.enabled = row[10].as<bool>();
+  s.spec.auto_solve.min_rotation_deg = row[11].as<double>();
+  s.spec.auto_solve.min_axis_angle_deg = row[12].as<double>();
+  s.state = ParseOrThrow(&ParseSessionState, row[13], "state");
+  s.state_reason = row[14].as<std::string>();
+  s.pair_count = row[15].as<std::int64_t>();
+  s.solve_count = row[16].as<std::int64_t>();
+  s.created_at_ms = row[17].as<std::int64_t>();
+  s.updated_at_ms = row[18].as<std::int64_t>();
+  s.revision = row[19].as<std::int64_t>();
+  s.spec.intake = ParseOrThrow(&ParseIntake, row[20], "intake");
+  s.robot_sample_count = row[21].as<std::int64_t>();
+  s.camera_sample_count = row[22].as<std::int64_t>();
+  return s;
+}
+
+PairRecord ReadPgPair(const pqxx::row& row) {
+  PairRecord p;
+  p.index = row[0].as<std::int64_t>();
+  if (!row[1].is_null()) p.client_id = row[1].as<std::string>();
+  p.received_json = row[2].as<std::string>();
+  p.T_base_flange = ReadPgPose(row[3]);
+  p.T_cam_target = ReadPgPose(row[4]);
+  p.excluded = row[5].as<bool>();
+  p.received_at_ms = row[6].as<std::int64_t>();
+  return p;
+}
+
+StreamSampleRecord ReadPgStreamSample(const pqxx::row& row) {
+  StreamSampleRecord sample;
+  sample.index = row[0].as<std::int64_t>();
+  sample.t_s = row[1].as<double>();
+  sample.received_json = row[2].as<std::string>();
+  sample.pose = ReadPgPose(row[3]);
+  sample.received_at_ms = row[4].as<std::int64_t>();
+  return sample;
+}
+
+SolveRecord ReadPgSolve(const pqxx::row& row) {
+  SolveRecord s;
+  s.number = row[0].as<std::int64_t>();
+  s.trigger = ParseOrThrow(&ParseSolveTrigger, row[1], "solve trigger");
+  s.method = row[2].as<std::string>();
+  s.options_json = row[3].as<std::string>();
+  s.calibration_json = row[4].as<std::string>();
+  s.created_at_ms = row[5].as<std::int64_t>();
+  s.read_revision = row[6].as<std::int64_t>();
+  s.stale = row[7].as<bool>();
+  return s;
+}
+
+VerificationRecord ReadPgVerification(const pqxx::row& row) {
+  VerificationRecord v;
+  v.index = row[0].as<std::int64_t>();
+  v.solve_number = row[1].as<std::int64_t>();
+  v.received_json = row[2].as<std::string>();
+  v.result_json = row[3].as<std::string>();
+  v.drifted = row[4].as<bool>();
+  v.created_at_ms = row[5].as<std::int64_t>();
+  return v;
+}
+
+std::string PgTextArray(const std::vector<std::string>& items) {
+  std::string literal = "{";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) literal += ',';
+    literal += '"';
+    for (const char c : items[i]) {
+      if (c == '"' || c == '\\') literal += '\\';
+      literal += c;
+    }
+    literal += '"';
+  }
+  literal += '}';
+  return literal;
+}
+
+std::string PgDoubleArray(const std::vector<double>& items) {
+  std::string literal = "{";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) literal += ',';
+    char text[32];
+    const auto [end, ec] = std::to_chars(text, text + sizeof text, items[i]);  // shortest exact
+    literal.append(text, ec == std::errc() ? end : text);
+  }
+  literal += '}';
+  return literal;
+}
+
+}  // namespace handeye::storage

@@ -1,0 +1,33 @@
+// Rows of the PostgreSQL schema (storage/pg_schema.cc) read into records, and the text forms of
+// query parameters libpqxx 6 does not write itself. Internal. The column lists are SQLite's
+// (storage/rows.h): both schemas name their columns alike. Decoding a row that breaks the schema's
+// rules throws CorruptRow.
+#pragma once
+
+#include <pqxx/binarystring>
+#include <pqxx/row>
+#include <string>
+#include <vector>
+
+#include "storage/records.h"
+
+namespace handeye::storage {
+
+Session ReadPgSession(const pqxx::row& row);                  // kSessionColumns
+PairRecord ReadPgPair(const pqxx::row& row);                  // kPairColumns
+StreamSampleRecord ReadPgStreamSample(const pqxx::row& row);  // kStreamSampleColumns
+SolveRecord ReadPgSolve(const pqxx::row& row);                // kSolveColumns
+VerificationRecord ReadPgVerification(const pqxx::row& row);  // kPgVerificationColumns
+extern const char* const kPgVerificationColumns;
+
+// A bytea column as a pose (16 little-endian doubles, storage/rows.h DecodePose).
+Pose ReadPgPose(const pqxx::field& field);
+// A pose as a bytea parameter, sent in binary.
+pqxx::binarystring PgPose(const Pose& T);
+
+// An array literal ("{...}") of texts, each quoted and escaped, for a `$n::text[]` parameter.
+std::string PgTextArray(const std::vector<std::string>& items);
+// An array literal of doubles written to round-trip exactly, for a `$n::float8[]` parameter.
+std::string PgDoubleArray(const std::vector<double>& items);
+
+}  // namespace handeye::storage
