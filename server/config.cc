@@ -108,6 +108,10 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config) {
         config->allowed_hosts = value.get<std::vector<std::string>>();
       else if (key == "durability")
         config->durability = value.get<std::string>();
+      else if (key == "solve_claim_lease_s")
+        config->solve_claim_lease_s = value.get<int>();
+      else if (key == "catch_up_interval_s")
+        config->catch_up_interval_s = value.get<int>();
       else if (key == "insecure")
         config->insecure = value.get<bool>();
       else if (key == "tls_cert")
@@ -204,6 +208,9 @@ std::string ValidateServerConfig(const ServerConfig& config) {
   }
   if (config.max_pairs_per_session < 1) return "max_pairs_per_session must be at least 1";
   if (config.max_stream_samples < 1) return "max_stream_samples must be at least 1";
+  if (config.solve_claim_lease_s < 1 || config.catch_up_interval_s < 1) {
+    return "solve_claim_lease_s and catch_up_interval_s must be at least 1";
+  }
   if (!(config.pose_tolerance >= 0 && config.pose_tolerance < 0.5)) {
     return "pose-tolerance must be from 0 to 0.5";
   }
@@ -239,7 +246,9 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
   app.add_option("--listen", listen, "HOST:PORT to listen on")
       ->envname("HANDEYE_LISTEN")
       ->capture_default_str();
-  app.add_option("--db", config.db_path, "SQLite database file (created on first start)")
+  app.add_option("--db", config.db_path,
+                 "SQLite database file (created on first start), or a PostgreSQL URI "
+                 "postgresql://user@host:port/dbname for several daemons on one database")
       ->envname("HANDEYE_DB")
       ->capture_default_str();
   app.add_option("--config", config.config_file,
@@ -249,6 +258,7 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
                  "pose_tolerance, "
                  "read_timeout_s, header_timeout_s, request_timeout_s, write_timeout_s, "
                  "keep_alive_max, max_connections_per_client, allowed_hosts, durability, "
+                 "solve_claim_lease_s, catch_up_interval_s, "
                  "insecure, tls_cert, "
                  "tls_key, tokens: [{token, role: read|write|admin, name}])")
       ->envname("HANDEYE_CONFIG");
@@ -326,6 +336,18 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
                  "Default: localhost, 127.0.0.1, ::1, the listen address, the host name")
       ->envname("HANDEYE_ALLOWED_HOSTS")
       ->delimiter(',');
+  app.add_option("--solve-claim-lease", config.solve_claim_lease_s,
+                 "PostgreSQL: seconds a daemon's claim on a background solve holds before another "
+                 "daemon may take it over (the claim of a daemon that was killed)")
+      ->envname("HANDEYE_SOLVE_CLAIM_LEASE")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--catch-up-interval", config.catch_up_interval_s,
+                 "PostgreSQL: seconds between two looks for sessions left unsolved (by a daemon "
+                 "that was killed); SQLite looks once, at start")
+      ->envname("HANDEYE_CATCH_UP_INTERVAL")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--durability", config.durability,
                  "full: every acknowledged pose survives a power cut; normal: survives a crash of "
                  "the daemon, not of the machine (faster)")

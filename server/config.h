@@ -44,8 +44,13 @@ struct ServerConfig {
   int max_connections_per_client = 4096;
   std::vector<std::string> allowed_hosts;  // Host names served (421 else); empty: the defaults
   std::string durability = "full";         // full | normal (SQLite synchronous)
-  std::vector<ApiToken> tokens;            // empty: no authentication
-  bool insecure = false;                   // allow a non-loopback listener without tokens
+  // Several daemons on one PostgreSQL database (issue 17): how long a background solve's claim
+  // holds before another daemon may take it over (a killed daemon's), and how often each daemon
+  // looks for sessions left unsolved.
+  int solve_claim_lease_s = 30;
+  int catch_up_interval_s = 5;
+  std::vector<ApiToken> tokens;  // empty: no authentication
+  bool insecure = false;         // allow a non-loopback listener without tokens
   std::string tls_cert;
   std::string tls_key;
   std::string config_file;

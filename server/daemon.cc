@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "server/session_solver.h"
+#include "storage/open_store.h"
 
 namespace handeye::server {
 
@@ -18,7 +19,11 @@ DaemonContext::DaemonContext(ServerConfig config_in, std::unique_ptr<storage::St
                 [this](const std::string& id) { BackgroundSolve(id); }) {}
 
 DaemonContext::~DaemonContext() {
-  stopping_ = true;
+  {
+    std::lock_guard lock(stop_mutex_);
+    stopping_ = true;
+  }
+  stop_requested_.notify_all();
   if (catch_up_.joinable()) catch_up_.join();
 }
 
@@ -30,6 +35,27 @@ void DaemonContext::OnPairsChanged(const std::string& session_id) {
 }
 
 void DaemonContext::BackgroundSolve(const std::string& session_id) {
+  const auto claimed =
+      store->ClaimSolve(session_id, std::chrono::seconds(config.solve_claim_lease_s));
+  if (!claimed) {  // the database is unreachable: the catch-up comes back to the session
+    spdlog::warn("session {}: cannot claim its solve: {}", session_id, claimed.status().ToString());
+    return;
+  }
+  if (!*claimed) {
+    // Another daemon solves it. Should that solve have read the pairs before ours, it is stale
+    // and that daemon solves again; looking once more a moment later covers the rest.
+    spdlog::debug("session {}: solved by another daemon: looking again later", session_id);
+    scheduler.Schedule(session_id);
+    return;
+  }
+  EvaluateAndSolve(session_id);
+  if (auto released = store->ReleaseSolve(session_id); !released.ok()) {
+    spdlog::warn("session {}: claim not released (it expires with its lease): {}", session_id,
+                 released.ToString());
+  }
+}
+
+void DaemonContext::EvaluateAndSolve(const std::string& session_id) {
   auto session = store->GetSession(session_id);
   if (!session) return;  // deleted meanwhile
   auto status = status_cache.Get(*store, *session);
@@ -100,26 +126,44 @@ void DaemonContext::StartCatchUpAfterRestart() {
     if (!page->next_cursor) break;
     cursor = *page->next_cursor;
   }
-  spdlog::info("start: database {} holds {} sessions and {} pose pairs", config.db_path, sessions,
-               pairs);
-  catch_up_ = std::thread([this] { CatchUpAfterRestart(); });
+  spdlog::info("start: database {} holds {} sessions and {} pose pairs",
+               storage::DisplayDbName(config.db_path), sessions, pairs);
+  catch_up_ = std::thread([this] {
+    CatchUpAfterRestart();
+    if (!store->SharedByProcesses()) return;
+    const auto interval = std::chrono::seconds(config.catch_up_interval_s);
+    std::unique_lock lock(stop_mutex_);
+    while (!stop_requested_.wait_for(lock, interval, [this] { return stopping_.load(); })) {
+      lock.unlock();
+      CatchUpAfterRestart(/*at_start=*/false);
+      lock.lock();
+    }
+  });
 }
 
-void DaemonContext::CatchUpAfterRestart() {
+void DaemonContext::CatchUpAfterRestart(bool at_start) {
   std::string cursor;
   int scheduled = 0;
   for (;;) {
     auto page = store->ListSessions(storage::kMaxPageSize, cursor);
     if (!page) {
-      spdlog::error("cannot list sessions at start: {}", page.status().ToString());
+      spdlog::error("cannot list sessions {}: {}", at_start ? "at start" : "to catch up",
+                    page.status().ToString());
       return;
     }
     for (const storage::Session& session : page->items) {
       if (stopping_) return;
       if (session.state == SessionState::kSolving) {
-        spdlog::warn("session {} was left solving by a restart: solving again", session.id);
-        store->UpdateSessionState(session.id, SessionState::kReady, "interrupted by a restart",
-                                  std::nullopt);
+        // Solving under a live claim: another daemon (or a worker here) is at it.
+        const auto claimed =
+            store->ClaimSolve(session.id, std::chrono::seconds(config.solve_claim_lease_s));
+        if (!claimed || !*claimed) continue;
+        // At the revision listed: a solve that ended since is kept (kConflict), not undone.
+        if (store->UpdateSessionState(session.id, SessionState::kReady, "interrupted by a restart",
+                                      session.revision)) {
+          spdlog::warn("session {} was left solving by a restart: solving again", session.id);
+        }
+        store->ReleaseSolve(session.id);
       } else if (SolvedOnAllIncludedPairs(session) || HasNoPairs(session)) {
         continue;  // nothing to evaluate: re-evaluating would only rewrite its reason
       }
@@ -129,7 +173,10 @@ void DaemonContext::CatchUpAfterRestart() {
     if (!page->next_cursor) break;
     cursor = *page->next_cursor;
   }
-  if (scheduled > 0) spdlog::info("start: {} sessions to evaluate again", scheduled);
+  if (scheduled > 0) {
+    spdlog::log(at_start ? spdlog::level::info : spdlog::level::debug,
+                "{}: {} sessions to evaluate again", at_start ? "start" : "catch-up", scheduled);
+  }
 }
 
 }  // namespace handeye::server

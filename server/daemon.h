@@ -3,7 +3,9 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 #include "server/config.h"
@@ -34,15 +36,22 @@ struct DaemonContext {
   // `solving`, pairs stored after its last solve or readiness check). Every session that is not
   // solved on all its included pairs is evaluated again, found by a thread of its own so that
   // the daemon listens at once whatever the size of the database. First logs how many sessions and
-  // pairs the database holds.
+  // pairs the database holds. On a database shared with other daemons (PostgreSQL) the look is
+  // repeated every config.catch_up_interval_s, since a daemon killed elsewhere leaves sessions
+  // unsolved that no restart here would find.
   void StartCatchUpAfterRestart();
 
  private:
-  void CatchUpAfterRestart();
+  void CatchUpAfterRestart(bool at_start = true);
+  // Evaluates the session and solves it when ready; BackgroundSolve runs it under the session's
+  // solve claim (Store::ClaimSolve), so that of several daemons one solves a session at a time.
+  void EvaluateAndSolve(const std::string& session_id);
   bool SolvedOnAllIncludedPairs(const storage::Session& session);
   bool HasNoPairs(const storage::Session& session);
 
   std::atomic<bool> stopping_{false};
+  std::mutex stop_mutex_;
+  std::condition_variable stop_requested_;  // wakes the periodic catch-up at shutdown
   std::thread catch_up_;
   void BackgroundSolve(const std::string& session_id);
 };
