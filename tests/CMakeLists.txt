@@ -141,6 +141,9 @@ handeye_add_daemon_test(daemon_integrity_test CONCURRENCY)
 handeye_add_daemon_test(daemon_intake_test)
 target_compile_definitions(daemon_intake_test PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
 handeye_add_daemon_test(daemon_streams_test)
+# Two handeyed on one PostgreSQL database, one killed again and again (tests/postgres_fixture.h;
+# skipped where PostgreSQL is not installed).
+handeye_add_daemon_test(daemon_postgres_test CONCURRENCY SLOW)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm

@@ -175,13 +175,13 @@ class Daemon {
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
 
-  // Starts on a fresh port with --db in the temporary directory and `flags` after them; waits
-  // (10 s at most) until /healthz answers 200.
+  // Starts on a fresh port with --db in the temporary directory (or set_db's) and `flags` after
+  // them; waits (10 s at most) until /healthz answers 200.
   ::testing::AssertionResult Start(std::vector<std::string> flags = {}) {
     flags_ = flags;
     port_ = FreePort();
     std::vector<std::string> args = {"--listen", "127.0.0.1:" + std::to_string(port_), "--db",
-                                     db_path()};
+                                     db_.empty() ? db_path() : db_};
     args.insert(args.end(), flags.begin(), flags.end());
     pid_ = SpawnDaemon(args, log_path());
     if (pid_ <= 0) return ::testing::AssertionFailure() << "fork failed";
@@ -248,6 +248,10 @@ class Daemon {
     std::ofstream(path) << content;
     return path;
   }
+
+  // The --db the next Start passes instead of db_path(): e.g. a PostgreSQL URI shared by several
+  // daemons (tests/postgres_fixture.h).
+  void set_db(std::string db) { db_ = std::move(db); }
 
   // The bearer token every request of this fixture sends ("" = none).
   void set_token(std::string token) { token_ = std::move(token); }
@@ -328,6 +332,7 @@ class Daemon {
 
  private:
   std::string dir_;
+  std::string db_;
   std::string token_;
   std::vector<std::string> flags_;
   int port_ = -1;
