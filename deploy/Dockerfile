@@ -33,6 +33,8 @@ RUN apt-get update \
       libcxsparse3 \
       libfmt9 \
       libgoogle-glog0v6 \
+      libpq5 \
+      libpqxx-6.4 \
       libspdlog1.10 \
       libspqr2 \
       libsqlite3-0 \
