@@ -105,6 +105,50 @@ std::vector<PairRecord> ReadAllPairs(pqxx::transaction_base& tx, std::int64_t se
   return pairs;
 }
 
+// Batches of at least this many new pairs are stored by one statement (one round trip instead of
+// one per pair); smaller ones row by row, which costs no savepoint.
+constexpr std::size_t kBulkInsertRows = 8;
+
+// Stores pairs[fresh[k]] at index outcome.items[fresh[k]].index. A failure (a received_json that is
+// not a JSON object) names its pair: a failed bulk statement is rolled back to its savepoint and
+// the pairs are stored one by one to find it.
+Status InsertPairs(pqxx::transaction_base& tx, std::int64_t seq, const std::vector<NewPair>& pairs,
+                   const std::vector<std::size_t>& fresh, const AppendOutcome& outcome,
+                   std::int64_t now) {
+  if (fresh.size() >= kBulkInsertRows) {
+    std::vector<std::string> indices, client_ids, received, robots, cameras;
+    std::vector<bool> has_id;
+    for (const std::size_t i : fresh) {
+      indices.push_back(std::to_string(outcome.items[i].index));
+      has_id.push_back(pairs[i].client_id.has_value());
+      client_ids.push_back(pairs[i].client_id.value_or(""));
+      received.push_back(pairs[i].received_json);
+      robots.push_back(PgByteaText(pairs[i].T_base_flange));
+      cameras.push_back(PgByteaText(pairs[i].T_cam_target));
+    }
+    tx.exec("SAVEPOINT handeye_bulk_pairs");
+    try {
+      tx.exec_prepared(kInsertPairs, seq, "{" + Join(indices) + "}",
+                       PgTextArray(client_ids, has_id), PgTextArray(received), PgTextArray(robots),
+                       PgTextArray(cameras), now);
+      tx.exec("RELEASE SAVEPOINT handeye_bulk_pairs");
+      return Status::Ok();
+    } catch (const pqxx::sql_error&) {  // row by row says which pair it was
+      tx.exec("ROLLBACK TO SAVEPOINT handeye_bulk_pairs");
+    }
+  }
+  for (const std::size_t i : fresh) {
+    const NewPair& pair = pairs[i];
+    try {
+      tx.exec_prepared(kInsertPair, seq, outcome.items[i].index,
+                       pair.client_id ? pair.client_id->c_str() : nullptr, pair.received_json,
+                       PgPose(pair.T_base_flange), PgPose(pair.T_cam_target), now);
+    } catch (const pqxx::sql_error& e) {  // e.g. received_json is not a JSON object
+      return StatusFromPgException(e, "pair " + std::to_string(i) + " of the batch");
+    }
+  }
+  return Status::Ok();
+}
 }  // namespace
 
 // --- Pose pairs ----------------------------------------------------------------------------------
@@ -145,8 +189,8 @@ StoreResult<AppendOutcome> PgStore::AppendPairs(const std::string& session_id,
     const std::int64_t now = NowMs();
     outcome.items.reserve(pairs.size());
     std::int64_t next_index = session->pair_count;
+    std::vector<std::size_t> fresh_positions;  // the pairs to store, in order
     for (std::size_t i = 0; i < pairs.size(); ++i) {
-      const NewPair& pair = pairs[i];
       if (repeats[i].earlier_position) {
         outcome.items.push_back({outcome.items[*repeats[i].earlier_position].index, true});
         continue;
@@ -155,16 +199,14 @@ StoreResult<AppendOutcome> PgStore::AppendPairs(const std::string& session_id,
         outcome.items.push_back({repeats[i].stored_index, true});
         continue;
       }
-      try {
-        tx.exec_prepared(kInsertPair, session->seq, next_index,
-                         pair.client_id ? pair.client_id->c_str() : nullptr, pair.received_json,
-                         PgPose(pair.T_base_flange), PgPose(pair.T_cam_target), now);
-      } catch (const pqxx::sql_error& e) {          // e.g. received_json is not a JSON object
-        return StatusFromPgException(e, where(i));  // rolls the batch back
-      }
+      fresh_positions.push_back(i);
       outcome.items.push_back({next_index, false});
       ++next_index;
       ++outcome.accepted;
+    }
+    if (Status inserted = InsertPairs(tx, session->seq, pairs, fresh_positions, outcome, now);
+        !inserted.ok()) {
+      return inserted;  // rolls the batch back
     }
     outcome.duplicates = static_cast<int>(pairs.size()) - outcome.accepted;
     if (outcome.accepted == 0) {

@@ -107,10 +107,14 @@ VerificationRecord ReadPgVerification(const pqxx::row& row) {
   return v;
 }
 
-std::string PgTextArray(const std::vector<std::string>& items) {
+std::string PgTextArray(const std::vector<std::string>& items, const std::vector<bool>& present) {
   std::string literal = "{";
   for (std::size_t i = 0; i < items.size(); ++i) {
     if (i > 0) literal += ',';
+    if (i < present.size() && !present[i]) {
+      literal += "NULL";
+      continue;
+    }
     literal += '"';
     for (const char c : items[i]) {
       if (c == '"' || c == '\\') literal += '\\';
@@ -120,6 +124,28 @@ std::string PgTextArray(const std::vector<std::string>& items) {
   }
   literal += '}';
   return literal;
+}
+
+std::string PgByteaText(const Pose& T) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  const std::string blob = EncodePose(T);
+  std::string text = "\\x";
+  text.reserve(2 + 2 * blob.size());
+  for (const char c : blob) {
+    const auto byte = static_cast<unsigned char>(c);
+    text += kHex[byte >> 4];
+    text += kHex[byte & 0xf];
+  }
+  return text;
+}
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string joined;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) joined += ',';
+    joined += items[i];
+  }
+  return joined;
 }
 
 std::string PgDoubleArray(const std::vector<double>& items) {

@@ -25,8 +25,14 @@ Pose ReadPgPose(const pqxx::field& field);
 // A pose as a bytea parameter, sent in binary.
 pqxx::binarystring PgPose(const Pose& T);
 
-// An array literal ("{...}") of texts, each quoted and escaped, for a `$n::text[]` parameter.
-std::string PgTextArray(const std::vector<std::string>& items);
+// An array literal ("{...}") of texts, each quoted and escaped, for a `$n::text[]` parameter; with
+// `present`, the items it marks false are NULL.
+std::string PgTextArray(const std::vector<std::string>& items,
+                        const std::vector<bool>& present = {});
+// A pose as bytea's text form ("\\x" and 256 hex digits), for the items of a `$n::bytea[]`.
+std::string PgByteaText(const Pose& T);
+// The items joined by commas.
+std::string Join(const std::vector<std::string>& items);
 // An array literal of doubles written to round-trip exactly, for a `$n::float8[]` parameter.
 std::string PgDoubleArray(const std::vector<double>& items);
 

@@ -18,6 +18,7 @@ namespace handeye::storage {
 
 // Prepared statement names.
 inline constexpr const char* kInsertPair = "handeye_insert_pair";
+inline constexpr const char* kInsertPairs = "handeye_insert_pairs";  // a batch, from arrays
 inline constexpr const char* kInsertStreamSample = "handeye_insert_stream_sample";
 
 // (name, SQL) of every prepared statement.

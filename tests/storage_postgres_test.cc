@@ -150,6 +150,37 @@ TEST_F(PostgresStoreTest, ClaimsAreGrantedOnceAmongManyClaimants) {
   EXPECT_EQ(granted, 1);
 }
 
+// Large batches are stored by one statement; a bad pair in one is still named by its position.
+TEST_F(PostgresStoreTest, LargeBatchesAreStoredWholeAndABadPairInOneIsNamed) {
+  const std::unique_ptr<Store> store = MustOpen(uri_);
+  const std::string id = store->CreateSession(SampleSpec())->id;
+  std::vector<NewPair> batch = SampleBatch(0, 40, "big-");
+  batch[5].client_id.reset();  // NULL ids among the rest
+  batch[23].received_json = "[1]";
+  const Status bad = store->AppendPairs(id, batch).status();
+  EXPECT_TRUE(bad.IsInvalid()) << bad.ToString();
+  EXPECT_NE(bad.message().find("pair 23"), std::string::npos) << bad.message();
+  EXPECT_EQ(store->GetSession(id)->pair_count, 0);
+  batch[23] = SamplePair(23, "big-23");
+  ASSERT_OK(store->AppendPairs(id, {SamplePair(100, "first")}));
+  const StoreResult<AppendOutcome> stored = store->AppendPairs(id, batch);
+  ASSERT_OK(stored);
+  EXPECT_EQ(stored->accepted, 40);
+  EXPECT_EQ(stored->items[39].index, 40);
+  const std::vector<PairRecord> pairs = store->GetPairs(id).value();
+  ASSERT_EQ(pairs.size(), 41u);
+  ExpectDenseIndices(pairs);
+  for (int i = 0; i < 40; ++i) {
+    const PairRecord& pair = pairs[static_cast<std::size_t>(i + 1)];
+    EXPECT_EQ(pair.T_base_flange.matrix(),
+              batch[static_cast<std::size_t>(i)].T_base_flange.matrix());
+    EXPECT_EQ(pair.T_cam_target.matrix(), batch[static_cast<std::size_t>(i)].T_cam_target.matrix());
+    EXPECT_EQ(pair.received_json, batch[static_cast<std::size_t>(i)].received_json);
+    EXPECT_EQ(pair.client_id, batch[static_cast<std::size_t>(i)].client_id);
+  }
+  EXPECT_EQ(store->AppendPairs(id, batch)->duplicates, 39);  // resent: all but the one without id
+}
+
 TEST_F(PostgresStoreTest, BackupIsRefusedWithAPointerToPgDump) {
   const std::unique_ptr<Store> store = MustOpen(uri_);
   const Status status = store->BackupTo("/tmp/never-written.db");
