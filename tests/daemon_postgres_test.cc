@@ -91,6 +91,30 @@ TEST_F(DaemonPostgresTest, ASessionCreatedThroughOneIsReadThroughTheOtherAtOnce)
   EXPECT_EQ(a.AllPairs(id).size(), 1u);
 }
 
+// PostgreSQL down: requests that need it answer 503 storage-unavailable with the reason, /readyz
+// 503, /healthz still 200; once it is back, the same daemon serves again without a restart.
+TEST_F(DaemonPostgresTest, AnUnreachableDatabaseIs503AndTheDaemonRecovers) {
+  Daemon& a = daemons_[0];
+  const std::string id = a.CreateSession({{"name", "outage"}, {"configuration", "eye_in_hand"}});
+  ASSERT_FALSE(id.empty());
+  PostgresServer* server = PostgresServer::Shared();
+  server->Stop();
+  const HttpReply down = a.Get(Path(id));
+  EXPECT_TRUE(down.IsProblem(503)) << down.body;
+  EXPECT_NE(down.doc.value("type", "").find("storage-unavailable"), std::string::npos) << down.body;
+  EXPECT_NE(down.body.find("PostgreSQL unreachable"), std::string::npos) << down.body;
+  EXPECT_EQ(a.Get("/readyz").status, 503);
+  EXPECT_EQ(a.Get("/healthz").status, 200);
+  ASSERT_TRUE(server->Restart());
+  const auto deadline = std::chrono::steady_clock::now() + 15s;
+  while (a.Get("/readyz").status != 200 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_EQ(a.Get("/readyz").status, 200);
+  EXPECT_EQ(a.Get(Path(id)).status, 200);
+  EXPECT_EQ(daemons_[1].Get(Path(id)).status, 200);
+}
+
 TEST_F(DaemonPostgresTest, PairsSpreadOverTwoDaemonsSurviveKillsAndEverySessionEndsSolved) {
   const auto deadline = std::chrono::steady_clock::now() + kDeadline;
   std::vector<Cell> cells(kSessions);
