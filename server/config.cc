@@ -147,6 +147,9 @@ std::string ValidateServerConfig(const ServerConfig& config) {
   }
   if (config.max_pairs_per_session < 1) return "max_pairs_per_session must be at least 1";
   if (config.max_stream_samples < 1) return "max_stream_samples must be at least 1";
+  if (config.solve_claim_lease_s < 1 || config.catch_up_interval_s < 1) {
+    return "solve_claim_lease_s and catch_up_interval_s must be at least 1";
+  }
   if (!(config.pose_tolerance >= 0 && config.pose_tolerance < 0.5)) {
     return "pose-tolerance must be from 0 to 0.5";
   }

@@ -59,7 +59,8 @@ std::vector<ConfigKey> MakeTable(std::string* listen) {
        },
        [listen](const json& value, ServerConfig&) { *listen = value.get<std::string>(); }});
   keys.push_back(Field("db", "--db", "HANDEYE_DB", &ServerConfig::db_path,
-                       "SQLite database file (created on first start)"));
+                       "SQLite database file (created on first start), or a PostgreSQL URI "
+                       "postgresql://user@host:port/dbname for several daemons on one database"));
   keys.push_back(Field("log_format", "--log-format", "HANDEYE_LOG_FORMAT",
                        &ServerConfig::log_format, "text or json (one JSON object per line)",
                        Check::kNone, {"text", "json"}));
@@ -131,6 +132,16 @@ std::vector<ConfigKey> MakeTable(std::string* listen) {
     config.allowed_hosts = value.get<std::vector<std::string>>();
   };
   keys.push_back(std::move(hosts));
+  keys.push_back(Field("solve_claim_lease_s", "--solve-claim-lease", "HANDEYE_SOLVE_CLAIM_LEASE",
+                       &ServerConfig::solve_claim_lease_s,
+                       "PostgreSQL: seconds a daemon's claim on a background solve holds before "
+                       "another daemon may take it over (the claim of a daemon that was killed)",
+                       Check::kPositive));
+  keys.push_back(Field("catch_up_interval_s", "--catch-up-interval", "HANDEYE_CATCH_UP_INTERVAL",
+                       &ServerConfig::catch_up_interval_s,
+                       "PostgreSQL: seconds between two looks for sessions left unsolved (by a "
+                       "daemon that was killed); SQLite looks once, at start",
+                       Check::kPositive));
   keys.push_back(Field("durability", "--durability", "HANDEYE_DURABILITY",
                        &ServerConfig::durability,
                        "full: every acknowledged pose survives a power cut; normal: survives a "

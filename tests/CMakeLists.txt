@@ -92,6 +92,9 @@ if(HANDEYE_OPENCV_CORE_INCLUDE AND HANDEYE_OPENCV_CORE_LIBRARY)
 endif()
 handeye_add_test(storage_test storage_test.cc LIBS handeye_storage)
 handeye_add_test(storage_streams_test storage_streams_test.cc LIBS handeye_storage)
+# The PostgreSQL store alone (tests/postgres_fixture.h starts a server per binary; skipped where
+# PostgreSQL is not installed). storage_test and storage_streams_test run on both engines.
+handeye_add_test(storage_postgres_test storage_postgres_test.cc LIBS handeye_storage CONCURRENCY)
 handeye_add_test(storage_open_test storage_open_test.cc LIBS handeye_storage SQLite::SQLite3
                  CONCURRENCY)
 # The crash test kills storage_crash_child again and again (HANDEYE_BINARY_DIR/tests/...).
@@ -140,6 +143,9 @@ handeye_add_daemon_test(daemon_integrity_test CONCURRENCY)
 handeye_add_daemon_test(daemon_intake_test)
 target_compile_definitions(daemon_intake_test PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
 handeye_add_daemon_test(daemon_streams_test)
+# Two handeyed on one PostgreSQL database, one killed again and again (tests/postgres_fixture.h;
+# skipped where PostgreSQL is not installed).
+handeye_add_daemon_test(daemon_postgres_test CONCURRENCY SLOW)
 
 # The dashboard in a real browser (tests/dashboard: Debian's chromium, headless, driven by
 # playwright-core from npm) against a real handeyed; skipped (77) when chromium, node or the npm
