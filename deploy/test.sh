@@ -9,6 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./deploy/install-deps.sh
 if [ -n "${HANDEYE_SANITIZE:-}" ]; then
+  # Clang where it is installed (CI installs it): it compiles the sanitized tree in about 60 % of
+  # GCC's time and is the compiler of the fuzzers, so the warnings of both compilers are errors.
+  if [ -z "${CXX:-}" ] && command -v clang++ >/dev/null 2>&1; then export CXX=clang++; fi
   export BUILD_DIR=${BUILD_DIR:-build-sanitize} BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo}
   export BUILD_BENCH=${BUILD_BENCH:-OFF}
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
