@@ -340,12 +340,11 @@ TEST(EthRawStreams, OffsetNearMinus17msAndXNearTheReference) {
   EXPECT_NEAR(result->time_offset.seconds, -0.017, 0.010);
   EXPECT_TRUE(result->time_offset.estimated);
   EXPECT_GT(result->time_offset.sd, 0.0);
-  // Issue 16 asked for 0.6°; this lands at 0.63°. The refined solve of the 169 synchronised pairs
-  // alone is itself 0.55° / 5.7 mm from the reference since the noise model is estimated
-  // (real_data_test), and every subset of these streams we tried (every 10th frame at each phase,
-  // evenly spaced, farthest-point, all 1,687) lands 0.55–0.68° from it: the refinement's bias on
-  // this data, not the alignment (the joint fit's own X is 0.47° / 7.9 mm from it). Hence 0.7°.
-  EXPECT_TRUE(testing::PosesNear(X, reference_X, DegToRad(0.7), 10e-3));
+  // Issue 16's bound: 0.6° / 10 mm. It lands at 0.47° / 7.0 mm. With the variance-component
+  // estimation of independent per-stop noise it was 0.63° (and 0.55–0.68° for every subset of the
+  // streams tried): interpolated pairs do not have such noise, so the refinement takes the joint
+  // fit's scatter instead (solver/stream.cc StreamRefinement).
+  EXPECT_TRUE(testing::PosesNear(X, reference_X, DegToRad(0.6), 10e-3));
   EXPECT_EQ(result->counts.robot_samples, 2817);
   EXPECT_EQ(result->counts.camera_samples, 1703);
   EXPECT_LE(result->counts.used, 300);

@@ -1,10 +1,6 @@
 // Stream datasets on the command line (issue 16 item 5): the dataset document's robot_stream /
 // camera_stream and their errors at the field, `handeye solve` on them (time_offset and stream in
 // the document, the fixed-offset flag), and `handeye simulate stream` round-tripping into solve.
-//
-// On main CalibrateStream is still the placeholder (nearest-sample pairing at the fixed δ, 0 when
-// none, never estimated): the δ checks below are strict on the fixed path and guarded on the
-// estimated one.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -217,17 +213,15 @@ TEST_P(StreamSolve, DocumentHasTheTimeOffsetAndTheStreamCounts) {
     EXPECT_EQ(row["id"].get<std::string>().rfind("t=", 0), 0u) << row.dump();
   }
   EXPECT_TRUE(doc.contains("frames"));
-  // The placeholder pairs at δ = 0 and leaves estimated false. Once the stream-solver branch has
-  // landed δ is always estimated here: then assert estimated == true and |δ - 40 ms| within a few
-  // sd (a 2 ms bound is its documented accuracy on this scenario), and X within 0.2° / 2 mm.
-  if (doc["time_offset"]["estimated"].get<bool>()) {
-    EXPECT_NEAR(doc["time_offset"]["seconds"].get<double>(), 0.040, 0.002);
-  }
-  // Loose: 40 ms of pairing error at ~1 rad/s still lands X within a few degrees.
+  // Issue 16's bound on δ (2 ms); X at the simulated camera's 0.1° / 0.5 mm noise with hundreds
+  // of samples lands within a few hundredths of a degree and a millimetre (stream_alignment_test
+  // has the figures): 0.2° / 2 mm leaves room.
+  EXPECT_TRUE(doc["time_offset"]["estimated"].get<bool>());
+  EXPECT_NEAR(doc["time_offset"]["seconds"].get<double>(), 0.040, 0.002);
   const Pose X = Matrix(doc["X"]);
   const Pose truth = Matrix(dataset["reference_X"]);
-  EXPECT_LT(RadToDeg(testing::RotationError(X, truth)), 5.0);
-  EXPECT_LT(testing::TranslationError(X, truth), 0.05);
+  EXPECT_LT(RadToDeg(testing::RotationError(X, truth)), 0.2);
+  EXPECT_LT(testing::TranslationError(X, truth), 0.002);
 }
 
 TEST_P(StreamSolve, FixedOffsetFlagIsUsedAndNotEstimated) {
