@@ -62,6 +62,8 @@ export function streamCard(streams, calibration) {
         { name: "camera, shifted by δ", cls: "s2", points: curves.camera },
       ],
       {
+        width: 1100,
+        height: 220,
         title: "Angular speed on the robot clock",
         xLabel: "s since the first robot sample",
         yLabel: "rad/s",

@@ -208,14 +208,9 @@ export function renderSession(root, model, actions) {
       ),
     );
   }
-  root.append(
-    h(
-      "div",
-      { class: "grid two" },
-      coverageCard(s, model, f),
-      uncertaintyCard(model.calibration, unit),
-    ),
-  );
+  // A stream session has no stops of its own: its Streams card stands for the motion coverage.
+  const coverage = model.streams ? null : coverageCard(s, model, f);
+  root.append(h("div", { class: "grid two" }, coverage, uncertaintyCard(model.calibration, unit)));
   root.append(guidanceCard(s, model.guidance));
   root.append(residualCard(s, model, actions, unit));
   root.append(historyCard(model, unit));

@@ -156,6 +156,33 @@ async function waitFor(what, fn, timeoutMs = 20000) {
 
 // ---------------------------------------------------------------- the test
 
+// The ETH robot arm's raw streams (tests/data/ethz_raw; rows t, x, y, z, qx, qy, qz, qw): the robot's
+// T_base_flange as given, the camera's T_target_cam inverted into T_cam_target.
+function ethStream(file, invert) {
+  const rows = fs
+    .readFileSync(path.join(source, "tests/data/ethz_raw", file), "utf8")
+    .trim()
+    .split("\n");
+  return rows.map((line) => {
+    const [t, x, y, z, qx, qy, qz, qw] = line.split(",").map(Number);
+    if (!invert)
+      return { t, pose: { translation: [x, y, z], quaternion: { w: qw, x: qx, y: qy, z: qz } } };
+    // inverse: q* and -R(q*) t
+    const [w, a, b, c] = [qw, -qx, -qy, -qz];
+    const rotate = ([vx, vy, vz]) => {
+      const tx = 2 * (b * vz - c * vy),
+        ty = 2 * (c * vx - a * vz),
+        tz = 2 * (a * vy - b * vx);
+      return [
+        vx + w * tx + (b * tz - c * ty),
+        vy + w * ty + (c * tx - a * tz),
+        vz + w * tz + (a * ty - b * tx),
+      ];
+    };
+    return { t, pose: { translation: rotate([-x, -y, -z]), quaternion: { w, x: a, y: b, z: c } } };
+  });
+}
+
 async function main() {
   fs.mkdirSync(shots, { recursive: true });
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "handeye-dashboard-"));
@@ -553,6 +580,40 @@ async function main() {
       `idle polls are conditional (${notModified - idle304} answered 304 in 5 s) and ` +
         "re-render nothing",
     );
+
+    // 8b. A stream session: the Streams card shows the estimated clock offset and both angular
+    // speeds on the robot clock.
+    const streamSession = await daemon.api("POST", "/v1/sessions", {
+      name: "arm 2 continuous",
+      configuration: "eye_in_hand",
+      pairing: "stream",
+    });
+    const streamPath = `/v1/sessions/${streamSession.id}`;
+    const robotSamples = ethStream(
+      "robot_arm_complete_bag_color_and_ir_base_link_sr300_hinge.csv",
+      false,
+    );
+    const cameraSamples = ethStream("robot_arm_complete_bag_color_and_ir_target_ir.csv", true);
+    await daemon.api("POST", `${streamPath}/streams/robot`, { samples: robotSamples });
+    await daemon.api("POST", `${streamPath}/streams/camera`, { samples: cameraSamples });
+    await page.goto(`${daemon.base}/#/sessions/${streamSession.id}`);
+    await waitFor(
+      "the stream session's calibration",
+      async () =>
+        /estimated/.test(
+          (await page.textContent("[data-testid=stream-offset]").catch(() => "")) || "",
+        ),
+      60000,
+    );
+    const offsetText = await page.textContent("[data-testid=stream-offset]");
+    const curves = await page.$$eval("#stream-card polyline", (lines) => lines.length);
+    check(
+      /-1[0-9](\.[0-9])? ms ± [0-9.]+ ms \(estimated\)/.test(offsetText) && curves === 2,
+      `the Streams card shows the clock offset ("${offsetText}") and ${curves} angular-speed curves`,
+    );
+    await fullShot("4c-streams.png");
+    await page.goto(`${daemon.base}/#/sessions/${id}`);
+    await page.waitForSelector("[data-testid=x-matrix]");
 
     // 9. Disconnected, then recovery.
     await daemon.stop();
