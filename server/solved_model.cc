@@ -1,9 +1,12 @@
 #include "server/solved_model.h"
 
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "api/units.h"
+#include "solver/pose_interpolation.h"
 
 namespace handeye::server {
 
@@ -25,6 +28,55 @@ std::optional<Pose> MatrixPose(const json& pose, double metres_per) {
     }
   }
   return T;
+}
+
+// The camera time of a stream solve's per-pose row: its id "t=<camera time>".
+std::optional<double> RowTime(const json& row) {
+  const json id = row.value("id", json());
+  if (!id.is_string() || id.get<std::string>().rfind("t=", 0) != 0) return std::nullopt;
+  try {
+    return std::stod(id.get<std::string>().substr(2));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// A stream solve's pairs (issue 16): each used camera sample, found by its time, with the robot
+// pose interpolated at its time + δ, as the solve formed them.
+storage::StoreResult<std::vector<PosePair>> StreamPairs(storage::Store& store,
+                                                        const storage::Session& session,
+                                                        const json& doc,
+                                                        const std::vector<json>& rows) {
+  auto streams = store.GetSessionStreams(session.id);
+  if (!streams) return streams.status();
+  std::vector<PosePair> pairs;
+  if (streams->robot.size() < 2 || streams->camera.empty()) return pairs;
+  const double reference = streams->robot.front().t_s;
+  std::vector<double> robot_t;
+  std::vector<Pose> robot_poses;
+  for (const storage::StreamSampleRecord& r : streams->robot) {
+    robot_t.push_back(r.t_s - reference);
+    robot_poses.push_back(r.pose);
+  }
+  const PoseTrajectory trajectory(std::move(robot_t), std::move(robot_poses));
+  const double offset_s = doc.value("time_offset", json::object()).value("seconds", 0.0);
+  for (const json& row : rows) {
+    const std::optional<double> t = RowTime(row);
+    if (!t) continue;
+    const auto& camera = streams->camera;  // in time order
+    auto it =
+        std::lower_bound(camera.begin(), camera.end(), *t,
+                         [](const storage::StreamSampleRecord& c, double v) { return c.t_s < v; });
+    // The id keeps 15 significant digits: 10 µs of an epoch time.
+    const auto nearer = [&](auto a, auto b) {
+      return std::abs(a->t_s - *t) <= std::abs(b->t_s - *t) ? a : b;
+    };
+    if (it == camera.end() || (it != camera.begin() && nearer(it - 1, it) != it)) --it;
+    if (std::abs(it->t_s - *t) > 1e-4) continue;
+    pairs.push_back(
+        {trajectory.At(it->t_s + offset_s - reference), it->pose, row["index"].get<int>()});
+  }
+  return pairs;
 }
 
 }  // namespace
@@ -58,18 +110,26 @@ storage::StoreResult<std::optional<SolvedModel>> LoadSolvedModel(storage::Store&
   model.Y = *Y;
   // The stops of that solve: its per-pose list, outliers left out (later pairs are not in it).
   std::set<std::int64_t> used;
+  std::vector<json> used_rows;
   const json residuals = doc.value("residuals", json::object());
   for (const json& p : residuals.value("per_pose", json::array())) {
     if (p.is_object() && p.value("index", json()).is_number_integer() &&
         !p.value("outlier", false)) {
       used.insert(p["index"].get<std::int64_t>());
+      used_rows.push_back(p);
     }
   }
-  auto pairs = store.GetPairs(session.id);
-  if (!pairs) return pairs.status();
-  for (const storage::PairRecord& r : *pairs) {
-    if (used.count(r.index) != 0) {
-      model.pairs.push_back({r.T_base_flange, r.T_cam_target, static_cast<int>(r.index)});
+  if (session.spec.intake == storage::Intake::kStream) {
+    auto pairs = StreamPairs(store, session, doc, used_rows);
+    if (!pairs) return pairs.status();
+    model.pairs = std::move(*pairs);
+  } else {
+    auto pairs = store.GetPairs(session.id);
+    if (!pairs) return pairs.status();
+    for (const storage::PairRecord& r : *pairs) {
+      if (used.count(r.index) != 0) {
+        model.pairs.push_back({r.T_base_flange, r.T_cam_target, static_cast<int>(r.index)});
+      }
     }
   }
   model.information =

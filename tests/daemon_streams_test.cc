@@ -191,6 +191,26 @@ TEST_F(DaemonStreamsTest, TheEthRawStreamsAreAlignedAndSolvedInTheBackground) {
   EXPECT_EQ(view.doc["time_offset"], offset);
   EXPECT_GT(view.doc["angular_speed"]["robot"].size(), 100u);
   EXPECT_LE(view.doc["angular_speed"]["camera"].size(), 600u);
+
+  // Guidance on the stream solve: the next stops, and a stop verified against it (a camera sample
+  // with the robot sample nearest its time + δ).
+  const HttpReply suggestions = daemon_->Get(Path(id, "/suggestions?count=2"));
+  ASSERT_EQ(suggestions.status, 200) << suggestions.body;
+  EXPECT_EQ(suggestions.doc["suggestions"].size(), 2u);
+  const double delta = offset["seconds"].get<double>();
+  const TimedPose& camera_sample = eth.camera[800];
+  const TimedPose* robot_sample = &eth.robot.front();
+  for (const TimedPose& r : eth.robot) {
+    if (std::abs(r.t_s - (camera_sample.t_s + delta)) <
+        std::abs(robot_sample->t_s - (camera_sample.t_s + delta))) {
+      robot_sample = &r;
+    }
+  }
+  const HttpReply verified = daemon_->Post(Path(id, "/verifications"),
+                                           {{"robot", SampleJson(0, robot_sample->pose)["pose"]},
+                                            {"camera", SampleJson(0, camera_sample.pose)["pose"]}});
+  ASSERT_EQ(verified.status, 201) << verified.body;
+  EXPECT_TRUE(verified.doc["verdict"].is_string()) << verified.body;
 }
 
 }  // namespace
