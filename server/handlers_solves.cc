@@ -1,3 +1,8 @@
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <thread>
+
 #include "server/calibration_views.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
@@ -12,6 +17,30 @@ using nlohmann::json;
 
 void WriteNotReady(Response& res, const std::string& reason) {
   WriteProblem(res, 409, "not-ready", "No calibration yet", reason);
+}
+
+// A manual solve takes the session's solve claim as a background one does, so that no two solves
+// of a session run at once, on this daemon or another one on the same database. A solve in
+// progress is waited for (up to `wait`): it ends in seconds. False after the wait, with the
+// problem written.
+bool ClaimForManualSolve(DaemonContext& ctx, const std::string& id, Response& res,
+                         std::chrono::milliseconds wait = std::chrono::seconds(20)) {
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  for (;;) {
+    const auto claimed =
+        ctx.store->ClaimSolve(id, std::chrono::seconds(ctx.config.solve_claim_lease_s));
+    if (!claimed) {
+      WriteStorageError(res, claimed.status());
+      return false;
+    }
+    if (*claimed) return true;
+    if (std::chrono::steady_clock::now() > deadline) {
+      WriteProblem(res, 409, "solving", "Being solved",
+                   "another solve of this session is still running; ask again when it has ended");
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
 }
 
 }  // namespace
@@ -30,7 +59,12 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   Result<storage::SolverSettings> settings =
       ParseSolveRequest(body, session->spec.solver, session->spec.length_unit);
   if (!settings) return WriteValidationError(res, settings.error());
+  if (!ClaimForManualSolve(ctx, session->id, res)) return;
   auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
+  if (auto released = ctx.store->ReleaseSolve(session->id); !released.ok()) {
+    spdlog::warn("session {}: claim not released (it expires with its lease): {}", session->id,
+                 released.ToString());
+  }
   if (!outcome) return WriteStorageError(res, outcome.status());
   // Its pairs changed while it ran: the document (marked stale) is not the latest calibration,
   // and the session is evaluated again on its current pairs.
