@@ -34,26 +34,44 @@ SolverInput ToSolverInput(const std::vector<storage::PairRecord>& records) {
   return input;
 }
 
-CalibrationOptions OptionsFor(const storage::Session& session,
-                              const storage::SolverSettings& settings) {
+Result<CalibrationOptions> OptionsFor(const storage::Session& session,
+                                      const storage::SolverSettings& settings) {
+  // Stored settings were validated when stored: an unknown value is a damaged or newer database,
+  // said as such, never solved with a default in its place.
+  const Result<Method> method = ParseMethod(settings.method);
+  if (!method)
+    return Error::InvalidInput("", "stored solver method '" + settings.method + "' is unknown");
+  const Result<TranslationNorm> norm = ParseTranslationNorm(settings.translation_norm);
+  if (!norm) {
+    return Error::InvalidInput(
+        "", "stored translation norm '" + settings.translation_norm + "' is unknown");
+  }
+  const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
+  if (!unit) {
+    return Error::InvalidInput("",
+                               "stored length unit '" + session.spec.length_unit + "' is unknown");
+  }
   CalibrationOptions options;
   options.configuration = session.spec.configuration;
   options.pairing = session.spec.pairing;
-  options.method = ParseMethod(settings.method).ok() ? *ParseMethod(settings.method) : Method::kIdq;
-  options.translation_norm = ParseTranslationNorm(settings.translation_norm).ok()
-                                 ? *ParseTranslationNorm(settings.translation_norm)
-                                 : TranslationNorm::kLinf;
+  options.method = *method;
+  options.translation_norm = *norm;
   options.thresholds.min_rotation_deg = session.spec.auto_solve.min_rotation_deg;
   options.thresholds.min_axis_angle_deg = session.spec.auto_solve.min_axis_angle_deg;
   options.refine = settings.refine;
   options.axis_constraint = ConstraintOf(settings, session.spec.length_unit);
-  const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
-  ApplyNoiseSpec(SolverNoise(settings, unit ? *unit : LengthUnit::kMetre), options.refinement);
+  ApplyNoiseSpec(SolverNoise(settings, *unit), options.refinement);
   return options;
 }
 
 Diagnostics Readiness(const storage::Session& session, const SolverInput& input) {
-  const CalibrationOptions options = OptionsFor(session, session.spec.solver);
+  const Result<CalibrationOptions> chosen = OptionsFor(session, session.spec.solver);
+  if (!chosen) {
+    Diagnostics diagnostics;
+    diagnostics.reason = chosen.error().message;
+    return diagnostics;
+  }
+  const CalibrationOptions& options = *chosen;
   const std::vector<Motion> motions = CalibrationMotions(input.pairs, options);
   const std::vector<Motion> usable = UsableMotions(motions, options.thresholds);
   return DiagnosePairs(input.pairs, usable, static_cast<int>(motions.size()), options.configuration,
@@ -64,7 +82,9 @@ SolveOutcome SolveSession(const storage::Session& session, const SolverInput& in
                           const storage::SolverSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   SolveOutcome outcome;
-  const Result<Calibration> calibration = Calibrate(input.pairs, OptionsFor(session, settings));
+  const Result<CalibrationOptions> options = OptionsFor(session, settings);
+  const Result<Calibration> calibration =
+      options ? Calibrate(input.pairs, *options) : Result<Calibration>(options.error());
   if (calibration) {
     const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
     outcome.state = SessionState::kSolved;

@@ -72,10 +72,11 @@ SolveOutcome SolveStreamSession(const storage::SessionStreams& streams,
   SolveOutcome outcome;
   const std::vector<TimedPose> robot = ToTimedPoses(streams.robot);
   const std::vector<TimedPose> camera = ToTimedPoses(streams.camera);
-  CalibrationOptions options = OptionsFor(session, settings);
-  options.pairing = Pairing::kAll;
+  Result<CalibrationOptions> options = OptionsFor(session, settings);
+  if (options) options->pairing = Pairing::kAll;
   const Result<StreamCalibration> solved =
-      CalibrateStream(robot, camera, StreamOptionsOf(session), options);
+      options ? CalibrateStream(robot, camera, StreamOptionsOf(session), *options)
+              : Result<StreamCalibration>(options.error());
   if (solved) {
     const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
     outcome.state = SessionState::kSolved;

@@ -56,6 +56,24 @@ TEST(SolveAndRecord, ASolveThatCannotBeStoredLeavesTheSessionFailedWithTheReason
   EXPECT_EQ(store->LatestSolve(id).value(), std::nullopt);
 }
 
+// Issue 19 item 3: a stored setting the program does not know (a damaged or newer database) is a
+// failed solve that names it, never a solve with a default in its place (it used to be IDQ).
+TEST(SolveAndRecord, AnUnknownStoredMethodFailsNamingIt) {
+  TempDir dir;
+  const std::string path = dir.File("unknown.db");
+  const std::string id = FillSession(path, 8);
+  std::unique_ptr<storage::Store> store = MustOpen(path);
+  storage::SolverSettings settings = store->GetSession(id)->spec.solver;
+  settings.method = "newton";
+  const auto outcome = SolveAndRecord(*store, id, storage::SolveTrigger::kManual, settings);
+  ASSERT_TRUE(outcome.ok()) << outcome.status().ToString();
+  EXPECT_EQ(outcome->state, SessionState::kFailed);
+  EXPECT_NE(outcome->reason.find("stored solver method 'newton' is unknown"), std::string::npos)
+      << outcome->reason;
+  EXPECT_EQ(store->GetSession(id)->state, SessionState::kFailed);
+  EXPECT_EQ(store->LatestSolve(id).value(), std::nullopt);
+}
+
 TEST(SolveAndRecord, ASolveOnCurrentPairsIsStoredAsTheLatest) {
   TempDir dir;
   const std::string path = dir.File("ok.db");
