@@ -610,7 +610,11 @@ paths:
         revision it read the pairs at: when the pairs changed while it ran (a pair excluded, new
         stops), the document is answered and kept in the history with `"stale": true`, never
         becomes the latest calibration, and the session is solved again on its current pairs. A
-        solve that cannot be stored (`507`) leaves the session `failed` with the reason.
+        solve that cannot be stored (`507`) leaves the session `failed` with the reason. A stream
+        session is solved from its streams (time-aligned). The solve takes the session's solve
+        claim, as background solves do: while another solve of the session runs (on this daemon or
+        another one on the same PostgreSQL database) it waits, up to 20 s, then answers `409`
+        `solving`.
       security:
         - bearerAuth: [write]
       requestBody:
