@@ -63,7 +63,8 @@ void ApplyConfigFile(const std::string& path, ServerConfig* config, std::string*
   }
   if (!doc.is_object()) throw std::runtime_error("config file '" + path + "': expected an object");
   const std::vector<ConfigKey> keys = ConfigKeys(listen);
-  for (const auto& [name, value] : doc.items()) {
+  for (const auto& [key_name, value] : doc.items()) {
+    const std::string name = key_name;  // Clang 14 cannot capture a structured binding
     const auto key = std::find_if(keys.begin(), keys.end(),
                                   [&](const ConfigKey& k) { return k.file_key == name; });
     try {
