@@ -1,5 +1,7 @@
 #include "storage/content_compare.h"
 
+#include <cmath>
+#include <random>
 #include <sstream>
 
 namespace handeye::storage {
@@ -30,6 +32,31 @@ std::string TimeText(double t_s) {
   text.precision(17);
   text << t_s;
   return text.str();
+}
+
+Status CheckStreamBatch(const std::string& session_id, Intake intake,
+                        const std::vector<NewStreamSample>& samples) {
+  if (intake != Intake::kStream) {
+    return Status::Conflict("session '" + session_id +
+                            "' takes pose pairs, not streams (create it with "
+                            "\"pairing\": \"stream\")");
+  }
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const std::string where = "sample " + std::to_string(i) + " of the batch";
+    if (!std::isfinite(samples[i].t_s)) return Status::Invalid(where + ": non-finite time");
+    if (!samples[i].pose.matrix().allFinite()) {
+      return Status::Invalid(where + ": pose has a non-finite entry");
+    }
+  }
+  return Status::Ok();
+}
+
+std::string NewSessionId() {
+  static constexpr char kAlphabet[] = "abcdefghijklmnopqrstuvwxyz234567";
+  std::random_device random;
+  std::string id(16, 'a');
+  for (char& c : id) c = kAlphabet[random() % 32];
+  return id;
 }
 
 }  // namespace handeye::storage

@@ -1,10 +1,13 @@
-// How a resent pair or sample is told from a different one (store.h AppendPairs and
-// AppendStreamSamples), shared by both engines so that their answers and messages agree. Internal.
+// What both engines decide alike, so that their answers and messages agree: how a resent pair or
+// sample is told from a different one (store.h AppendPairs and AppendStreamSamples), the checks of
+// a stream batch before anything is written, and new session ids. Internal.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "storage/records.h"
+#include "storage/status.h"
 
 namespace handeye::storage {
 
@@ -18,5 +21,13 @@ std::string ContentDifference(const Pose& robot_a, const Pose& camera_a, const P
                               const Pose& camera_b, bool b_excluded);
 // A sample's time as the API wrote it: shortest round-trip text, so a conflict names it exactly.
 std::string TimeText(double t_s);
+
+// The checks of AppendStreamSamples before anything is written: kConflict for a session that
+// takes pairs, kInvalid naming the sample for a non-finite time or pose.
+Status CheckStreamBatch(const std::string& session_id, Intake intake,
+                        const std::vector<NewStreamSample>& samples);
+
+// 16 characters of lower-case RFC 4648 base32: 80 random bits, URL-safe.
+std::string NewSessionId();
 
 }  // namespace handeye::storage

@@ -7,6 +7,7 @@
 #include <pqxx/transaction>
 #include <random>
 
+#include "storage/content_compare.h"
 #include "storage/pg_rows.h"
 #include "storage/pg_schema.h"
 #include "storage/pg_statements.h"
@@ -16,15 +17,6 @@
 
 namespace handeye::storage {
 namespace {
-
-// 16 characters of lower-case RFC 4648 base32: 80 random bits, URL-safe (as SQLite's store).
-std::string NewSessionId() {
-  static constexpr char kAlphabet[] = "abcdefghijklmnopqrstuvwxyz234567";
-  std::random_device random;
-  std::string id(16, 'a');
-  for (char& c : id) c = kAlphabet[random() % 32];
-  return id;
-}
 
 std::string NewDaemonId() {
   char host[256] = {};

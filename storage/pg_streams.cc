@@ -59,21 +59,13 @@ StoreResult<AppendOutcome> PgStore::AppendStreamSamples(
   return Write("append stream samples", [&](pqxx::dbtransaction& tx) -> StoreResult<AppendOutcome> {
     const std::optional<LockedSession> session = LockSession(tx, session_id);
     if (!session) return NoSession(session_id);
-    if (session->intake != Intake::kStream) {
-      return Status::Conflict("session '" + session_id +
-                              "' takes pose pairs, not streams (create it with "
-                              "\"pairing\": \"stream\")");
+    if (Status checked = CheckStreamBatch(session_id, session->intake, samples); !checked.ok()) {
+      return checked;
     }
     const std::string name(StreamKindName(stream));
     const auto where = [](std::size_t i) {
       return "sample " + std::to_string(i) + " of the batch";
     };
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      if (!std::isfinite(samples[i].t_s)) return Status::Invalid(where(i) + ": non-finite time");
-      if (!samples[i].pose.matrix().allFinite()) {
-        return Status::Invalid(where(i) + ": pose has a non-finite entry");
-      }
-    }
     const std::map<double, StoredSample> stored = StoredSamplesAt(tx, session->seq, name, samples);
     AppendOutcome outcome;
     outcome.items.resize(samples.size());

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "storage/connection.h"
+#include "storage/content_compare.h"
 #include "storage/database_files.h"
 #include "storage/rows.h"
 #include "storage/schema.h"
@@ -19,15 +20,6 @@
 
 namespace handeye::storage {
 namespace {
-
-// 16 characters of lower-case RFC 4648 base32: 80 random bits, URL-safe.
-std::string NewSessionId() {
-  static constexpr char kAlphabet[] = "abcdefghijklmnopqrstuvwxyz234567";
-  std::random_device random;
-  std::string id(16, 'a');
-  for (char& c : id) c = kAlphabet[random() % 32];
-  return id;
-}
 
 Status NoSession(const std::string& id) { return Status::NotFound("no session '" + id + "'"); }
 

@@ -42,21 +42,13 @@ StoreResult<AppendOutcome> SqliteStore::AppendStreamSamples(
   return Write("append stream samples", [&](Connection& db) -> StoreResult<AppendOutcome> {
     const std::optional<StreamSession> session = FindStreamSession(db, session_id);
     if (!session) return NoSession(session_id);
-    if (session->intake != Intake::kStream) {
-      return Status::Conflict("session '" + session_id +
-                              "' takes pose pairs, not streams (create it with "
-                              "\"pairing\": \"stream\")");
+    if (Status checked = CheckStreamBatch(session_id, session->intake, samples); !checked.ok()) {
+      return checked;
     }
     const std::string name(StreamKindName(stream));
     const auto where = [](std::size_t i) {
       return "sample " + std::to_string(i) + " of the batch";
     };
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      if (!std::isfinite(samples[i].t_s)) return Status::Invalid(where(i) + ": non-finite time");
-      if (!samples[i].pose.matrix().allFinite()) {
-        return Status::Invalid(where(i) + ": pose has a non-finite entry");
-      }
-    }
     CachedStatement lookup = db.Prepare(
         "SELECT idx, pose FROM stream_samples WHERE session_seq = ? AND stream = ? AND t = ?");
     AppendOutcome outcome;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "daemon_poses.h"
+#include "free_port.h"
 #include "server/httplib_include.h"
 
 namespace handeye::testing {
@@ -34,23 +35,6 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 inline std::string DaemonBinary() { return std::string(HANDEYE_BINARY_DIR) + "/server/handeyed"; }
-
-// A TCP port on 127.0.0.1 that was free a moment ago (bound to port 0, then closed).
-inline int FreePort() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  socklen_t length = sizeof addr;
-  if (fd < 0 || bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-      getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &length) != 0) {
-    if (fd >= 0) close(fd);
-    return -1;
-  }
-  close(fd);
-  return ntohs(addr.sin_port);
-}
 
 // One HTTP exchange. status 0: no response (connection refused or reset).
 struct HttpReply {

@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "free_port.h"
+
 namespace handeye::testing {
 
 class PostgresServer {
@@ -127,21 +129,6 @@ class PostgresServer {
       }
     }
     return "";
-  }
-
-  static int FreePort() {
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    socklen_t length = sizeof addr;
-    if (fd < 0 || bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-        getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &length) != 0) {
-      if (fd >= 0) close(fd);
-      return -1;
-    }
-    close(fd);
-    return ntohs(addr.sin_port);
   }
 
   std::string Bin(const std::string& name) const { return bindir_ + "/" + name; }
