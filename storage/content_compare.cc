@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 #include <sstream>
+#include <string_view>
+#include <unordered_map>
 
 namespace handeye::storage {
 
@@ -32,6 +34,45 @@ std::string TimeText(double t_s) {
   text.precision(17);
   text << t_s;
   return text.str();
+}
+
+std::vector<Repeat> FindRepeats(
+    const std::vector<NewPair>& pairs,
+    const std::function<std::optional<StoredPair>(const std::string& client_id)>& stored) {
+  std::vector<Repeat> repeats(pairs.size());
+  std::unordered_map<std::string_view, std::size_t> first;  // client id -> first position
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const NewPair& pair = pairs[i];
+    if (!pair.client_id) continue;
+    Repeat& repeat = repeats[i];
+    if (auto seen = first.find(*pair.client_id); seen != first.end()) {
+      const NewPair& earlier = pairs[seen->second];
+      const std::string difference =
+          ContentDifference(pair.T_base_flange, pair.T_cam_target, earlier.T_base_flange,
+                            earlier.T_cam_target, /*b_excluded=*/false);
+      if (!difference.empty()) {
+        repeat.conflict = PairConflict{i, *pair.client_id, -1, seen->second,
+                                       "pair " + std::to_string(seen->second) +
+                                           " of the batch has this id with " + difference};
+        return repeats;
+      }
+      repeat.earlier_position = seen->second;
+      continue;
+    }
+    first.emplace(*pair.client_id, i);
+    const std::optional<StoredPair> match = stored(*pair.client_id);
+    if (!match) continue;
+    const std::string difference = ContentDifference(pair.T_base_flange, pair.T_cam_target,
+                                                     match->robot, match->camera, match->excluded);
+    if (!difference.empty()) {
+      repeat.conflict = PairConflict{
+          i, *pair.client_id, match->index, 0,
+          "stored pair " + std::to_string(match->index) + " has this id with " + difference};
+      return repeats;
+    }
+    repeat.stored_index = match->index;
+  }
+  return repeats;
 }
 
 Status CheckStreamBatch(const std::string& session_id, Intake intake,

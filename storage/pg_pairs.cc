@@ -17,14 +17,6 @@
 namespace handeye::storage {
 namespace {
 
-// A stored pair that a batch's client id names.
-struct StoredPair {
-  std::int64_t index = 0;
-  Pose robot;
-  Pose camera;
-  bool excluded = false;
-};
-
 // The stored pairs holding the batch's client ids, in one query.
 std::unordered_map<std::string, StoredPair> StoredPairsWithIds(pqxx::transaction_base& tx,
                                                                std::int64_t seq,
@@ -47,52 +39,14 @@ std::unordered_map<std::string, StoredPair> StoredPairsWithIds(pqxx::transaction
   return stored;
 }
 
-// What a pair of a batch repeats: a stored pair (its index), an earlier pair of the batch (its
-// position), or nothing; or the conflict when its id is taken by different content.
-struct Repeat {
-  std::int64_t stored_index = -1;
-  std::optional<std::size_t> earlier_position;
-  std::optional<PairConflict> conflict;
-};
-
 std::vector<Repeat> FindRepeats(pqxx::transaction_base& tx, std::int64_t seq,
                                 const std::vector<NewPair>& pairs) {
   const std::unordered_map<std::string, StoredPair> stored = StoredPairsWithIds(tx, seq, pairs);
-  std::vector<Repeat> repeats(pairs.size());
-  std::unordered_map<std::string_view, std::size_t> first;  // client id -> first position
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const NewPair& pair = pairs[i];
-    if (!pair.client_id) continue;
-    Repeat& repeat = repeats[i];
-    if (auto seen = first.find(*pair.client_id); seen != first.end()) {
-      const NewPair& earlier = pairs[seen->second];
-      const std::string difference =
-          ContentDifference(pair.T_base_flange, pair.T_cam_target, earlier.T_base_flange,
-                            earlier.T_cam_target, /*b_excluded=*/false);
-      if (!difference.empty()) {
-        repeat.conflict = PairConflict{i, *pair.client_id, -1, seen->second,
-                                       "pair " + std::to_string(seen->second) +
-                                           " of the batch has this id with " + difference};
-        return repeats;
-      }
-      repeat.earlier_position = seen->second;
-      continue;
-    }
-    first.emplace(*pair.client_id, i);
-    const auto found = stored.find(*pair.client_id);
-    if (found == stored.end()) continue;
-    const StoredPair& match = found->second;
-    const std::string difference = ContentDifference(pair.T_base_flange, pair.T_cam_target,
-                                                     match.robot, match.camera, match.excluded);
-    if (!difference.empty()) {
-      repeat.conflict = PairConflict{
-          i, *pair.client_id, match.index, 0,
-          "stored pair " + std::to_string(match.index) + " has this id with " + difference};
-      return repeats;
-    }
-    repeat.stored_index = match.index;
-  }
-  return repeats;
+  return FindRepeats(pairs, [&](const std::string& id) -> std::optional<StoredPair> {
+    const auto found = stored.find(id);
+    if (found == stored.end()) return std::nullopt;
+    return found->second;
+  });
 }
 
 std::vector<PairRecord> ReadAllPairs(pqxx::transaction_base& tx, std::int64_t seq) {

@@ -31,59 +31,22 @@ std::optional<SessionCounters> FindCounters(Connection& db, const std::string& i
                          query->getColumn(2).getInt64(), query->getColumn(3).getInt64()};
 }
 
-// What a pair of a batch repeats: a stored pair (its index), an earlier pair of the batch (its
-// position), or nothing; or the conflict when its id is taken by different content.
-struct Repeat {
-  std::int64_t stored_index = -1;
-  std::optional<std::size_t> earlier_position;
-  std::optional<PairConflict> conflict;
-};
-
 std::vector<Repeat> FindRepeats(Connection& db, std::int64_t session_seq,
                                 const std::vector<NewPair>& pairs) {
   CachedStatement lookup = db.Prepare(
       "SELECT idx, t_base_flange, t_cam_target, excluded FROM pairs "
       "WHERE session_seq = ? AND client_id = ?");
-  std::vector<Repeat> repeats(pairs.size());
-  std::unordered_map<std::string_view, std::size_t> first;  // client id -> first position
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const NewPair& pair = pairs[i];
-    if (!pair.client_id) continue;
-    Repeat& repeat = repeats[i];
-    if (auto seen = first.find(*pair.client_id); seen != first.end()) {
-      const NewPair& earlier = pairs[seen->second];
-      const std::string difference =
-          ContentDifference(pair.T_base_flange, pair.T_cam_target, earlier.T_base_flange,
-                            earlier.T_cam_target, /*b_excluded=*/false);
-      if (!difference.empty()) {
-        repeat.conflict = PairConflict{i, *pair.client_id, -1, seen->second,
-                                       "pair " + std::to_string(seen->second) +
-                                           " of the batch has this id with " + difference};
-        return repeats;
-      }
-      repeat.earlier_position = seen->second;
-      continue;
-    }
-    first.emplace(*pair.client_id, i);
+  return FindRepeats(pairs, [&](const std::string& id) -> std::optional<StoredPair> {
     lookup->reset();
     lookup->bind(1, session_seq);
-    lookup->bindNoCopy(2, *pair.client_id);
-    if (!lookup->executeStep()) continue;
-    const std::int64_t index = lookup->getColumn(0).getInt64();
+    lookup->bindNoCopy(2, id);
+    if (!lookup->executeStep()) return std::nullopt;
     const SQLite::Column robot = lookup->getColumn(1);
     const SQLite::Column camera = lookup->getColumn(2);
-    const std::string difference = ContentDifference(
-        pair.T_base_flange, pair.T_cam_target, DecodePose(robot.getBlob(), robot.getBytes()),
-        DecodePose(camera.getBlob(), camera.getBytes()), lookup->getColumn(3).getInt() != 0);
-    if (!difference.empty()) {
-      repeat.conflict =
-          PairConflict{i, *pair.client_id, index, 0,
-                       "stored pair " + std::to_string(index) + " has this id with " + difference};
-      return repeats;
-    }
-    repeat.stored_index = index;
-  }
-  return repeats;
+    return StoredPair{
+        lookup->getColumn(0).getInt64(), DecodePose(robot.getBlob(), robot.getBytes()),
+        DecodePose(camera.getBlob(), camera.getBytes()), lookup->getColumn(3).getInt() != 0};
+  });
 }
 
 }  // namespace
