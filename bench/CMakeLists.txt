@@ -14,6 +14,10 @@ if(OpenCV_FOUND)
   add_executable(opencv_reference opencv_reference.cc)
   target_include_directories(opencv_reference SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(opencv_reference PRIVATE handeye_solver ${OpenCV_LIBS} handeye_warnings)
+  # The served solve's time against OpenCV's calibrateHandEye on the same data, same run.
+  add_executable(opencv_speed opencv_speed.cc)
+  target_include_directories(opencv_speed SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(opencv_speed PRIVATE handeye_solver ${OpenCV_LIBS} handeye_warnings)
 endif()
 
 # Accuracy against the Cramér–Rao bound (issue 5), with OpenCV's methods beside ours when OpenCV is

@@ -27,6 +27,7 @@ add_library(handeye_solver
   axis_manifold.cc
   suggest.cc
   refine_problem.cc
+  eiv_stop_cost.cc
   noise_estimation.cc
   units_check.cc
   timed_pose.cc

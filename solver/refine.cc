@@ -110,11 +110,11 @@ NoiseMode ChooseNoiseMode(const RefineOptions& options, std::size_t kept) {
 }
 
 // Förstner steps on one linearisation (each re-solves the weighted linear problem, no Ceres
-// solve) until the σ's settle; the statistics at the σ's reached.
+// solve) until the σ's settle; the statistics at the σ's reached (FitDetail::kNoiseStep).
 FitStatistics ConvergeNoise(const Linearisation& lin, const RefineOptions& options,
                             const NoiseEstimationPlan& plan, NoiseModel& noise, int* count) {
   for (int inner = 0; inner < options.max_noise_iterations; ++inner) {
-    FitStatistics stats = WeightedFit(lin, WeightsFor(noise));  // not const: returned by move
+    FitStatistics stats = WeightedFit(lin, WeightsFor(noise), FitDetail::kNoiseStep);
     if (!stats.ok) return stats;
     ++*count;
     if (UpdateNoise(noise, options.noise, plan, stats.weighted_ss, stats.redundancy) <
@@ -122,7 +122,7 @@ FitStatistics ConvergeNoise(const Linearisation& lin, const RefineOptions& optio
       break;
     }
   }
-  return WeightedFit(lin, WeightsFor(noise));
+  return WeightedFit(lin, WeightsFor(noise), FitDetail::kNoiseStep);
 }
 
 // The restricted log-likelihood of the σ's (constant left out): -½ (ln det Σ + vᵀΣ⁻¹v + ln det N).
@@ -146,7 +146,8 @@ void ChooseTies(const Linearisation& lin, const RefineOptions& options, NoiseEst
       estimated(NoiseComponent::kCameraRotation) && estimated(NoiseComponent::kRobotRotation);
   const bool depth_pair =
       estimated(NoiseComponent::kCameraTranslation) && estimated(NoiseComponent::kCameraDepth);
-  const double free_ll = RestrictedLogLikelihood(WeightedFit(lin, WeightsFor(noise)), noise);
+  const double free_ll =
+      RestrictedLogLikelihood(WeightedFit(lin, WeightsFor(noise), FitDetail::kNoiseStep), noise);
   struct Candidate {
     bool rotation, depth;
   };
@@ -200,7 +201,9 @@ FinalFit SolveFinal(const Context& ctx, State& state, const std::vector<bool>& k
   Stage stage(ctx.data, state, kept, WeightsFor(noise.model), 0.0);
   if (mode == NoiseMode::kEstimated) {
     for (int outer = 0; outer < 6; ++outer) {
-      if (!stage.Solve(ctx.options.max_iterations, 1e-10, iterations)) return out;
+      // The σ's are estimated on a linearisation with its own Gauss–Newton step: a looser
+      // tolerance than the final solve's loses nothing.
+      if (!stage.Solve(ctx.options.max_iterations, 1e-8, iterations)) return out;
       const Linearisation lin = stage.Linearise();
       const NoiseModel before = noise.model;
       if (!ConvergeNoise(lin, ctx.options, plan, noise.model, &noise.iterations).ok) return out;
@@ -307,7 +310,8 @@ Result<Refinement> Refine(std::span<const PosePair> pairs, Configuration configu
     for (int pass = 0; pass < 2; ++pass) {
       const double a = options.cauchy_scale * std::sqrt(6.0 * scale2);
       Stage stage(ctx.data, state, use, ctx.w, a);
-      if (!stage.Solve(options.max_iterations, 1e-12, &out.iterations)) {
+      // Only for the outlier flags and the start of the final solve: 1e-6 is ample.
+      if (!stage.Solve(options.max_iterations, 1e-6, &out.iterations)) {
         return Error::Numerical("robust refinement did not converge");
       }
       chi2 = MarginalChi2(ctx.data, ctx.w, state.x, state.y);

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "solver/axis_manifold.h"
+#include "solver/eiv_stop_cost.h"
 
 namespace handeye::refine_detail {
 
@@ -164,8 +165,7 @@ Stage::Stage(const ProblemData& data, State& state, std::vector<bool> use, const
     const PosePair& pair = data.pairs[k];
     ceres::LossFunction* loss = cauchy_a > 0 ? new ceres::CauchyLoss(cauchy_a) : nullptr;
     if (eiv) {
-      costs_[k] = new ceres::AutoDiffCostFunction<EivStopCost, kEivResiduals, 7, 7, 6>(
-          new EivStopCost{pair.T_base_flange, pair.T_cam_target, data.in_hand, &w_});
+      costs_[k] = new EivStopAnalyticCost(pair.T_base_flange, pair.T_cam_target, data.in_hand, &w_);
       problem_->AddResidualBlock(costs_[k], loss, state.x.data(), state.y.data(),
                                  state.e[k].data());
     } else {
@@ -221,6 +221,14 @@ using Matrix12x6 = Eigen::Matrix<double, 12, 6>;
 // eigenvalue left out (a gauge freedom of degenerate data rather than a huge variance).
 // *log_det: Σ ln of the eigenvalues kept.
 Matrix12d PseudoInverse(const Matrix12d& N, double* log_det) {
+  // Well-conditioned (the usual case): the plain inverse by pivoted LDLᵀ, several times cheaper
+  // than the eigen-decomposition and the same matrix, since no eigenvalue would be left out.
+  const Eigen::LDLT<Matrix12d> ldlt(N);
+  const Eigen::Matrix<double, 12, 1> pivots = ldlt.vectorD();
+  if (ldlt.info() == Eigen::Success && pivots.minCoeff() > 1e-9 * pivots.maxCoeff()) {
+    *log_det += pivots.array().log().sum();
+    return ldlt.solve(Matrix12d::Identity());
+  }
   const Eigen::SelfAdjointEigenSolver<Matrix12d> eig(N);
   const double top = eig.eigenvalues().maxCoeff();
   Eigen::Matrix<double, 12, 1> inv = Eigen::Matrix<double, 12, 1>::Zero();
@@ -284,6 +292,7 @@ Linearisation Stage::Linearise() const {
   manifold.PlusJacobian(state_.x.data(), px.data());
   manifold.PlusJacobian(state_.y.data(), py.data());
   const Matrix6d project_x = BlockProjector(data_, false), project_y = BlockProjector(data_, true);
+  out.stops.reserve(data_.pairs.size());
   for (std::size_t k = 0; k < data_.pairs.size(); ++k) {
     if (costs_[k] == nullptr) continue;
     StopLinearisation lin;
@@ -312,8 +321,9 @@ Linearisation Stage::Linearise() const {
   return out;
 }
 
-FitStatistics WeightedFit(const Linearisation& lin, const Weights& w) {
+FitStatistics WeightedFit(const Linearisation& lin, const Weights& w, FitDetail detail) {
   FitStatistics out;
+  const bool full = detail == FitDetail::kFull;
   const bool eiv = lin.form == RefineForm::kErrorsInVariables;
   Eigen::Matrix<double, kEivResiduals, 1> row_weight =
       Eigen::Matrix<double, kEivResiduals, 1>::Ones();
@@ -321,6 +331,9 @@ FitStatistics WeightedFit(const Linearisation& lin, const Weights& w) {
     for (int i = 0; i < kEivResiduals; ++i) row_weight(i) = w[RowComponent(i)];
   }
   // Per stop, whitened; the latent error eliminated: S = Σ AᵀA - K BᵀA with K = AᵀB (BᵀB)⁻¹.
+  // Only six rows of A depend on (X, Y) - the camera rows; the robot rows (errors-in-variables)
+  // and the unused rows (weighted poses) are zero there - so the products skip the other six.
+  const int x_rows = eiv ? 6 : 0;  // the first of them
   struct StopTerms {
     StopLinearisation white;
     Matrix6d Nee_inv;
@@ -334,15 +347,17 @@ FitStatistics WeightedFit(const Linearisation& lin, const Weights& w) {
     t.white.r = row_weight.asDiagonal() * lin.stops[s].r;
     t.white.A = row_weight.asDiagonal() * lin.stops[s].A;
     t.white.B = row_weight.asDiagonal() * lin.stops[s].B;
-    S += t.white.A.transpose() * t.white.A;
-    g += t.white.A.transpose() * t.white.r;
+    const auto Ax = t.white.A.middleRows<6>(x_rows);
+    S.noalias() += Ax.transpose() * Ax;
+    g.noalias() += Ax.transpose() * t.white.r.segment<6>(x_rows);
     if (eiv) {
       const Eigen::LLT<Matrix6d> llt(t.white.B.transpose() * t.white.B);
       t.Nee_inv = llt.solve(Matrix6d::Identity());
       out.log_det_information += 2.0 * Matrix6d(llt.matrixL()).diagonal().array().log().sum();
-      t.K = (t.white.A.transpose() * t.white.B) * t.Nee_inv;
-      S -= t.K * (t.white.B.transpose() * t.white.A);
-      g -= t.K * (t.white.B.transpose() * t.white.r);
+      const Matrix12x6 AtB = Ax.transpose() * t.white.B.middleRows<6>(x_rows);
+      t.K = AtB * t.Nee_inv;
+      S.noalias() -= t.K * AtB.transpose();
+      g.noalias() -= t.K * (t.white.B.transpose() * t.white.r);
     }
   }
   if (terms.empty() || !S.allFinite()) return out;
@@ -355,7 +370,8 @@ FitStatistics WeightedFit(const Linearisation& lin, const Weights& w) {
   std::vector<Eigen::Matrix<double, kEivResiduals, 1>> residuals;
   std::vector<Eigen::Matrix<double, 12, 1>> scores;  // per stop: Dᵀ v, Σ = 0 at the optimum
   for (const StopTerms& t : terms) {
-    Eigen::Matrix<double, kEivResiduals, 1> v = t.white.r + t.white.A * dx;
+    Eigen::Matrix<double, kEivResiduals, 1> v = t.white.r;
+    v.segment<6>(x_rows).noalias() += t.white.A.middleRows<6>(x_rows) * dx;
     if (eiv) {
       const Vector6d de = -(t.Nee_inv * (t.white.B.transpose() * v));
       v += t.white.B * de;
@@ -365,8 +381,10 @@ FitStatistics WeightedFit(const Linearisation& lin, const Weights& w) {
     const Eigen::Matrix<double, kEivResiduals, 12> D =
         eiv ? Eigen::Matrix<double, kEivResiduals, 12>(t.white.A - t.white.B * t.K.transpose())
             : t.white.A;
-    residuals.push_back(v);
-    scores.emplace_back(D.transpose() * v);
+    if (full) {
+      residuals.push_back(v);
+      scores.emplace_back(D.transpose() * v);
+    }
     if (!eiv) continue;
     // Hat matrix diagonal: D S⁻¹ Dᵀ + B N_ee⁻¹ Bᵀ.
     const Eigen::Matrix<double, kEivResiduals, 12> DS = D * out.covariance;
@@ -376,9 +394,10 @@ FitStatistics WeightedFit(const Linearisation& lin, const Weights& w) {
       out.weighted_ss[k] += v(i) * v(i);
       out.rows[k] += 1.0;
       out.redundancy[k] += 1.0 - DS.row(i).dot(D.row(i)) - BN.row(i).dot(t.white.B.row(i));
-      information[k] += D.row(i).transpose() * D.row(i);
+      if (full) information[k] += D.row(i).transpose() * D.row(i);
     }
   }
+  if (!full) return out;
   for (std::size_t k = 0; k < information.size(); ++k) {
     out.contribution[k] = out.covariance * information[k] * out.covariance;
   }

@@ -67,8 +67,13 @@ struct RigidT {
   Eigen::Matrix<T, 3, 1> t;
 };
 
-template <typename T>
-RigidT<T> Compose(const RigidT<T>& a, const RigidT<T>& b) {
+// A pose of unknowns (Jets) composed with a measured one (double) keeps the constant's products
+// scalar by Jet: half the arithmetic of Jet by Jet.
+template <typename A, typename B>
+using Promoted = typename Eigen::ScalarBinaryOpTraits<A, B>::ReturnType;
+
+template <typename A, typename B>
+RigidT<Promoted<A, B>> Compose(const RigidT<A>& a, const RigidT<B>& b) {
   return {a.R * b.R, a.R * b.t + a.t};
 }
 
@@ -100,13 +105,19 @@ RigidT<T> Cast(const Pose& pose) {
 }
 
 // The camera rows of the layout above (unwhitened): rotation of R_predᵀ R_obs, then t_obs - t_pred
-// in the camera frame. `e` is the latent robot error (nullptr: e = 0).
-template <typename T>
-void CameraError(const RigidT<T>& X, const RigidT<T>& Y, const RigidT<T>& G_obs,
-                 const RigidT<T>& C_obs, const T* e, bool in_hand, T* out) {
-  RigidT<T> G = G_obs;
-  if (e != nullptr) G = Compose(G_obs, Inverse(FromError(e)));
-  const RigidT<T> left = in_hand ? Compose(Inverse(Y), G) : Compose(Inverse(Y), Inverse(G));
+// in the camera frame. `e` is the latent robot error (nullptr: e = 0). G_obs is measured (TG =
+// double) or interpolated at an unknown time (TG = T); C_obs is always measured.
+template <typename T, typename TG>
+void CameraError(const RigidT<T>& X, const RigidT<T>& Y, const RigidT<TG>& G_obs,
+                 const RigidT<double>& C_obs, const T* e, bool in_hand, T* out) {
+  const RigidT<T> inv_y = Inverse(Y);
+  RigidT<T> left;
+  if (e != nullptr) {
+    const RigidT<T> G = Compose(G_obs, Inverse(FromError(e)));
+    left = in_hand ? Compose(inv_y, G) : Compose(inv_y, Inverse(G));
+  } else {
+    left = in_hand ? Compose(inv_y, G_obs) : Compose(inv_y, Inverse(G_obs));
+  }
   const RigidT<T> inv_pred = Compose(left, X);  // inv(C_pred)
   const Eigen::Matrix<T, 3, 3> R = inv_pred.R * C_obs.R;
   ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(static_cast<const T*>(R.data())),
@@ -125,7 +136,8 @@ struct EivStopCost {
   template <typename T>
   bool operator()(const T* x, const T* y, const T* e, T* r) const {
     T c[6];
-    CameraError(FromBlock(x), FromBlock(y), Cast<T>(G_obs), Cast<T>(C_obs), e, in_hand, c);
+    CameraError(FromBlock(x), FromBlock(y), Cast<double>(G_obs), Cast<double>(C_obs), e, in_hand,
+                c);
     for (int k = 0; k < 6; ++k) r[k] = e[k];
     for (int k = 0; k < 6; ++k) r[6 + k] = c[k];
     for (int k = 0; k < kEivResiduals; ++k) {
@@ -143,7 +155,8 @@ struct WeightedStopCost {
   template <typename T>
   bool operator()(const T* x, const T* y, T* r) const {
     T c[6];
-    CameraError<T>(FromBlock(x), FromBlock(y), Cast<T>(G_obs), Cast<T>(C_obs), nullptr, in_hand, c);
+    CameraError(FromBlock(x), FromBlock(y), Cast<double>(G_obs), Cast<double>(C_obs),
+                static_cast<const T*>(nullptr), in_hand, c);
     for (int i = 0; i < 6; ++i) {
       r[i] = T(0.0);
       for (int j = 0; j < 6; ++j) r[i] += T((*W)(i, j)) * c[j];
@@ -227,7 +240,12 @@ struct FitStatistics {
   double serial_correlation = 0.0;
   Matrix12d hac_covariance = Matrix12d::Zero();
 };
-FitStatistics WeightedFit(const Linearisation& lin, const Weights& w);
+// How much of FitStatistics to compute: a variance-component step needs only the sums, the
+// redundancies and the likelihood terms (kNoiseStep leaves contribution, serial_z,
+// serial_correlation and hac_covariance at zero: most of the cost at few stops).
+enum class FitDetail { kNoiseStep, kFull };
+FitStatistics WeightedFit(const Linearisation& lin, const Weights& w,
+                          FitDetail detail = FitDetail::kFull);
 
 // One least-squares problem over the stops with use[k], on `state` (solved in place). Cost
 // functions read the stage's weights, so SetWeights re-weights without rebuilding.

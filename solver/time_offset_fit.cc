@@ -63,7 +63,8 @@ struct OffsetSampleCost {
     G.R = poses[i].linear().template cast<T>() * step;
     G.t = (T(1.0) - s) * poses[i].translation().template cast<T>() +
           s * poses[i + 1].translation().template cast<T>();
-    CameraError<T>(FromBlock(x), FromBlock(y), G, Cast<T>(C_obs), nullptr, in_hand, r);
+    CameraError(FromBlock(x), FromBlock(y), G, Cast<double>(C_obs), static_cast<const T*>(nullptr),
+                in_hand, r);
     for (int k = 0; k < 3; ++k) r[k] *= T(w->rotation);
     for (int k = 3; k < 6; ++k) r[k] *= T(w->translation);
     return true;
