@@ -99,8 +99,8 @@ void Measure(int stops) {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return std::clamp(static_cast<int>(50.0 / std::max(ms, 1e-3)), 1, 2000);
   };
-  std::vector<int> batch;
-  for (const Contender& c : contenders) batch.push_back(batch_for(c.solve));
+  std::vector<int> batch(contenders.size());
+  for (std::size_t k = 0; k < contenders.size(); ++k) batch[k] = batch_for(contenders[k].solve);
   for (int round = 0; round < kRounds; ++round) {
     for (std::size_t k = 0; k < contenders.size(); ++k) {
       const auto start = std::chrono::steady_clock::now();

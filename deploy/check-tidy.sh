@@ -9,7 +9,18 @@ BUILD_DIR=${BUILD_DIR:-build-tidy}
 cmake -S . -B "$BUILD_DIR" -DHANDEYE_PRECOMPILED_HEADERS=OFF >/dev/null
 # The project's sources: what git tracks, not generated files (the embedded UI and OpenAPI) or
 # the fuzz targets (clang-only flags).
-mapfile -t files < <(git ls-files '*.cc' | grep -v '^tests/fuzz/' | grep -E "${1:-.}")
+mapfile -t candidates < <(git ls-files '*.cc' | grep -v '^tests/fuzz/' | grep -E "${1:-.}")
+# Only what this configuration compiles: the optional targets (the OpenCV benchmarks) are absent
+# from the compile database where their library is, and clang-tidy cannot parse them there.
+compiled=$(sed -n 's/^ *"file": "\(.*\)",\{0,1\}$/\1/p' "$BUILD_DIR/compile_commands.json")
+files=()
+for file in "${candidates[@]}"; do
+  if grep -qxF "$PWD/$file" <<<"$compiled"; then
+    files+=("$file")
+  else
+    echo "clang-tidy: skipping $file (not compiled in this configuration)"
+  fi
+done
 start=$(date +%s)
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT

@@ -49,9 +49,9 @@ void ExpectSameCost(bool in_hand, std::uint64_t seed) {
               2.0, 0.01, rng);
   ErrorBlock e{};
   const Eigen::Vector3d e_rot = 0.05 * RandomUnitVector(rng), e_t = 0.01 * RandomUnitVector(rng);
-  for (int k = 0; k < 3; ++k) {
-    e[static_cast<std::size_t>(k)] = e_rot(k);
-    e[static_cast<std::size_t>(3 + k)] = e_t(k);
+  for (std::size_t k = 0; k < 3; ++k) {
+    e[k] = e_rot(static_cast<Eigen::Index>(k));
+    e[3 + k] = e_t(static_cast<Eigen::Index>(k));
   }
   const Weights w = {1 / 3e-4, 1 / 2e-4, 1 / 2e-3, 1 / 5e-4, 1 / 9e-4};
   const ceres::AutoDiffCostFunction<EivStopCost, kEivResiduals, 7, 7, 6> automatic(
