@@ -952,8 +952,10 @@ paths:
       operationId: ready
       summary: Readiness
       description: >-
-        `200` when the database answers, `503` otherwise (also while the daemon shuts down).
-        Needs no token.
+        `200` when the database answers, `503` otherwise (also while the daemon shuts down, and
+        once the background integrity check of a SQLite database (`--integrity-check
+        background`, the default) has found damage: the problem's detail names it). Needs no
+        token.
       security: []
       responses:
         '200':

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
+#include <thread>
 
 #include "server/config_keys.h"
 
@@ -102,6 +103,11 @@ bool IsLoopbackHost(const std::string& host) {
   return IN6_IS_ADDR_V4MAPPED(&v6) && v6.s6_addr[12] == 127;
 }
 
+int SolverWorkers(const ServerConfig& config) {
+  if (config.solver_threads > 0) return config.solver_threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 std::vector<std::string> AllowedHostNames(const ServerConfig& config) {
   if (!config.allowed_hosts.empty()) return config.allowed_hosts;
   std::vector<std::string> names = {"localhost", "127.0.0.1", "::1", config.host};
@@ -142,7 +148,8 @@ std::string ValidateServerConfig(const ServerConfig& config) {
   if (config.log_format != "text" && config.log_format != "json") {
     return "log-format must be text or json, got '" + config.log_format + "'";
   }
-  if (config.threads < 1 || config.solver_threads < 1) return "thread counts must be at least 1";
+  if (config.threads < 1) return "threads must be at least 1";
+  if (config.solver_threads < 0) return "solver_threads must be at least 0 (0: one per core)";
   if (config.solve_settle_ms < 0 || config.solve_max_delay_ms < 0) {
     return "solve delays must not be negative";
   }

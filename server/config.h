@@ -26,7 +26,7 @@ struct ServerConfig {
   std::string log_format = "text";  // text | json
   std::string log_level = "info";   // trace | debug | info | warn | error
   int threads = 64;        // HTTP worker threads (cpp-httplib holds one per keep-alive connection)
-  int solver_threads = 1;  // background solve workers
+  int solver_threads = 0;  // background solve workers; 0: one per core (SolverWorkers)
   int solve_settle_ms = 100;     // an auto-solve waits this long after the latest pose...
   int solve_max_delay_ms = 800;  // ...but no longer than this after the first one waiting
   std::int64_t max_pairs_per_session = 20000;  // 409 session-full beyond
@@ -44,6 +44,9 @@ struct ServerConfig {
   int max_connections_per_client = 4096;
   std::vector<std::string> allowed_hosts;  // Host names served (421 else); empty: the defaults
   std::string durability = "full";         // full | normal (SQLite synchronous)
+  // background: open on a read of the schema, the full PRAGMA quick_check after listening;
+  // startup: the check before listening (as a restart took seconds per GB); off: none.
+  std::string integrity_check = "background";
   // Several daemons on one PostgreSQL database (issue 17): how long a background solve's claim
   // holds before another daemon may take it over (a killed daemon's), and how often each daemon
   // looks for sessions left unsolved.
@@ -63,6 +66,9 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
 
 // "" when the configuration is usable, else why not (e.g. a public listener without tokens).
 std::string ValidateServerConfig(const ServerConfig& config);
+
+// The background solve workers: solver_threads, or one per core when it is 0.
+int SolverWorkers(const ServerConfig& config);
 
 // True for "localhost" and for a numeric address in 127.0.0.0/8 or ::1 (also IPv4-mapped):
 // decided by the parsed address, so "127.0.0.1.example.invalid" is not loopback.

@@ -69,9 +69,9 @@ std::vector<ConfigKey> MakeTable(std::string* listen) {
                        {"trace", "debug", "info", "warn", "error"}));
   keys.push_back(Field("threads", "--threads", "HANDEYE_THREADS", &ServerConfig::threads,
                        "HTTP worker threads", Check::kPositive));
-  keys.push_back(Field("solver_threads", "--solver-threads", "HANDEYE_SOLVER_THREADS",
-                       &ServerConfig::solver_threads, "Background solve workers",
-                       Check::kPositive));
+  keys.push_back(Field(
+      "solver_threads", "--solver-threads", "HANDEYE_SOLVER_THREADS", &ServerConfig::solver_threads,
+      "Background solve workers (0: one per core of the machine)", Check::kNonNegative));
   keys.push_back(Field("solve_settle_ms", "--solve-settle-ms", "HANDEYE_SOLVE_SETTLE_MS",
                        &ServerConfig::solve_settle_ms,
                        "Auto-solve: milliseconds without new poses before a session is solved",
@@ -147,6 +147,12 @@ std::vector<ConfigKey> MakeTable(std::string* listen) {
                        "full: every acknowledged pose survives a power cut; normal: survives a "
                        "crash of the daemon, not of the machine (faster)",
                        Check::kNone, {"full", "normal"}));
+  keys.push_back(Field("integrity_check", "--integrity-check", "HANDEYE_INTEGRITY_CHECK",
+                       &ServerConfig::integrity_check,
+                       "SQLite's full check of the database (PRAGMA quick_check): background "
+                       "(after the daemon listens; /readyz 503 if it fails), startup (before it "
+                       "listens) or off",
+                       Check::kNone, {"background", "startup", "off"}));
   ConfigKey insecure{"insecure",
                      "--insecure",
                      "HANDEYE_INSECURE",

@@ -14,7 +14,7 @@ using storage::SessionState;
 DaemonContext::DaemonContext(ServerConfig config_in, std::unique_ptr<storage::Store> store_in)
     : config(std::move(config_in)),
       store(std::move(store_in)),
-      scheduler(config.solver_threads, std::chrono::milliseconds(config.solve_settle_ms),
+      scheduler(SolverWorkers(config), std::chrono::milliseconds(config.solve_settle_ms),
                 std::chrono::milliseconds(config.solve_max_delay_ms),
                 [this](const std::string& id) { BackgroundSolve(id); }) {}
 
@@ -25,6 +25,31 @@ DaemonContext::~DaemonContext() {
   }
   stop_requested_.notify_all();
   if (catch_up_.joinable()) catch_up_.join();
+  if (integrity_.joinable()) integrity_.join();
+}
+
+void DaemonContext::StartIntegrityCheck() {
+  integrity_ = std::thread([this] {
+    const auto start = std::chrono::steady_clock::now();
+    const storage::Status status = store->CheckIntegrity();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (status.ok()) {
+      spdlog::info("database integrity check: ok ({:.2f} s)", seconds);
+      return;
+    }
+    spdlog::critical(
+        "database integrity check failed ({:.2f} s): {}; /readyz answers 503: stop "
+        "the daemon and restore the database from a backup",
+        seconds, status.ToString());
+    std::lock_guard lock(integrity_mutex_);
+    integrity_failure_ = status.ToString();
+  });
+}
+
+std::string DaemonContext::IntegrityFailure() {
+  std::lock_guard lock(integrity_mutex_);
+  return integrity_failure_;
 }
 
 void DaemonContext::OnPairsChanged(const std::string& session_id) {
@@ -112,8 +137,23 @@ bool DaemonContext::HasNoPairs(const storage::Session& session) {
 }
 
 void DaemonContext::StartCatchUpAfterRestart() {
-  // Every start says what it found (one read of the session rows, no pairs), so that an operator
-  // sees a database that came up short.
+  catch_up_ = std::thread([this] {
+    LogDatabaseContents();
+    CatchUpAfterRestart();
+    if (!store->SharedByProcesses()) return;
+    const auto interval = std::chrono::seconds(config.catch_up_interval_s);
+    std::unique_lock lock(stop_mutex_);
+    while (!stop_requested_.wait_for(lock, interval, [this] { return stopping_.load(); })) {
+      lock.unlock();
+      CatchUpAfterRestart(/*at_start=*/false);
+      lock.lock();
+    }
+  });
+}
+
+// Every start says what it found (one read of the session rows, no pairs), so that an operator
+// sees a database that came up short; on the catch-up's thread, not before the daemon listens.
+void DaemonContext::LogDatabaseContents() {
   std::int64_t sessions = 0, pairs = 0;
   std::string cursor;
   for (;;) {
@@ -128,17 +168,6 @@ void DaemonContext::StartCatchUpAfterRestart() {
   }
   spdlog::info("start: database {} holds {} sessions and {} pose pairs",
                storage::DisplayDbName(config.db_path), sessions, pairs);
-  catch_up_ = std::thread([this] {
-    CatchUpAfterRestart();
-    if (!store->SharedByProcesses()) return;
-    const auto interval = std::chrono::seconds(config.catch_up_interval_s);
-    std::unique_lock lock(stop_mutex_);
-    while (!stop_requested_.wait_for(lock, interval, [this] { return stopping_.load(); })) {
-      lock.unlock();
-      CatchUpAfterRestart(/*at_start=*/false);
-      lock.lock();
-    }
-  });
 }
 
 void DaemonContext::CatchUpAfterRestart(bool at_start) {

@@ -40,9 +40,14 @@ struct DaemonContext {
   // repeated every config.catch_up_interval_s, since a daemon killed elsewhere leaves sessions
   // unsolved that no restart here would find.
   void StartCatchUpAfterRestart();
+  // config.integrity_check == "background": Store::CheckIntegrity on a thread of its own.
+  void StartIntegrityCheck();
+  // Why the database failed its integrity check; empty while it has not (running, ok or off).
+  std::string IntegrityFailure();
 
  private:
   void CatchUpAfterRestart(bool at_start = true);
+  void LogDatabaseContents();
   // Evaluates the session and solves it when ready; BackgroundSolve runs it under the session's
   // solve claim (Store::ClaimSolve), so that of several daemons one solves a session at a time.
   void EvaluateAndSolve(const std::string& session_id);
@@ -53,6 +58,9 @@ struct DaemonContext {
   std::mutex stop_mutex_;
   std::condition_variable stop_requested_;  // wakes the periodic catch-up at shutdown
   std::thread catch_up_;
+  std::mutex integrity_mutex_;
+  std::string integrity_failure_;
+  std::thread integrity_;
   void BackgroundSolve(const std::string& session_id);
 };
 

@@ -14,6 +14,9 @@ void Readyz(DaemonContext& ctx, const Request&, Response& res) {
   if (!status.ok()) {
     return WriteProblem(res, 503, "not-ready", "Database not answering", status.ToString());
   }
+  if (const std::string failure = ctx.IntegrityFailure(); !failure.empty()) {
+    return WriteProblem(res, 503, "not-ready", "Database failed its integrity check", failure);
+  }
   WriteJson(res, 200, {{"status", "ready"}});
 }
 

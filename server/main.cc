@@ -166,6 +166,7 @@ int main(int argc, char** argv) {
   store_options.reader_connections = std::min(config->threads, 16);
   store_options.max_pairs_per_session = config->max_pairs_per_session;
   store_options.max_samples_per_stream = config->max_stream_samples;
+  store_options.quick_check = config->integrity_check == "startup";
   const bool postgres = handeye::storage::IsPostgresUri(config->db_path);
   const std::filesystem::path db_dir = std::filesystem::path(config->db_path).parent_path();
   if (!postgres && !db_dir.empty()) {
@@ -180,6 +181,7 @@ int main(int argc, char** argv) {
   }
   handeye::server::DaemonContext context(*config, std::move(*store));
   context.StartCatchUpAfterRestart();
+  if (config->integrity_check == "background") context.StartIntegrityCheck();
 
   std::unique_ptr<handeye::server::DeadlineServer> server = MakeServer(*config);
   if (!server) return 1;

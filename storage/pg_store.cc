@@ -145,6 +145,8 @@ Status PgStore::BackupTo(const std::string& /*path*/) {
       "pg_dump --format=custom --file=handeye.dump '<the --db URI>' (pg_restore reads it back)");
 }
 
+Status PgStore::CheckIntegrity() { return Ping(); }
+
 Status PgStore::Ping() {
   return Read("ping", [&](pqxx::dbtransaction& tx) -> Status {
     tx.exec("SELECT seq FROM sessions LIMIT 1");

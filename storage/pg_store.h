@@ -73,6 +73,7 @@ class PgStore final : public Store {
 
   Status BackupTo(const std::string& path) override;
   Status Ping() override;
+  Status CheckIntegrity() override;
 
   StoreResult<bool> ClaimSolve(const std::string& session_id, std::chrono::seconds lease) override;
   Status ReleaseSolve(const std::string& session_id) override;

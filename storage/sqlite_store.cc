@@ -368,6 +368,14 @@ Status SqliteStore::BackupTo(const std::string& path) {
   return status;
 }
 
+Status SqliteStore::CheckIntegrity() {
+  return Read("quick_check", [&](Connection& db) -> Status {
+    const std::string check = db.db().execAndGet("PRAGMA quick_check(1)").getString();
+    if (check != "ok") return Status::Corrupt(path_ + ": quick_check: " + check);
+    return Status::Ok();
+  });
+}
+
 Status SqliteStore::Ping() {
   return Read("ping", [&](Connection& db) -> Status {
     CachedStatement query = db.Prepare("SELECT seq FROM sessions LIMIT 1");

@@ -117,6 +117,7 @@ class SqliteStore final : public Store {
 
   Status BackupTo(const std::string& path) override;
   Status Ping() override;
+  Status CheckIntegrity() override;
 
   // One daemon per file: claims live in this process (storage/sqlite_claims.cc).
   StoreResult<bool> ClaimSolve(const std::string& session_id, std::chrono::seconds lease) override;

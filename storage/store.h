@@ -138,6 +138,11 @@ class Store {
   virtual Status BackupTo(const std::string& path) = 0;
   // Ok when the database answers a query (for /readyz).
   virtual Status Ping() = 0;
+  // The full check of the stored bytes, kCorrupt naming the first damage: SQLite's
+  // `PRAGMA quick_check` in a read transaction of its own (writers go on meanwhile; seconds per
+  // GB), for a daemon that opened without StoreOptions::quick_check and checks in the background.
+  // PostgreSQL checks its own pages: a ping.
+  virtual Status CheckIntegrity() = 0;
 
   // --- Solve claims (issue 17: several daemons on one database)
 

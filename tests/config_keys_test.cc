@@ -8,6 +8,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
+
+#include "server/config.h"
 
 namespace handeye {
 namespace {
@@ -35,6 +38,18 @@ TEST(ConfigKeys, TheReadmeListsEveryFlagVariableAndFileKey) {
       EXPECT_NE(section.find(key.env), std::string::npos) << key.env;
     }
   }
+}
+
+// The solver pool is sized to the machine unless the setting names a size (issue 18, item 5).
+TEST(ConfigKeys, SolverWorkersDefaultToOnePerCore) {
+  ServerConfig config;
+  EXPECT_EQ(config.solver_threads, 0);
+  EXPECT_EQ(SolverWorkers(config),
+            std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  config.solver_threads = 3;
+  EXPECT_EQ(SolverWorkers(config), 3);
+  config.solver_threads = -1;
+  EXPECT_NE(ValidateServerConfig(config).find("solver_threads"), std::string::npos);
 }
 
 // The three sources of one setting set the same field: flag, environment, file.

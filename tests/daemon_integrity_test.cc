@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "daemon_fixture.h"
@@ -140,17 +141,26 @@ TEST_F(DaemonIntegrityTest, MaxPairsPerSessionGives409SessionFullAtomically) {
   EXPECT_EQ(daemon_.Post(Path(other, "/poses"), Batch(stops, 0, 4, "q")).status, 201);
 }
 
+// The count is logged by the catch-up thread, off the path to listening: waited for.
+bool LogShowsWithin(const Daemon& daemon, const std::string& text, std::chrono::seconds allowance) {
+  const auto deadline = std::chrono::steady_clock::now() + allowance;
+  while (daemon.Log().find(text) == std::string::npos) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
 TEST_F(DaemonIntegrityTest, EveryStartLogsWhatItFound) {
   ASSERT_TRUE(daemon_.Start());
+  EXPECT_TRUE(LogShowsWithin(daemon_, "holds 0 sessions and 0 pose pairs", 30s)) << daemon_.Log();
   const std::vector<PosePair> stops = Stops(7);
   const std::string a = daemon_.CreateSession(ManualSession());
   const std::string b = daemon_.CreateSession(ManualSession());
   ASSERT_EQ(daemon_.Post(Path(a, "/poses"), Batch(stops, 0, 7, "")).status, 201);
   ASSERT_EQ(daemon_.Post(Path(b, "/poses"), Batch(stops, 0, 3, "")).status, 201);
-  EXPECT_NE(daemon_.Log().find("holds 0 sessions and 0 pose pairs"), std::string::npos);
   ASSERT_TRUE(daemon_.Restart());
-  EXPECT_NE(daemon_.Log().find("holds 2 sessions and 10 pose pairs"), std::string::npos)
-      << daemon_.Log();
+  EXPECT_TRUE(LogShowsWithin(daemon_, "holds 2 sessions and 10 pose pairs", 30s)) << daemon_.Log();
 }
 
 // After a crash the database lost its main file (0 bytes, or gone) but not its log: the daemon
@@ -177,6 +187,45 @@ TEST_F(DaemonIntegrityTest, AWalBesideAnEmptyOrMissingDatabaseIsRefusedAtStart) 
     EXPECT_NE(output.find(db + " "), std::string::npos) << output;
     EXPECT_EQ(ReadWholeFile(db + "-wal"), wal);  // the log is kept for the operator
   }
+}
+
+// A damaged page past the schema (issue 18: no full check before listening): by default the
+// daemon listens at once, its background check finds the damage, logs it and /readyz turns 503;
+// with --integrity-check startup it refuses to start, as every start did before.
+TEST_F(DaemonIntegrityTest, ADamagedPageTurnsReadyzTo503OrRefusesAStartupCheck) {
+  ASSERT_TRUE(daemon_.Start());
+  const std::vector<PosePair> stops = Stops(100);
+  for (int k = 0; k < 5; ++k) {
+    const std::string id = daemon_.CreateSession(ManualSession());
+    ASSERT_EQ(daemon_.Post(Path(id, "/poses"), Batch(stops, 0, 100, "")).status, 201);
+  }
+  EXPECT_EQ(daemon_.Get("/readyz").status, 200);
+  ASSERT_EQ(daemon_.Stop(SIGTERM), 0);  // checkpoints the log into the main file
+  {
+    std::fstream file(daemon_.db_path(), std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(3 * 4096 + 16);  // inside a b-tree page, past page 1's header
+    file << std::string(2000, '\xA5');
+  }
+  ASSERT_TRUE(daemon_.Start());
+  EXPECT_EQ(daemon_.Get("/healthz").status, 200);
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  int readyz = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    readyz = daemon_.Get("/readyz").status;
+    if (readyz == 503) break;
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(readyz, 503) << daemon_.Log();
+  EXPECT_NE(daemon_.Get("/readyz").body.find("integrity check"), std::string::npos);
+  EXPECT_NE(daemon_.Log().find("database integrity check failed"), std::string::npos)
+      << daemon_.Log();
+  daemon_.Stop(SIGTERM);
+
+  const std::string log = daemon_.dir() + "/startup-check.log";
+  const pid_t pid = SpawnDaemon(
+      {"--listen", "127.0.0.1:0", "--db", daemon_.db_path(), "--integrity-check", "startup"}, log);
+  EXPECT_EQ(WaitForExit(pid, std::chrono::seconds(20)), 1);
+  EXPECT_NE(ReadWholeFile(log).find("quick_check"), std::string::npos) << ReadWholeFile(log);
 }
 
 // A manual solve reads the pairs, then (the test hook) waits 3 s before solving and storing; the

@@ -106,6 +106,32 @@ TEST(OpenErrors, ADamagedPageIsFoundByQuickCheck) {
   EXPECT_TRUE(status.IsCorrupt()) << status.ToString();
 }
 
+// The daemon's default (issue 18): open on a read of the schema, the full check afterwards.
+TEST(OpenErrors, WithoutQuickCheckADamagedPageOpensAndCheckIntegrityFindsIt) {
+  TempDir dir;
+  const std::string path = dir.File("damaged.db");
+  {
+    std::unique_ptr<Store> store = MustOpen(path);
+    for (int i = 0; i < 5; ++i) {
+      const std::string id = store->CreateSession(SampleSpec()).value().id;
+      ASSERT_OK(store->AppendPairs(id, SampleBatch(0, 100, "")));
+    }
+    EXPECT_TRUE(store->CheckIntegrity().ok());
+  }
+  {
+    std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(3 * 4096 + 16);
+    file << std::string(2000, '\xA5');
+  }
+  StoreOptions fast;
+  fast.quick_check = false;
+  std::unique_ptr<Store> store = MustOpen(path, fast);
+  ASSERT_NE(store, nullptr);
+  const Status status = store->CheckIntegrity();
+  EXPECT_TRUE(status.IsCorrupt()) << status.ToString();
+  EXPECT_NE(status.message().find("quick_check"), std::string::npos) << status.ToString();
+}
+
 TEST(OpenErrors, AMissingFileOrDirectoryIsIo) {
   TempDir dir;
   StoreOptions no_create;
