@@ -198,7 +198,7 @@ struct FinalFit {
 FinalFit SolveFinal(const Context& ctx, State& state, const std::vector<bool>& kept, NoiseMode mode,
                     NoiseEstimationPlan& plan, NoiseFit& noise, int* iterations) {
   FinalFit out;
-  Stage stage(ctx.data, state, kept, WeightsFor(noise.model), 0.0);
+  Stage stage(ctx.data, state, kept, WeightsFor(noise.model), Stage::kPlainLeastSquares);
   if (mode == NoiseMode::kEstimated) {
     for (int outer = 0; outer < 6; ++outer) {
       // The σ's are estimated on a linearisation with its own Gauss–Newton step: a looser
@@ -284,6 +284,120 @@ double PoseUncertainty::translation_radius95_m() const {
   return Radius95(covariance.block<3, 3>(3, 3));
 }
 
+namespace {
+
+// The stops' outlier flags with the squared whitened residuals and the scale they were judged at.
+struct Flags {
+  std::vector<bool> use;     // not flagged
+  std::vector<double> chi2;  // per stop, before the scale
+  double scale2 = 1.0;       // variance factor the flags and chi2 are read against
+};
+
+// The robust stage at the prior model: two Cauchy-loss solves, the scale from the median stop
+// each time, then the flags. Without options.robust: every stop kept, at scale 1.
+Result<Flags> RobustStage(const Context& ctx, State& state, int* iterations) {
+  const std::size_t n = ctx.data.pairs.size();
+  Flags flags{std::vector<bool>(n, true), MarginalChi2(ctx.data, ctx.w, state.x, state.y), 1.0};
+  if (!ctx.options.robust) return flags;
+  flags.scale2 = RobustScale2(flags.chi2);
+  for (int pass = 0; pass < 2; ++pass) {
+    const double cauchy_a = ctx.options.cauchy_scale * std::sqrt(6.0 * flags.scale2);
+    Stage stage(ctx.data, state, flags.use, ctx.w, cauchy_a);
+    // Only for the outlier flags and the start of the final solve: 1e-6 is ample.
+    if (!stage.Solve(ctx.options.max_iterations, 1e-6, iterations)) {
+      return Error::Numerical("robust refinement did not converge");
+    }
+    flags.chi2 = MarginalChi2(ctx.data, ctx.w, state.x, state.y);
+    flags.scale2 = RobustScale2(flags.chi2);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    flags.use[k] = flags.chi2[k] / flags.scale2 <= ctx.options.outlier_chi2;
+  }
+  return flags;
+}
+
+// The final least squares over the kept stops (noise model estimated or tested there), the flags
+// re-checked at its optimum, with its model, until stable (at most 3 rounds). Updates `flags` and
+// out.noise; returns the statistics of the last fit.
+Result<FitStatistics> FinalRounds(const Context& ctx, State& state, Flags& flags,
+                                  NoiseEstimationPlan& plan, Refinement& out) {
+  const RefineOptions& options = ctx.options;
+  const std::size_t n = ctx.data.pairs.size();
+  NoiseFit& noise = out.noise;
+  FitStatistics statistics;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<bool> kept = flags.use;
+    if (!options.exclude_outliers) std::fill(kept.begin(), kept.end(), true);
+    const auto kept_count = static_cast<std::size_t>(std::count(kept.begin(), kept.end(), true));
+    if (kept_count < 3) return Error::Degenerate("fewer than 3 stops are not outliers");
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!kept[k]) state.e[k] = ErrorBlock{0, 0, 0, 0, 0, 0};
+    }
+    const NoiseMode mode = ChooseNoiseMode(options, kept_count);
+    noise.estimated = mode == NoiseMode::kEstimated;
+    if (!noise.estimated) noise.model = options.noise;
+    const FinalFit fit = SolveFinal(ctx, state, kept, mode, plan, noise, &out.iterations);
+    if (!fit.usable || !fit.statistics.ok) return Error::Numerical("refinement did not converge");
+    statistics = fit.statistics;
+    const double dof = std::max(6.0 * static_cast<double>(kept_count) - Unknowns(options), 1.0);
+    noise.variance_factor = std::max(statistics.total_ss / dof, 1e-12);
+    const auto [fixed_ss, fixed_r] = FixedSums(statistics, noise, kept_count, Unknowns(options));
+    noise.scaled = options.estimate_scale &&
+                   (mode == NoiseMode::kScaled || !VarianceFactorConsistent(fixed_ss, fixed_r));
+    flags.scale2 = noise.scaled ? noise.variance_factor : 1.0;
+    flags.chi2 = MarginalChi2(ctx.data, WeightsFor(noise.model), state.x, state.y);
+    if (!options.robust) break;
+    std::vector<bool> next(n);
+    for (std::size_t k = 0; k < n; ++k)
+      next[k] = flags.chi2[k] / flags.scale2 <= options.outlier_chi2;
+    if (next == flags.use) break;
+    flags.use = next;
+  }
+  if (noise.estimated) {
+    noise.estimated_components = plan.estimate;
+    noise.robot_translation_held = plan.robot_translation_held;
+    noise.rotation_tied = plan.rotation_tied;
+    noise.depth_tied = plan.depth_tied;
+  }
+  return statistics;
+}
+
+// The covariance of X's error coordinates: the fit's, times the variance factor when scaled, the
+// Student-t inflation of estimated σ's, and the serial-correlation inflation when significant.
+PoseUncertainty XUncertainty(const FitStatistics& statistics, const NoiseEstimationPlan& plan,
+                             double scale2, NoiseFit& noise) {
+  PoseUncertainty u;
+  u.covariance = statistics.covariance.topLeftCorner<6, 6>() * scale2;
+  double f_rot = 1.0, f_trans = 1.0;  // variance factors of the rotation and translation blocks
+  if (noise.estimated) {
+    noise.inflation_rotation = EstimatedVarianceInflation(statistics, plan.estimate, 0);
+    noise.inflation_translation = EstimatedVarianceInflation(statistics, plan.estimate, 3);
+    f_rot *= noise.inflation_rotation;
+    f_trans *= noise.inflation_translation;
+  }
+  noise.serial_correlation = statistics.serial_correlation;
+  if (statistics.serial_z > kSerialZ) {
+    // Consecutive stops' errors are correlated: the σ's of independent stops are too small.
+    const auto ratio = [&](int first) {
+      const double model = statistics.covariance.block<3, 3>(first, first).trace();
+      return model > 0 ? std::max(1.0, statistics.hac_covariance.block<3, 3>(first, first).trace() /
+                                           model)
+                       : 1.0;
+    };
+    noise.serial_inflation_rotation = ratio(0);
+    noise.serial_inflation_translation = ratio(3);
+    f_rot *= noise.serial_inflation_rotation;
+    f_trans *= noise.serial_inflation_translation;
+  }
+  Eigen::Matrix<double, 6, 1> f;
+  f << std::sqrt(f_rot), std::sqrt(f_rot), std::sqrt(f_rot), std::sqrt(f_trans), std::sqrt(f_trans),
+      std::sqrt(f_trans);
+  u.covariance = f.asDiagonal() * u.covariance * f.asDiagonal();
+  return u;
+}
+
+}  // namespace
+
 Result<Refinement> Refine(std::span<const PosePair> pairs, Configuration configuration,
                           const Pose& X0, const Pose& Y0, const RefineOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -300,109 +414,27 @@ Result<Refinement> Refine(std::span<const PosePair> pairs, Configuration configu
 
   Refinement out;
   if (options.ransac_trials > 0) out.used_ransac_start = RansacStart(ctx, state);
-
-  // Robust stage at the prior model, its scale from the median stop.
-  std::vector<bool> use(n, true);
-  double scale2 = 1.0;
-  std::vector<double> chi2 = MarginalChi2(ctx.data, ctx.w, state.x, state.y);
-  if (options.robust) {
-    scale2 = RobustScale2(chi2);
-    for (int pass = 0; pass < 2; ++pass) {
-      const double a = options.cauchy_scale * std::sqrt(6.0 * scale2);
-      Stage stage(ctx.data, state, use, ctx.w, a);
-      // Only for the outlier flags and the start of the final solve: 1e-6 is ample.
-      if (!stage.Solve(options.max_iterations, 1e-6, &out.iterations)) {
-        return Error::Numerical("robust refinement did not converge");
-      }
-      chi2 = MarginalChi2(ctx.data, ctx.w, state.x, state.y);
-      scale2 = RobustScale2(chi2);
-    }
-    for (std::size_t k = 0; k < n; ++k) use[k] = chi2[k] / scale2 <= options.outlier_chi2;
-  }
-
-  // Final least squares over the kept stops (noise model estimated or tested there); the flags are
-  // re-checked at its optimum, with its model, until stable.
-  NoiseFit& noise = out.noise;
-  noise.model = options.noise;
-  noise.fixed_components = options.noise_fixed;
+  Result<Flags> flags = RobustStage(ctx, state, &out.iterations);
+  if (!flags) return flags.error();
+  out.noise.model = options.noise;
+  out.noise.fixed_components = options.noise_fixed;
   NoiseEstimationPlan plan = PlanNoiseEstimation(options.noise_fixed);
-  FitStatistics statistics;
-  for (int round = 0; round < 3; ++round) {
-    std::vector<bool> kept = use;
-    if (!options.exclude_outliers) std::fill(kept.begin(), kept.end(), true);
-    const std::size_t kept_count =
-        static_cast<std::size_t>(std::count(kept.begin(), kept.end(), true));
-    if (kept_count < 3) return Error::Degenerate("fewer than 3 stops are not outliers");
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!kept[k]) state.e[k] = ErrorBlock{0, 0, 0, 0, 0, 0};
-    }
-    const NoiseMode mode = ChooseNoiseMode(options, kept_count);
-    noise.estimated = mode == NoiseMode::kEstimated;
-    if (!noise.estimated) noise.model = options.noise;
-    const FinalFit fit = SolveFinal(ctx, state, kept, mode, plan, noise, &out.iterations);
-    if (!fit.usable || !fit.statistics.ok) return Error::Numerical("refinement did not converge");
-    statistics = fit.statistics;
-    const double dof = std::max(6.0 * static_cast<double>(kept_count) - Unknowns(options), 1.0);
-    noise.variance_factor = std::max(statistics.total_ss / dof, 1e-12);
-    const auto [fixed_ss, fixed_r] = FixedSums(statistics, noise, kept_count, Unknowns(options));
-    noise.scaled = options.estimate_scale &&
-                   (mode == NoiseMode::kScaled || !VarianceFactorConsistent(fixed_ss, fixed_r));
-    scale2 = noise.scaled ? noise.variance_factor : 1.0;
-    chi2 = MarginalChi2(ctx.data, WeightsFor(noise.model), state.x, state.y);
-    if (!options.robust) break;
-    std::vector<bool> next(n);
-    for (std::size_t k = 0; k < n; ++k) next[k] = chi2[k] / scale2 <= options.outlier_chi2;
-    if (next == use) break;
-    use = next;
-  }
-  if (noise.estimated) {
-    noise.estimated_components = plan.estimate;
-    noise.robot_translation_held = plan.robot_translation_held;
-    noise.rotation_tied = plan.rotation_tied;
-    noise.depth_tied = plan.depth_tied;
-  }
+  const Result<FitStatistics> statistics = FinalRounds(ctx, state, *flags, plan, out);
+  if (!statistics) return statistics.error();
 
   out.X = FromBlockPose(state.x);
   out.Y = FromBlockPose(state.y);
-  out.noise_scale = std::sqrt(scale2);
+  out.noise_scale = std::sqrt(flags->scale2);
   for (std::size_t k = 0; k < n; ++k) {
     StopFit fit;
     fit.index = pairs[k].index;
-    fit.chi2 = chi2[k] / scale2;
-    fit.outlier = options.robust && !use[k];
+    fit.chi2 = flags->chi2[k] / flags->scale2;
+    fit.outlier = options.robust && !flags->use[k];
     out.outlier_count += fit.outlier ? 1 : 0;
     out.stops.push_back(fit);
   }
   if (options.compute_covariance) {
-    PoseUncertainty u;
-    u.covariance = statistics.covariance.topLeftCorner<6, 6>() * scale2;
-    double f_rot = 1.0, f_trans = 1.0;  // variance factors of the rotation and translation blocks
-    if (noise.estimated) {
-      noise.inflation_rotation = EstimatedVarianceInflation(statistics, plan.estimate, 0);
-      noise.inflation_translation = EstimatedVarianceInflation(statistics, plan.estimate, 3);
-      f_rot *= noise.inflation_rotation;
-      f_trans *= noise.inflation_translation;
-    }
-    noise.serial_correlation = statistics.serial_correlation;
-    if (statistics.serial_z > kSerialZ) {
-      // Consecutive stops' errors are correlated: the σ's of independent stops are too small.
-      const auto ratio = [&](int first) {
-        const double model = statistics.covariance.block<3, 3>(first, first).trace();
-        return model > 0
-                   ? std::max(1.0,
-                              statistics.hac_covariance.block<3, 3>(first, first).trace() / model)
-                   : 1.0;
-      };
-      noise.serial_inflation_rotation = ratio(0);
-      noise.serial_inflation_translation = ratio(3);
-      f_rot *= noise.serial_inflation_rotation;
-      f_trans *= noise.serial_inflation_translation;
-    }
-    Eigen::Matrix<double, 6, 1> f;
-    f << std::sqrt(f_rot), std::sqrt(f_rot), std::sqrt(f_rot), std::sqrt(f_trans),
-        std::sqrt(f_trans), std::sqrt(f_trans);
-    u.covariance = f.asDiagonal() * u.covariance * f.asDiagonal();
-    out.uncertainty = u;
+    out.uncertainty = XUncertainty(*statistics, plan, flags->scale2, out.noise);
   }
   out.duration_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -428,7 +460,7 @@ PoseUncertainty CramerRaoBound(std::span<const PosePair> pairs, Configuration co
   state.y = ToBlock(Y);
   state.e.assign(consistent.size(), ErrorBlock{0, 0, 0, 0, 0, 0});
   const Stage stage(data, state, std::vector<bool>(consistent.size(), true), WeightsFor(noise),
-                    0.0);
+                    Stage::kPlainLeastSquares);
   PoseUncertainty bound;
   const FitStatistics stats = stage.Statistics();
   if (stats.ok) bound.covariance = stats.covariance.topLeftCorner<6, 6>();

@@ -196,14 +196,14 @@ bool Stage::Solve(int max_iterations, double function_tolerance, int* iterations
   options.num_threads = 1;
   if (data_.form == RefineForm::kErrorsInVariables) {
     // Eliminate the latent robot errors first (block diagonal), then solve for X and Y.
-    auto* ordering = new ceres::ParameterBlockOrdering;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     for (std::size_t k = 0; k < data_.pairs.size(); ++k) {
       if (use_[k]) ordering->AddElementToGroup(state_.e[k].data(), 0);
     }
     ordering->AddElementToGroup(state_.x.data(), 1);
     ordering->AddElementToGroup(state_.y.data(), 1);
     options.linear_solver_type = ceres::DENSE_SCHUR;
-    options.linear_solver_ordering.reset(ordering);
+    options.linear_solver_ordering = std::move(ordering);
   } else {
     options.linear_solver_type = ceres::DENSE_QR;
   }

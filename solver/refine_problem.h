@@ -251,7 +251,8 @@ FitStatistics WeightedFit(const Linearisation& lin, const Weights& w,
 // functions read the stage's weights, so SetWeights re-weights without rebuilding.
 class Stage {
  public:
-  // cauchy_a > 0: Cauchy loss of that scale (whitened norm units).
+  // cauchy_a > 0: Cauchy loss of that scale (whitened norm units); kPlainLeastSquares: none.
+  static constexpr double kPlainLeastSquares = 0.0;
   Stage(const ProblemData& data, State& state, std::vector<bool> use, const Weights& w,
         double cauchy_a);
   void SetWeights(const Weights& w);  // the weighted form re-linearises its whitening here
