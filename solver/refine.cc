@@ -109,18 +109,56 @@ NoiseMode ChooseNoiseMode(const RefineOptions& options, std::size_t kept) {
   return NoiseMode::kScaled;
 }
 
+using LogSigmas = Eigen::Matrix<double, kNoiseComponentCount, 1>;
+
+LogSigmas LogSigmasOf(const NoiseModel& noise) {
+  LogSigmas out;
+  for (int k = 0; k < kNoiseComponentCount; ++k) {
+    out(k) = std::log(NoiseSigma(noise, static_cast<NoiseComponent>(k)));
+  }
+  return out;
+}
+
+// Sets the components whose log σ differs from `noise`'s (the others, fixed ones among them, keep
+// their exact value).
+void SetLogSigmas(NoiseModel& noise, const LogSigmas& log_sigmas) {
+  const LogSigmas current = LogSigmasOf(noise);
+  for (int k = 0; k < kNoiseComponentCount; ++k) {
+    if (log_sigmas(k) == current(k)) continue;
+    SetNoiseSigma(noise, static_cast<NoiseComponent>(k), std::exp(log_sigmas(k)));
+  }
+}
+
 // Förstner steps on one linearisation (each re-solves the weighted linear problem, no Ceres
 // solve) until the σ's settle; the statistics at the σ's reached (FitDetail::kNoiseStep).
+// The steps converge linearly, slowly where components are hard to tell apart (20 steps were not
+// enough at 30 stops), so every two steps are extrapolated by SQUAREM (Varadhan & Roland 2008,
+// scheme S3, in log σ so that the σ's stay positive): the same fixed point in a few steps.
 FitStatistics ConvergeNoise(const Linearisation& lin, const RefineOptions& options,
                             const NoiseEstimationPlan& plan, NoiseModel& noise, int* count) {
-  for (int inner = 0; inner < options.max_noise_iterations; ++inner) {
-    FitStatistics stats = WeightedFit(lin, WeightsFor(noise), FitDetail::kNoiseStep);
-    if (!stats.ok) return stats;
+  const double tolerance = 0.1 * options.noise_tolerance;
+  // One Förstner step from `noise`; false when the fit failed.
+  const auto step = [&](double* change) {
+    const FitStatistics stats = WeightedFit(lin, WeightsFor(noise), FitDetail::kNoiseStep);
+    if (!stats.ok) return false;
     ++*count;
-    if (UpdateNoise(noise, options.noise, plan, stats.weighted_ss, stats.redundancy) <
-        0.1 * options.noise_tolerance) {
-      break;
-    }
+    *change = UpdateNoise(noise, options.noise, plan, stats.weighted_ss, stats.redundancy);
+    return true;
+  };
+  int steps = 0;
+  while (steps < options.max_noise_iterations) {
+    const LogSigmas x0 = LogSigmasOf(noise);
+    double change = 0.0;
+    if (!step(&change) || (++steps, change < tolerance)) break;
+    const LogSigmas x1 = LogSigmasOf(noise);
+    if (!step(&change) || (++steps, change < tolerance)) break;
+    const LogSigmas x2 = LogSigmasOf(noise);
+    const LogSigmas r = x1 - x0, v = (x2 - x1) - r;
+    if (!(v.norm() > 1e-12)) continue;
+    // α ≤ -1; α = -1 is x2 itself. Steps bounded to a factor e² per σ.
+    const double alpha = std::min(-1.0, -r.norm() / v.norm());
+    const LogSigmas extrapolated = x0 - 2.0 * alpha * r + alpha * alpha * v;
+    SetLogSigmas(noise, x2 + (extrapolated - x2).cwiseMax(-2.0).cwiseMin(2.0));
   }
   return WeightedFit(lin, WeightsFor(noise), FitDetail::kNoiseStep);
 }

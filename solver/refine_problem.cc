@@ -339,7 +339,10 @@ FitStatistics WeightedFit(const Linearisation& lin, const Weights& w, FitDetail 
     Matrix6d Nee_inv;
     Matrix12x6 K;
   };
-  std::vector<StopTerms> terms(lin.stops.size());
+  // Reused across calls (a noise estimation makes dozens): a fresh ~3 KB per stop each time cost
+  // page faults, slow on a loaded machine.
+  thread_local std::vector<StopTerms> terms;
+  terms.resize(lin.stops.size());
   Matrix12d S = Matrix12d::Zero();
   Eigen::Matrix<double, 12, 1> g = Eigen::Matrix<double, 12, 1>::Zero();  // reduced right side
   for (std::size_t s = 0; s < lin.stops.size(); ++s) {

@@ -3,6 +3,7 @@
 #include "solver/refine.h"
 
 #include <gtest/gtest.h>
+#include <time.h>
 
 #include <chrono>
 #include <cstdio>
@@ -252,15 +253,25 @@ TEST(Refine, NoiseEstimationCostIsBoundedByTheFixedModel) {
   const ClosedForm start = Idq(run.pairs, scenario.configuration);
   RefineOptions fixed;
   fixed.estimate_noise = false;
+  // CPU time of this thread, not wall time: on a loaded machine a 5 ms run is preempted far more
+  // often than a 2 ms one, which biased the ratio of wall times. The best of 20 interleaved runs.
+  const auto cpu_ms = [] {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) * 1e-6;
+  };
   double best_auto = 1e9, best_fixed = 1e9;
-  for (int repeat = 0; repeat < 5; ++repeat) {
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    const double t0 = cpu_ms();
     const Result<Refinement> a = Refine(run.pairs, scenario.configuration, start.X, start.Y);
+    const double t1 = cpu_ms();
     const Result<Refinement> f = Refine(run.pairs, scenario.configuration, start.X, start.Y, fixed);
+    const double t2 = cpu_ms();
     ASSERT_TRUE(a.ok() && f.ok());
     EXPECT_TRUE(a->noise.estimated);
     EXPECT_FALSE(f->noise.estimated);
-    best_auto = std::min(best_auto, a->duration_ms);
-    best_fixed = std::min(best_fixed, f->duration_ms);
+    best_auto = std::min(best_auto, t1 - t0);
+    best_fixed = std::min(best_fixed, t2 - t1);
   }
   std::printf("  30 stops: refinement %.2f ms with the noise estimated, %.2f ms fixed (%.2fx)\n",
               best_auto, best_fixed, best_auto / best_fixed);
