@@ -766,7 +766,9 @@ paths:
         - $ref: '#/components/parameters/IncludeMotions'
       responses:
         '200':
-          description: The solve with its options and full calibration document.
+          description: >-
+            The solve with its options and full calibration document (its summary alone when
+            pruned).
           content:
             application/json:
               schema:
@@ -2483,12 +2485,20 @@ components:
         next_cursor:
           $ref: '#/components/schemas/NextCursor'
     Solve:
-      description: One solve of the history, with its options and full calibration document.
+      description: >-
+        One solve of the history, with its options and full calibration document - or, for a
+        solve older than the session's newest `keep_solve_documents` (daemon setting, 20), only
+        its summary and `pruned: true` (the latest calibration is never pruned).
       allOf:
         - $ref: '#/components/schemas/SolveSummary'
         - type: object
-          required: [options, calibration]
+          required: [options]
           properties:
+            pruned:
+              type: boolean
+              description: >-
+                Only the summary of this solve is kept: `calibration` is absent. The history
+                lists it as before.
             options:
               type: object
               description: >-

@@ -33,6 +33,7 @@ add_library(handeye_server
   routes.cc
   session_json.cc
   session_solver.cc
+  solve_pruning.cc
   solve_scheduler.cc
   status_cache.cc
   tls_session.cc

@@ -47,6 +47,8 @@ struct ServerConfig {
   // background: open on a read of the schema, the full PRAGMA quick_check after listening;
   // startup: the check before listening (as a restart took seconds per GB); off: none.
   std::string integrity_check = "background";
+  // Full calibration documents kept per session; older solves keep their summary (0: all).
+  int keep_solve_documents = 20;
   // Several daemons on one PostgreSQL database (issue 17): how long a background solve's claim
   // holds before another daemon may take it over (a killed daemon's), and how often each daemon
   // looks for sessions left unsolved.

@@ -147,6 +147,11 @@ std::vector<ConfigKey> MakeTable(std::string* listen) {
                        "full: every acknowledged pose survives a power cut; normal: survives a "
                        "crash of the daemon, not of the machine (faster)",
                        Check::kNone, {"full", "normal"}));
+  keys.push_back(Field("keep_solve_documents", "--keep-solve-documents",
+                       "HANDEYE_KEEP_SOLVE_DOCUMENTS", &ServerConfig::keep_solve_documents,
+                       "Full calibration documents kept per session; older solves keep only "
+                       "their summary (0: keep all)",
+                       Check::kNonNegative));
   keys.push_back(Field("integrity_check", "--integrity-check", "HANDEYE_INTEGRITY_CHECK",
                        &ServerConfig::integrity_check,
                        "SQLite's full check of the database (PRAGMA quick_check): background "

@@ -8,6 +8,7 @@
 #include "server/http_util.h"
 #include "server/session_json.h"
 #include "server/session_solver.h"
+#include "server/solve_pruning.h"
 
 namespace handeye::server {
 
@@ -66,6 +67,11 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
                  released.ToString());
   }
   if (!outcome) return WriteStorageError(res, outcome.status());
+  if (outcome->calibration.contains("solve_number")) {
+    PruneOldSolveDocument(*ctx.store, session->id,
+                          outcome->calibration["solve_number"].get<std::int64_t>(),
+                          ctx.config.keep_solve_documents);
+  }
   // Its pairs changed while it ran: the document (marked stale) is not the latest calibration,
   // and the session is evaluated again on its current pairs.
   if (outcome->stale) ctx.OnPairsChanged(session->id);
@@ -124,7 +130,11 @@ void GetSolve(DaemonContext& ctx, const Request& req, Response& res) {
   if (!solve) return WriteStorageError(res, solve.status());
   json doc = SolveSummaryJson(*solve);
   doc["options"] = json::parse(solve->options_json, nullptr, false);
-  doc["calibration"] = CalibrationJsonForView(solve->calibration_json, *view);
+  if (IsPrunedDocument(json::parse(solve->calibration_json, nullptr, false))) {
+    doc["pruned"] = true;  // only its summary is kept (--keep-solve-documents)
+  } else {
+    doc["calibration"] = CalibrationJsonForView(solve->calibration_json, *view);
+  }
   WriteJson(res, 200, doc);
 }
 

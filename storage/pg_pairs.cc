@@ -267,6 +267,22 @@ StoreResult<SolveRecord> PgStore::AddSolve(const std::string& session_id, const 
   });
 }
 
+Status PgStore::ReplaceSolveDocument(const std::string& session_id, std::int64_t number,
+                                     const std::string& calibration_json) {
+  return Write("replace solve document", [&](pqxx::dbtransaction& tx) -> Status {
+    const std::optional<std::int64_t> seq = FindPgSessionSeq(tx, session_id);
+    if (!seq) return NoSession(session_id);
+    const pqxx::result updated =
+        tx.exec_params("UPDATE solves SET calibration = $1 WHERE session_seq = $2 AND number = $3",
+                       calibration_json, *seq, number);
+    if (updated.affected_rows() == 0) {
+      return Status::NotFound("session '" + session_id + "' has no solve " +
+                              std::to_string(number));
+    }
+    return Status::Ok();
+  });
+}
+
 StoreResult<SolveRecord> PgStore::GetSolve(const std::string& session_id, std::int64_t number) {
   return Read("get solve", [&](pqxx::dbtransaction& tx) -> StoreResult<SolveRecord> {
     const std::optional<std::int64_t> seq = FindPgSessionSeq(tx, session_id);

@@ -60,6 +60,8 @@ class PgStore final : public Store {
 
   StoreResult<SolveRecord> AddSolve(const std::string& session_id, const NewSolve& solve) override;
   StoreResult<SolveRecord> GetSolve(const std::string& session_id, std::int64_t number) override;
+  Status ReplaceSolveDocument(const std::string& session_id, std::int64_t number,
+                              const std::string& calibration_json) override;
   StoreResult<Page<SolveRecord>> ListSolves(const std::string& session_id, int limit,
                                             const std::string& cursor) override;
   StoreResult<std::optional<SolveRecord>> LatestSolve(const std::string& session_id) override;

@@ -267,6 +267,24 @@ StoreResult<SolveRecord> SqliteStore::AddSolve(const std::string& session_id,
   });
 }
 
+Status SqliteStore::ReplaceSolveDocument(const std::string& session_id, std::int64_t number,
+                                         const std::string& calibration_json) {
+  return Write("replace solve document", [&](Connection& db) -> Status {
+    const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
+    if (!seq) return NoSession(session_id);
+    CachedStatement update =
+        db.Prepare("UPDATE solves SET calibration = ? WHERE session_seq = ? AND number = ?");
+    update->bindNoCopy(1, calibration_json);
+    update->bind(2, *seq);
+    update->bind(3, number);
+    if (update->exec() == 0) {
+      return Status::NotFound("session '" + session_id + "' has no solve " +
+                              std::to_string(number));
+    }
+    return Status::Ok();
+  });
+}
+
 StoreResult<SolveRecord> SqliteStore::GetSolve(const std::string& session_id, std::int64_t number) {
   return Read("get solve", [&](Connection& db) -> StoreResult<SolveRecord> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);

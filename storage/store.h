@@ -112,6 +112,11 @@ class Store {
   // The newest solve that is not stale (the latest calibration), or std::nullopt when there is
   // none.
   virtual StoreResult<std::optional<SolveRecord>> LatestSolve(const std::string& session_id) = 0;
+  // Replaces a stored solve's calibration document (the daemon's pruning of old documents: a
+  // summary in place of the whole); its number, trigger, method, options and revisions stay.
+  // kNotFound for an unknown session or solve.
+  virtual Status ReplaceSolveDocument(const std::string& session_id, std::int64_t number,
+                                      const std::string& calibration_json) = 0;
 
   // --- Verifications (issue 15)
 

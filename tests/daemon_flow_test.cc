@@ -363,6 +363,42 @@ TEST_F(DaemonFlowTest, ManualSolveIsStoredInTheHistory) {
   EXPECT_TRUE(daemon_->Post(Path(id, "/solve"), {{"method", "magic"}}).IsProblem(422));
 }
 
+// Old documents are pruned to their summary (issue 18): with --keep-solve-documents 2, four
+// manual solves leave solves 1 and 2 as summaries (listed as before, "pruned" when fetched), 3
+// and 4 whole, and the latest calibration served.
+TEST_F(DaemonFlowTest, SolvesOlderThanTheKeptOnesKeepTheirSummary) {
+  Daemon own;
+  ASSERT_TRUE(own.Start({"--durability", "normal", "--keep-solve-documents", "2"}));
+  const SimulatedRun run = Simulate(Configuration::kEyeInHand, 6, 73);
+  const std::string id =
+      own.CreateSession({{"configuration", "eye_in_hand"}, {"auto_solve", {{"enabled", false}}}});
+  ASSERT_EQ(own.Post("/v1/sessions/" + id + "/poses", DaemonFlowTest::Batch(run)).status, 201);
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_EQ(own.Post("/v1/sessions/" + id + "/solve", json::object()).status, 200);
+  }
+  const HttpReply history = own.Get("/v1/sessions/" + id + "/solves");
+  ASSERT_EQ(history.status, 200);
+  ASSERT_EQ(history.doc["solves"].size(), 4u) << history.body;
+  for (const json& solve : history.doc["solves"]) {
+    EXPECT_TRUE(solve.contains("X")) << solve.dump();  // the summary lists the same fields
+    EXPECT_EQ(solve["pose_count"], 6) << solve.dump();
+  }
+  for (int number = 1; number <= 4; ++number) {
+    const HttpReply one = own.Get("/v1/sessions/" + id + "/solves/" + std::to_string(number));
+    ASSERT_EQ(one.status, 200) << one.body;
+    const bool pruned = number <= 2;
+    EXPECT_EQ(one.doc.value("pruned", false), pruned) << number << ": " << one.body;
+    EXPECT_EQ(one.doc.contains("calibration"), !pruned) << number;
+    if (!pruned) {
+      EXPECT_TRUE(one.doc["calibration"]["residuals"].contains("per_pose"));
+    }
+  }
+  const HttpReply latest = own.Get("/v1/sessions/" + id + "/calibration");
+  ASSERT_EQ(latest.status, 200);
+  EXPECT_TRUE(latest.doc["residuals"].contains("per_pose")) << latest.body;
+  EXPECT_EQ(latest.Header("ETag"), own.Get("/v1/sessions/" + id).Header("ETag"));
+}
+
 TEST_F(DaemonFlowTest, SessionsListAndDelete) {
   const std::string a = NewSession(Configuration::kEyeInHand);
   const std::string b = NewSession(Configuration::kEyeToHand);

@@ -1,0 +1,57 @@
+#include "server/solve_pruning.h"
+
+#include <spdlog/spdlog.h>
+
+namespace handeye::server {
+
+using nlohmann::json;
+
+json PrunedDocument(const json& calibration) {
+  json summary = {{"pruned", true}};
+  for (const char* key :
+       {"X", "Y", "configuration", "method", "translation_norm", "pairing", "pose_count",
+        "motion_count", "motions_used", "refined", "duration_ms", "solve_number"}) {
+    if (calibration.contains(key)) summary[key] = calibration[key];
+  }
+  if (calibration.contains("residuals") && calibration["residuals"].is_object()) {
+    for (const auto& [key, value] : calibration["residuals"].items()) {
+      if (!value.is_array()) summary["residuals"][key] = value;  // the rows are arrays
+    }
+  }
+  return summary;
+}
+
+bool IsPrunedDocument(const json& calibration) {
+  return calibration.is_object() && calibration.value("pruned", false);
+}
+
+void PruneOldSolveDocument(storage::Store& store, const std::string& session_id,
+                           std::int64_t new_number, int keep) {
+  if (keep <= 0 || new_number <= keep) return;
+  const std::int64_t number = new_number - keep;
+  auto latest = store.LatestSolve(session_id);
+  if (!latest) {
+    spdlog::warn("session {}: solve {} not pruned: {}", session_id, number,
+                 latest.status().ToString());
+    return;
+  }
+  if (*latest && (*latest)->number == number) return;  // the served calibration
+  auto solve = store.GetSolve(session_id, number);
+  if (!solve) {
+    if (!solve.status().IsNotFound()) {
+      spdlog::warn("session {}: solve {} not pruned: {}", session_id, number,
+                   solve.status().ToString());
+    }
+    return;
+  }
+  const json document = json::parse(solve->calibration_json, nullptr, false);
+  if (document.is_discarded() || IsPrunedDocument(document)) return;
+  const storage::Status replaced = store.ReplaceSolveDocument(
+      session_id, number,
+      PrunedDocument(document).dump(-1, ' ', false, json::error_handler_t::replace));
+  if (!replaced.ok()) {
+    spdlog::warn("session {}: solve {} not pruned: {}", session_id, number, replaced.ToString());
+  }
+}
+
+}  // namespace handeye::server
