@@ -6,6 +6,7 @@
 #include "api/dataset_json.h"
 #include "api/noise_json.h"
 #include "api/pose_json.h"
+#include "solver/setting_names.h"
 
 namespace handeye {
 
@@ -123,19 +124,10 @@ json DiagnosticsJson(const Diagnostics& d) {
 
 }  // namespace
 
-Result<Method> ParseMethod(std::string_view name) {
-  for (Method m : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
-    if (name == MethodName(m)) return m;
-  }
-  return Error::InvalidInput(
-      "", "unknown method '" + std::string(name) + "' (expected idq, cdq, tsai or park)");
-}
+Result<Method> ParseMethod(std::string_view name) { return kMethodNames.Parse(name); }
 
 Result<TranslationNorm> ParseTranslationNorm(std::string_view name) {
-  if (name == "linf") return TranslationNorm::kLinf;
-  if (name == "l2") return TranslationNorm::kL2;
-  return Error::InvalidInput(
-      "", "unknown translation norm '" + std::string(name) + "' (expected linf or l2)");
+  return kTranslationNormNames.Parse(name);
 }
 
 void DropMotionResiduals(json& document) {

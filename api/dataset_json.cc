@@ -9,19 +9,20 @@
 #include "api/constraints_json.h"
 #include "api/json_text.h"
 #include "api/stream_json.h"
+#include "solver/setting_names.h"
 
 namespace handeye {
 namespace {
 
 using nlohmann::json;
 
-// Reads the string field `key` of object `j` through `parse`, re-homing the error at the field.
-template <typename T, typename Parse>
-Result<T> ParseStringField(const json& j, const std::string& path, const char* key,
-                           std::string_view expected, Parse parse) {
+// Reads the string field `key` of object `j` as one of `names`, re-homing the error at the field.
+template <typename Enum, std::size_t N>
+Result<Enum> ParseNameField(const json& j, const std::string& path, const char* key,
+                            const NameTable<Enum, N>& names) {
   const std::string field = JsonPointerChild(path, key);
-  if (!j[key].is_string()) return TypeError(field, "string " + std::string(expected), j[key]);
-  Result<T> value = parse(j[key].get<std::string>());
+  if (!j[key].is_string()) return TypeError(field, "string " + names.Choices(), j[key]);
+  Result<Enum> value = names.Parse(j[key].get<std::string>());
   if (!value) return Error::InvalidInput(field, value.error().message);
   return value;
 }
@@ -97,10 +98,9 @@ Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& o
   Dataset dataset;
   if (!doc.contains("configuration")) {
     return Error::InvalidInput("/configuration",
-                               "is required (\"eye_in_hand\" or \"eye_to_hand\")");
+                               "is required (" + kConfigurationNames.Choices() + ")");
   }
-  auto configuration = ParseStringField<Configuration>(
-      doc, "", "configuration", "\"eye_in_hand\" or \"eye_to_hand\"", ParseConfiguration);
+  auto configuration = ParseNameField(doc, "", "configuration", kConfigurationNames);
   if (!configuration) return configuration.error();
   dataset.configuration = *configuration;
 
@@ -110,8 +110,7 @@ Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& o
     dataset.units = *units;
   }
   if (doc.contains("pairing")) {
-    auto pairing =
-        ParseStringField<Pairing>(doc, "", "pairing", "\"all\" or \"consecutive\"", ParsePairing);
+    auto pairing = ParseNameField(doc, "", "pairing", kPairingNames);
     if (!pairing) return pairing.error();
     dataset.pairing = *pairing;
   }
@@ -163,39 +162,27 @@ Result<Dataset> ParseDatasetUnchecked(const json& doc, const PoseParseOptions& o
 }  // namespace
 
 Result<Configuration> ParseConfiguration(std::string_view name) {
-  if (name == "eye_in_hand") return Configuration::kEyeInHand;
-  if (name == "eye_to_hand") return Configuration::kEyeToHand;
-  return Error::InvalidInput("", "unknown configuration '" + std::string(name) +
-                                     "': expected \"eye_in_hand\" or \"eye_to_hand\"");
+  return kConfigurationNames.Parse(name);
 }
 
 std::string ConfigurationName(Configuration configuration) {
-  return configuration == Configuration::kEyeInHand ? "eye_in_hand" : "eye_to_hand";
+  return std::string(kConfigurationNames.Name(configuration));
 }
 
-Result<Pairing> ParsePairing(std::string_view name) {
-  if (name == "all") return Pairing::kAll;
-  if (name == "consecutive") return Pairing::kConsecutive;
-  return Error::InvalidInput(
-      "", "unknown pairing '" + std::string(name) + "': expected \"all\" or \"consecutive\"");
-}
+Result<Pairing> ParsePairing(std::string_view name) { return kPairingNames.Parse(name); }
 
-std::string PairingName(Pairing pairing) {
-  return pairing == Pairing::kAll ? "all" : "consecutive";
-}
+std::string PairingName(Pairing pairing) { return std::string(kPairingNames.Name(pairing)); }
 
 Result<Units> ParseUnits(const nlohmann::json& j, const std::string& path) {
   if (!j.is_object()) return TypeError(path, "object {\"length\", \"angle\"}", j);
   Units units;
   for (const auto& [key, value] : j.items()) {
     if (key == "length") {
-      auto unit =
-          ParseStringField<LengthUnit>(j, path, "length", "\"m\" or \"mm\"", ParseLengthUnit);
+      auto unit = ParseNameField(j, path, "length", kLengthUnitNames);
       if (!unit) return unit.error();
       units.length = *unit;
     } else if (key == "angle") {
-      auto unit =
-          ParseStringField<AngleUnit>(j, path, "angle", "\"rad\" or \"deg\"", ParseAngleUnit);
+      auto unit = ParseNameField(j, path, "angle", kAngleUnitNames);
       if (!unit) return unit.error();
       units.angle = *unit;
     } else {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "solver/pose_forms.h"
+#include "solver/setting_names.h"
 
 namespace handeye {
 namespace {
@@ -283,7 +284,7 @@ Result<Pose> ParsePoseUnchecked(const json& j, const Units& defaults, const std:
   if (j.contains("length_unit")) {
     const std::string p = JsonPointerChild(path, "length_unit");
     if (!j["length_unit"].is_string()) {
-      return TypeError(p, "string \"m\" or \"mm\"", j["length_unit"]);
+      return TypeError(p, "string " + kLengthUnitNames.Choices(), j["length_unit"]);
     }
     auto unit = ParseLengthUnit(j["length_unit"].get<std::string>());
     if (!unit) return Error::InvalidInput(p, unit.error().message);
@@ -292,7 +293,7 @@ Result<Pose> ParsePoseUnchecked(const json& j, const Units& defaults, const std:
   if (j.contains("angle_unit")) {
     const std::string p = JsonPointerChild(path, "angle_unit");
     if (!j["angle_unit"].is_string()) {
-      return TypeError(p, "string \"rad\" or \"deg\"", j["angle_unit"]);
+      return TypeError(p, "string " + kAngleUnitNames.Choices(), j["angle_unit"]);
     }
     auto unit = ParseAngleUnit(j["angle_unit"].get<std::string>());
     if (!unit) return Error::InvalidInput(p, unit.error().message);

@@ -1,26 +1,17 @@
 #include "api/units.h"
 
 #include "solver/geometry.h"
+#include "solver/setting_names.h"
 
 namespace handeye {
 
-Result<LengthUnit> ParseLengthUnit(std::string_view name) {
-  if (name == "m") return LengthUnit::kMetre;
-  if (name == "mm") return LengthUnit::kMillimetre;
-  return Error::InvalidInput(
-      "", "unknown length unit '" + std::string(name) + "': expected \"m\" or \"mm\"");
-}
+Result<LengthUnit> ParseLengthUnit(std::string_view name) { return kLengthUnitNames.Parse(name); }
 
-Result<AngleUnit> ParseAngleUnit(std::string_view name) {
-  if (name == "rad") return AngleUnit::kRadian;
-  if (name == "deg") return AngleUnit::kDegree;
-  return Error::InvalidInput(
-      "", "unknown angle unit '" + std::string(name) + "': expected \"rad\" or \"deg\"");
-}
+Result<AngleUnit> ParseAngleUnit(std::string_view name) { return kAngleUnitNames.Parse(name); }
 
-std::string LengthUnitName(LengthUnit unit) { return unit == LengthUnit::kMetre ? "m" : "mm"; }
+std::string LengthUnitName(LengthUnit unit) { return std::string(kLengthUnitNames.Name(unit)); }
 
-std::string AngleUnitName(AngleUnit unit) { return unit == AngleUnit::kRadian ? "rad" : "deg"; }
+std::string AngleUnitName(AngleUnit unit) { return std::string(kAngleUnitNames.Name(unit)); }
 
 double MetresPer(LengthUnit unit) { return unit == LengthUnit::kMetre ? 1.0 : 1e-3; }
 

@@ -6,19 +6,12 @@
 #include <string_view>
 
 #include "solver/status.h"
+#include "solver/units.h"
 
 namespace handeye {
 
-enum class LengthUnit { kMetre, kMillimetre };  // "m", "mm"
-enum class AngleUnit { kRadian, kDegree };      // "rad", "deg"
-
-struct Units {
-  LengthUnit length = LengthUnit::kMetre;
-  AngleUnit angle = AngleUnit::kRadian;
-};
-
-// Parse "m" / "mm" and "rad" / "deg" (exact, lower case). Errors are InvalidInput with an empty
-// path; callers fill in the JSON path of the field.
+// Parse "m" / "mm" and "rad" / "deg" (exact, lower case; solver/setting_names.h). Errors are
+// InvalidInput with an empty path; callers fill in the JSON path of the field.
 Result<LengthUnit> ParseLengthUnit(std::string_view name);
 Result<AngleUnit> ParseAngleUnit(std::string_view name);
 std::string LengthUnitName(LengthUnit unit);

@@ -1,23 +1,12 @@
 #include "solver/hand_eye.h"
 
+#include "solver/setting_names.h"
+
 namespace handeye {
 
-const char* MethodName(Method method) {
-  switch (method) {
-    case Method::kIdq:
-      return "idq";
-    case Method::kCdq:
-      return "cdq";
-    case Method::kTsaiLenz:
-      return "tsai";
-    case Method::kParkMartin:
-      return "park";
-  }
-  return "?";
-}
+// The tables' names are string literals: data() is null-terminated.
+const char* MethodName(Method method) { return kMethodNames.Name(method).data(); }
 
-const char* NormName(TranslationNorm norm) {
-  return norm == TranslationNorm::kLinf ? "linf" : "l2";
-}
+const char* NormName(TranslationNorm norm) { return kTranslationNormNames.Name(norm).data(); }
 
 }  // namespace handeye

@@ -28,7 +28,8 @@ struct HandEyeEstimate {
   double tau = std::numeric_limits<double>::quiet_NaN();
 };
 
-const char* MethodName(Method method);       // "idq", "cdq", "tsai", "park"
-const char* NormName(TranslationNorm norm);  // "linf", "l2"
+// The names of solver/setting_names.h: "idq", "cdq", "tsai", "park"; "linf", "l2".
+const char* MethodName(Method method);
+const char* NormName(TranslationNorm norm);
 
 }  // namespace handeye

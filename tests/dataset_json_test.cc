@@ -6,9 +6,12 @@
 
 #include <fstream>
 #include <ostream>
+#include <set>
 #include <string>
 
+#include "api/calibration_json.h"
 #include "solver/pose_forms.h"
+#include "solver/setting_names.h"
 #include "test_support.h"
 
 namespace handeye {
@@ -110,8 +113,58 @@ TEST(DatasetJsonTest, NameHelpersRoundTrip) {
   for (Pairing p : {Pairing::kAll, Pairing::kConsecutive}) {
     EXPECT_EQ(*ParsePairing(PairingName(p)), p);
   }
+  for (Method m : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
+    EXPECT_EQ(*ParseMethod(MethodName(m)), m);
+  }
+  for (TranslationNorm n : {TranslationNorm::kLinf, TranslationNorm::kL2}) {
+    EXPECT_EQ(*ParseTranslationNorm(NormName(n)), n);
+  }
+  for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
+    EXPECT_EQ(*ParseLengthUnit(LengthUnitName(u)), u);
+  }
+  for (AngleUnit u : {AngleUnit::kRadian, AngleUnit::kDegree}) {
+    EXPECT_EQ(*ParseAngleUnit(AngleUnitName(u)), u);
+  }
   EXPECT_FALSE(ParseConfiguration("eye-in-hand").ok());
   EXPECT_FALSE(ParsePairing("every").ok());
+}
+
+// Each settings enum has one table (solver/setting_names.h): a name per enumerator, all distinct,
+// read back as the enumerator; anything else refused with a message that lists the names.
+template <typename Enum, std::size_t N>
+void ExpectATableOfDistinctNames(const NameTable<Enum, N>& table) {
+  SCOPED_TRACE(std::string(table.what));
+  std::set<std::string_view> seen;
+  for (std::size_t i = 0; i < N; ++i) {
+    const auto value = static_cast<Enum>(i);
+    EXPECT_FALSE(table.Name(value).empty());
+    EXPECT_TRUE(seen.insert(table.Name(value)).second) << table.Name(value);
+    EXPECT_EQ(table.Find(table.Name(value)), value);
+    EXPECT_EQ(*table.Parse(table.Name(value)), value);
+    EXPECT_EQ(table.Find(std::string(table.Name(value)) + " "), std::nullopt);
+  }
+  const Result<Enum> unknown = table.Parse("Newton");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.error().message,
+            "unknown " + std::string(table.what) + " 'Newton': expected " + table.Choices());
+}
+
+TEST(SettingNames, EachTableRoundTripsItsNames) {
+  ExpectATableOfDistinctNames(kMethodNames);
+  ExpectATableOfDistinctNames(kTranslationNormNames);
+  ExpectATableOfDistinctNames(kConfigurationNames);
+  ExpectATableOfDistinctNames(kPairingNames);
+  ExpectATableOfDistinctNames(kLengthUnitNames);
+  ExpectATableOfDistinctNames(kAngleUnitNames);
+  EXPECT_EQ(kMethodNames.Choices(), R"("idq", "cdq", "tsai" or "park")");
+  EXPECT_EQ(kTranslationNormNames.Choices(), R"("linf" or "l2")");
+  // The names the API documents and databases hold (DO NOT CHANGE).
+  EXPECT_EQ(MethodName(Method::kTsaiLenz), std::string("tsai"));
+  EXPECT_EQ(NormName(TranslationNorm::kLinf), std::string("linf"));
+  EXPECT_EQ(LengthUnitName(LengthUnit::kMillimetre), "mm");
+  EXPECT_EQ(AngleUnitName(AngleUnit::kDegree), "deg");
+  EXPECT_EQ(ConfigurationName(Configuration::kEyeToHand), "eye_to_hand");
+  EXPECT_EQ(PairingName(Pairing::kConsecutive), "consecutive");
 }
 
 // A valid two-pair document in which one field is then replaced (by JSON pointer) or removed.
