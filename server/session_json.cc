@@ -10,6 +10,7 @@
 #include "server/guidance_settings.h"
 #include "server/http_util.h"
 #include "server/stream_settings.h"
+#include "solver/setting_names.h"
 
 namespace handeye::server {
 
@@ -33,6 +34,19 @@ std::optional<Error> ReadString(const json& object, const std::string& path, con
   if (!object[key].is_string())
     return TypeError(JsonPointerChild(path, key), "string", object[key]);
   *out = object[key].get<std::string>();
+  return std::nullopt;
+}
+
+// The string field `key`, when present, as one of `names` into *out.
+template <typename Enum, std::size_t N>
+std::optional<Error> ReadName(const json& object, const std::string& path, const char* key,
+                              const NameTable<Enum, N>& names, Enum* out) {
+  std::string name;
+  if (!object.contains(key)) return std::nullopt;
+  if (auto e = ReadString(object, path, key, &name)) return e;
+  const Result<Enum> value = names.Parse(name);
+  if (!value) return Invalid(JsonPointerChild(path, key), value.error().message);
+  *out = *value;
   return std::nullopt;
 }
 
@@ -72,32 +86,20 @@ std::optional<Error> ReadSolverSettings(const json& solver, const std::string& p
     options["noise"] = NoiseSpecToJson(*noise, LengthUnit::kMetre);
     out->options_json = options.dump();
   }
-  if (auto e = ReadString(solver, path, "method", &out->method)) return e;
-  if (!ParseMethod(out->method)) {
-    return Invalid(path + "/method",
-                   "unknown method '" + out->method + "' (expected idq, cdq, tsai or park)");
-  }
-  if (auto e = ReadString(solver, path, "translation_norm", &out->translation_norm)) return e;
-  if (!ParseTranslationNorm(out->translation_norm)) {
-    return Invalid(
-        path + "/translation_norm",
-        "unknown translation norm '" + out->translation_norm + "' (expected linf or l2)");
+  if (auto e = ReadName(solver, path, "method", kMethodNames, &out->method)) return e;
+  if (auto e = ReadName(solver, path, "translation_norm", kTranslationNormNames,
+                        &out->translation_norm)) {
+    return e;
   }
   return ReadBool(solver, path, "refine", &out->refine);
 }
 
-LengthUnit UnitOf(const std::string& length_unit) {
-  const Result<LengthUnit> unit = ParseLengthUnit(length_unit);
-  return unit ? *unit : LengthUnit::kMetre;
-}
-
 // `object`'s "constraints", validated, into settings->options_json.
 std::optional<Error> ReadConstraints(const json& object, const std::string& path,
-                                     const std::string& length_unit,
-                                     storage::SolverSettings* settings) {
+                                     LengthUnit length_unit, storage::SolverSettings* settings) {
   if (!object.is_object() || !object.contains("constraints")) return std::nullopt;
-  const Result<AxisConstraint> constraint = ParseConstraints(
-      object["constraints"], JsonPointerChild(path, "constraints"), UnitOf(length_unit));
+  const Result<AxisConstraint> constraint =
+      ParseConstraints(object["constraints"], JsonPointerChild(path, "constraints"), length_unit);
   if (!constraint) return constraint.error();
   json options = json::parse(settings->options_json, nullptr, false);
   if (!options.is_object()) options = json::object();
@@ -117,10 +119,9 @@ json ConstraintsJsonOf(const storage::SolverSettings& settings) {
   return json::object();
 }
 
-AxisConstraint ConstraintOf(const storage::SolverSettings& settings,
-                            const std::string& length_unit) {
+AxisConstraint ConstraintOf(const storage::SolverSettings& settings, LengthUnit length_unit) {
   const Result<AxisConstraint> constraint =
-      ParseConstraints(ConstraintsJsonOf(settings), "/constraints", UnitOf(length_unit));
+      ParseConstraints(ConstraintsJsonOf(settings), "/constraints", length_unit);
   return constraint ? *constraint : AxisConstraint{};
 }
 
@@ -147,16 +148,13 @@ Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
   });
   if (characters > 200) return Invalid("/name", "must be at most 200 characters");
   if (!body.contains("configuration")) return Invalid("/configuration", "is required");
-  std::string configuration;
-  if (auto e = ReadString(body, "", "configuration", &configuration)) return *e;
-  Result<Configuration> parsed = ParseConfiguration(configuration);
-  if (!parsed) return Invalid("/configuration", parsed.error().message);
-  spec.configuration = *parsed;
+  if (auto e = ReadName(body, "", "configuration", kConfigurationNames, &spec.configuration))
+    return *e;
   if (body.contains("units")) {
     Result<Units> units = ParseUnits(body["units"], "/units");
     if (!units) return units.error();
-    spec.length_unit = LengthUnitName(units->length);
-    spec.angle_unit = AngleUnitName(units->angle);
+    spec.length_unit = units->length;
+    spec.angle_unit = units->angle;
   }
   if (body.contains("pairing")) {
     std::string pairing;
@@ -199,7 +197,7 @@ Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
       return *e;
   }
   // Guidance settings (issue 15) ride in the free-form solver options.
-  const LengthUnit unit = *ParseLengthUnit(spec.length_unit);
+  const LengthUnit unit = spec.length_unit;
   Result<GuidanceSettings> guidance = ParseGuidance(body, unit);
   if (!guidance) return guidance.error();
   spec.solver.options_json = OptionsWithGuidance(spec.solver.options_json, *guidance, unit);
@@ -209,7 +207,7 @@ Result<storage::SessionSpec> ParseSessionSpec(const json& body) {
 
 Result<storage::SolverSettings> ParseSolveRequest(const json& body,
                                                   const storage::SolverSettings& defaults,
-                                                  const std::string& length_unit) {
+                                                  LengthUnit length_unit) {
   storage::SolverSettings settings = defaults;
   if (body.is_null()) return settings;
   json solver = body;
@@ -223,46 +221,45 @@ json SessionToJson(const storage::Session& s, const SessionStatus& status) {
   const Diagnostics& d = status.diagnostics;
   json warnings = d.warnings;
   if (status.repairs.count > 0) warnings.push_back(PoseRepairWarning(status.repairs));
-  json doc = {
-      {"id", s.id},
-      {"name", s.spec.name},
-      {"configuration", storage::ConfigurationName(s.spec.configuration)},
-      {"units", {{"length", s.spec.length_unit}, {"angle", s.spec.angle_unit}}},
-      {"pairing", s.spec.intake == storage::Intake::kStream ? std::string_view("stream")
-                                                            : storage::PairingName(s.spec.pairing)},
-      {"solver",
-       {{"method", s.spec.solver.method},
-        {"translation_norm", s.spec.solver.translation_norm},
-        {"refine", s.spec.solver.refine},
-        {"noise",
-         NoiseSpecToJson(SolverNoise(s.spec.solver, LengthUnit::kMetre), LengthUnit::kMetre)}}},
-      {"auto_solve",
-       {{"enabled", s.spec.auto_solve.enabled},
-        {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},
-        {"min_axis_angle_deg", s.spec.auto_solve.min_axis_angle_deg}}},
-      {"constraints", ConstraintsJsonOf(s.spec.solver)},
-      {"frames", FramesToJson(SessionFrames(s))},
-      {"pose_count", status.pose_count},
-      {"excluded_count", status.excluded_count},
-      {"motion_count", d.motion_count},
-      {"usable_motion_count", d.usable_motion_count},
-      {"state", storage::SessionStateName(s.state)},
-      {"state_reason", s.state_reason},
-      {"readiness", {{"ready", d.ready}, {"reason", d.reason}}},
-      {"diagnostics",
-       {{"conditioning", d.conditioning},
-        {"max_axis_angle_deg", d.max_axis_angle_deg},
-        {"translation_rank_sv", d.translation_rank_sv},
-        {"repaired_poses", PoseRepairsJson(status.repairs)},
-        {"warnings", warnings}}},
-      {"latest_solve", status.latest_solve},
-      {"solve_count", s.solve_count},
-      {"revision", s.revision},
-      {"created_at", FormatTime(s.created_at_ms)},
-      {"updated_at", FormatTime(s.updated_at_ms)}};
-  const LengthUnit unit = ParseLengthUnit(s.spec.length_unit).ok()
-                              ? *ParseLengthUnit(s.spec.length_unit)
-                              : LengthUnit::kMetre;
+  json doc = {{"id", s.id},
+              {"name", s.spec.name},
+              {"configuration", ConfigurationName(s.spec.configuration)},
+              {"units",
+               {{"length", LengthUnitName(s.spec.length_unit)},
+                {"angle", AngleUnitName(s.spec.angle_unit)}}},
+              {"pairing", s.spec.intake == storage::Intake::kStream ? std::string("stream")
+                                                                    : PairingName(s.spec.pairing)},
+              {"solver",
+               {{"method", MethodName(s.spec.solver.method)},
+                {"translation_norm", NormName(s.spec.solver.translation_norm)},
+                {"refine", s.spec.solver.refine},
+                {"noise", NoiseSpecToJson(SolverNoise(s.spec.solver, LengthUnit::kMetre),
+                                          LengthUnit::kMetre)}}},
+              {"auto_solve",
+               {{"enabled", s.spec.auto_solve.enabled},
+                {"min_rotation_deg", s.spec.auto_solve.min_rotation_deg},
+                {"min_axis_angle_deg", s.spec.auto_solve.min_axis_angle_deg}}},
+              {"constraints", ConstraintsJsonOf(s.spec.solver)},
+              {"frames", FramesToJson(SessionFrames(s))},
+              {"pose_count", status.pose_count},
+              {"excluded_count", status.excluded_count},
+              {"motion_count", d.motion_count},
+              {"usable_motion_count", d.usable_motion_count},
+              {"state", storage::SessionStateName(s.state)},
+              {"state_reason", s.state_reason},
+              {"readiness", {{"ready", d.ready}, {"reason", d.reason}}},
+              {"diagnostics",
+               {{"conditioning", d.conditioning},
+                {"max_axis_angle_deg", d.max_axis_angle_deg},
+                {"translation_rank_sv", d.translation_rank_sv},
+                {"repaired_poses", PoseRepairsJson(status.repairs)},
+                {"warnings", warnings}}},
+              {"latest_solve", status.latest_solve},
+              {"solve_count", s.solve_count},
+              {"revision", s.revision},
+              {"created_at", FormatTime(s.created_at_ms)},
+              {"updated_at", FormatTime(s.updated_at_ms)}};
+  const LengthUnit unit = s.spec.length_unit;
   doc.update(GuidanceJson(GuidanceFromOptions(s.spec.solver.options_json, unit), unit));
   doc["converged"] = status.converged;
   if (status.converged && s.state == storage::SessionState::kSolved) {
@@ -302,7 +299,7 @@ json PairToJson(const storage::PairRecord& pair) {
 json SolveSummaryJson(const storage::SolveRecord& solve) {
   json summary = {{"number", solve.number},
                   {"trigger", storage::SolveTriggerName(solve.trigger)},
-                  {"method", solve.method},
+                  {"method", MethodName(solve.method)},
                   {"created_at", FormatTime(solve.created_at_ms)},
                   {"read_revision", solve.read_revision},
                   {"stale", solve.stale}};

@@ -25,13 +25,12 @@ Result<storage::SessionSpec> ParseSessionSpec(const nlohmann::json& body);
 // "constraints"?}, with the session's settings as defaults; `length_unit` is the session's.
 Result<storage::SolverSettings> ParseSolveRequest(const nlohmann::json& body,
                                                   const storage::SolverSettings& defaults,
-                                                  const std::string& length_unit = "m");
+                                                  LengthUnit length_unit = LengthUnit::kMetre);
 
 // The constraints kept in `settings` ({} when none), as the client gave them, and as the solver's
 // AxisConstraint (metres) for a session in `length_unit`.
 nlohmann::json ConstraintsJsonOf(const storage::SolverSettings& settings);
-AxisConstraint ConstraintOf(const storage::SolverSettings& settings,
-                            const std::string& length_unit);
+AxisConstraint ConstraintOf(const storage::SolverSettings& settings, LengthUnit length_unit);
 
 // The noise setting kept in SolverSettings::options_json ({"noise": ...}, lengths in the session's
 // unit; "auto" when absent), read in `unit`.

@@ -34,44 +34,23 @@ SolverInput ToSolverInput(const std::vector<storage::PairRecord>& records) {
   return input;
 }
 
-Result<CalibrationOptions> OptionsFor(const storage::Session& session,
-                                      const storage::SolverSettings& settings) {
-  // Stored settings were validated when stored: an unknown value is a damaged or newer database,
-  // said as such, never solved with a default in its place.
-  const Result<Method> method = ParseMethod(settings.method);
-  if (!method)
-    return Error::InvalidInput("", "stored solver method '" + settings.method + "' is unknown");
-  const Result<TranslationNorm> norm = ParseTranslationNorm(settings.translation_norm);
-  if (!norm) {
-    return Error::InvalidInput(
-        "", "stored translation norm '" + settings.translation_norm + "' is unknown");
-  }
-  const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
-  if (!unit) {
-    return Error::InvalidInput("",
-                               "stored length unit '" + session.spec.length_unit + "' is unknown");
-  }
+CalibrationOptions OptionsFor(const storage::Session& session,
+                              const storage::SolverSettings& settings) {
   CalibrationOptions options;
   options.configuration = session.spec.configuration;
   options.pairing = session.spec.pairing;
-  options.method = *method;
-  options.translation_norm = *norm;
+  options.method = settings.method;
+  options.translation_norm = settings.translation_norm;
   options.thresholds.min_rotation_deg = session.spec.auto_solve.min_rotation_deg;
   options.thresholds.min_axis_angle_deg = session.spec.auto_solve.min_axis_angle_deg;
   options.refine = settings.refine;
   options.axis_constraint = ConstraintOf(settings, session.spec.length_unit);
-  ApplyNoiseSpec(SolverNoise(settings, *unit), options.refinement);
+  ApplyNoiseSpec(SolverNoise(settings, session.spec.length_unit), options.refinement);
   return options;
 }
 
 Diagnostics Readiness(const storage::Session& session, const SolverInput& input) {
-  const Result<CalibrationOptions> chosen = OptionsFor(session, session.spec.solver);
-  if (!chosen) {
-    Diagnostics diagnostics;
-    diagnostics.reason = chosen.error().message;
-    return diagnostics;
-  }
-  const CalibrationOptions& options = *chosen;
+  const CalibrationOptions options = OptionsFor(session, session.spec.solver);
   const std::vector<Motion> motions = CalibrationMotions(input.pairs, options);
   const std::vector<Motion> usable = UsableMotions(motions, options.thresholds);
   return DiagnosePairs(input.pairs, usable, static_cast<int>(motions.size()), options.configuration,
@@ -82,14 +61,10 @@ SolveOutcome SolveSession(const storage::Session& session, const SolverInput& in
                           const storage::SolverSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   SolveOutcome outcome;
-  const Result<CalibrationOptions> options = OptionsFor(session, settings);
-  const Result<Calibration> calibration =
-      options ? Calibrate(input.pairs, *options) : Result<Calibration>(options.error());
+  const Result<Calibration> calibration = Calibrate(input.pairs, OptionsFor(session, settings));
   if (calibration) {
-    const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
     outcome.state = SessionState::kSolved;
-    outcome.calibration =
-        CalibrationToJson(*calibration, unit ? *unit : LengthUnit::kMetre, input.ids);
+    outcome.calibration = CalibrationToJson(*calibration, session.spec.length_unit, input.ids);
     AddPoseRepairs(outcome.calibration, input.repairs);
     outcome.calibration["frames"] = FramesToJson(SessionFrames(session));
   } else {
@@ -139,8 +114,8 @@ storage::Status RecordFailure(storage::Store& store, const std::string& id,
 
 std::string OptionsJson(const storage::SolverSettings& chosen) {
   return json{
-      {"method", chosen.method},
-      {"translation_norm", chosen.translation_norm},
+      {"method", MethodName(chosen.method)},
+      {"translation_norm", NormName(chosen.translation_norm)},
       {"refine", chosen.refine},
       {"constraints", ConstraintsJsonOf(chosen)},
       {"noise", NoiseSpecToJson(SolverNoise(chosen, LengthUnit::kMetre), LengthUnit::kMetre)}}

@@ -23,10 +23,10 @@ struct SolverInput {
 };
 SolverInput ToSolverInput(const std::vector<storage::PairRecord>& records);
 
-// The solver's options for a stored session: InvalidInput naming the stored value when one is
-// unknown (never a silent default).
-Result<CalibrationOptions> OptionsFor(const storage::Session& session,
-                                      const storage::SolverSettings& settings);
+// The solver's options for a stored session. (A stored setting the program does not know fails the
+// session's read, storage/records.h: there is none here to default.)
+CalibrationOptions OptionsFor(const storage::Session& session,
+                              const storage::SolverSettings& settings);
 
 // Readiness (docs/conventions.md "When a solve is possible") of the included pairs with the
 // session's thresholds.

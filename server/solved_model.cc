@@ -82,10 +82,7 @@ storage::StoreResult<std::vector<PosePair>> StreamPairs(storage::Store& store,
 }  // namespace
 
 Units SessionUnits(const storage::Session& session) {
-  Units units;
-  if (auto length = ParseLengthUnit(session.spec.length_unit)) units.length = *length;
-  if (auto angle = ParseAngleUnit(session.spec.angle_unit)) units.angle = *angle;
-  return units;
+  return {session.spec.length_unit, session.spec.angle_unit};
 }
 
 double SessionMetresPer(const storage::Session& session) {

@@ -72,15 +72,13 @@ SolveOutcome SolveStreamSession(const storage::SessionStreams& streams,
   SolveOutcome outcome;
   const std::vector<TimedPose> robot = ToTimedPoses(streams.robot);
   const std::vector<TimedPose> camera = ToTimedPoses(streams.camera);
-  Result<CalibrationOptions> options = OptionsFor(session, settings);
-  if (options) options->pairing = Pairing::kAll;
+  CalibrationOptions options = OptionsFor(session, settings);
+  options.pairing = Pairing::kAll;
   const Result<StreamCalibration> solved =
-      options ? CalibrateStream(robot, camera, StreamOptionsOf(session), *options)
-              : Result<StreamCalibration>(options.error());
+      CalibrateStream(robot, camera, StreamOptionsOf(session), options);
   if (solved) {
-    const Result<LengthUnit> unit = ParseLengthUnit(session.spec.length_unit);
     outcome.state = SessionState::kSolved;
-    outcome.calibration = CalibrationToJson(solved->calibration, unit ? *unit : LengthUnit::kMetre,
+    outcome.calibration = CalibrationToJson(solved->calibration, session.spec.length_unit,
                                             StreamSampleIds(*solved, camera.size()));
     outcome.calibration["frames"] = FramesToJson(SessionFrames(session));
     AddStreamResult(outcome.calibration, *solved);

@@ -246,8 +246,9 @@ StoreResult<SolveRecord> PgStore::AddSolve(const std::string& session_id, const 
         INSERT INTO solves (session_seq, number, solve_trigger, method, options, calibration,
           created_at_ms, read_revision, stale) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9))sql",
                    session->seq, record.number, std::string(SolveTriggerName(record.trigger)),
-                   record.method, record.options_json, record.calibration_json,
-                   record.created_at_ms, record.read_revision, record.stale);
+                   std::string(kMethodNames.Name(record.method)), record.options_json,
+                   record.calibration_json, record.created_at_ms, record.read_revision,
+                   record.stale);
     tx.exec_params("UPDATE sessions SET solve_count = $1 WHERE seq = $2", record.number,
                    session->seq);
     if (record.stale) {

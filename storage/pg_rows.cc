@@ -9,14 +9,7 @@
 namespace handeye::storage {
 namespace {
 
-template <typename Enum>
-Enum ParseOrThrow(std::optional<Enum> (*parse)(std::string_view), const pqxx::field& field,
-                  const char* column) {
-  const std::string text = field.as<std::string>();
-  const std::optional<Enum> value = parse(text);
-  if (!value) throw CorruptRow(std::string("unknown ") + column + " '" + text + "'");
-  return *value;
-}
+std::string Text(const pqxx::field& field) { return field.as<std::string>(); }
 
 }  // namespace
 
@@ -37,25 +30,26 @@ Session ReadPgSession(const pqxx::row& row) {
   Session s;
   s.id = row[0].as<std::string>();
   s.spec.name = row[1].as<std::string>();
-  s.spec.configuration = ParseOrThrow(&ParseConfiguration, row[2], "configuration");
-  s.spec.length_unit = row[3].as<std::string>();
-  s.spec.angle_unit = row[4].as<std::string>();
-  s.spec.pairing = ParseOrThrow(&ParsePairing, row[5], "pairing");
-  s.spec.solver.method = row[6].as<std::string>();
-  s.spec.solver.translation_norm = row[7].as<std::string>();
+  s.spec.configuration = StoredEnum(kConfigurationNames, Text(row[2]), "configuration");
+  s.spec.length_unit = StoredEnum(kLengthUnitNames, Text(row[3]), "length_unit");
+  s.spec.angle_unit = StoredEnum(kAngleUnitNames, Text(row[4]), "angle_unit");
+  s.spec.pairing = StoredEnum(kPairingNames, Text(row[5]), "pairing");
+  s.spec.solver.method = StoredEnum(kMethodNames, Text(row[6]), "solver_method");
+  s.spec.solver.translation_norm =
+      StoredEnum(kTranslationNormNames, Text(row[7]), "solver_translation_norm");
   s.spec.solver.refine = row[8].as<bool>();
   s.spec.solver.options_json = row[9].as<std::string>();
   s.spec.auto_solve.enabled = row[10].as<bool>();
   s.spec.auto_solve.min_rotation_deg = row[11].as<double>();
   s.spec.auto_solve.min_axis_angle_deg = row[12].as<double>();
-  s.state = ParseOrThrow(&ParseSessionState, row[13], "state");
+  s.state = StoredEnum(&ParseSessionState, Text(row[13]), "state");
   s.state_reason = row[14].as<std::string>();
   s.pair_count = row[15].as<std::int64_t>();
   s.solve_count = row[16].as<std::int64_t>();
   s.created_at_ms = row[17].as<std::int64_t>();
   s.updated_at_ms = row[18].as<std::int64_t>();
   s.revision = row[19].as<std::int64_t>();
-  s.spec.intake = ParseOrThrow(&ParseIntake, row[20], "intake");
+  s.spec.intake = StoredEnum(&ParseIntake, Text(row[20]), "intake");
   s.robot_sample_count = row[21].as<std::int64_t>();
   s.camera_sample_count = row[22].as<std::int64_t>();
   return s;
@@ -86,8 +80,8 @@ StreamSampleRecord ReadPgStreamSample(const pqxx::row& row) {
 SolveRecord ReadPgSolve(const pqxx::row& row) {
   SolveRecord s;
   s.number = row[0].as<std::int64_t>();
-  s.trigger = ParseOrThrow(&ParseSolveTrigger, row[1], "solve trigger");
-  s.method = row[2].as<std::string>();
+  s.trigger = StoredEnum(&ParseSolveTrigger, Text(row[1]), "solve_trigger");
+  s.method = StoredEnum(kMethodNames, Text(row[2]), "method");
   s.options_json = row[3].as<std::string>();
   s.calibration_json = row[4].as<std::string>();
   s.created_at_ms = row[5].as<std::int64_t>();

@@ -80,9 +80,13 @@ StoreResult<Session> PgStore::CreateSession(const SessionSpec& spec) {
     const std::int64_t now = NowMs();
     for (;;) {  // a taken id (80 random bits: practically never) is drawn again
       const pqxx::result inserted = tx.exec_params(
-          kSql, NewSessionId(), spec.name, std::string(ConfigurationName(spec.configuration)),
-          spec.length_unit, spec.angle_unit, std::string(PairingName(spec.pairing)),
-          spec.solver.method, spec.solver.translation_norm, spec.solver.refine,
+          kSql, NewSessionId(), spec.name,
+          std::string(kConfigurationNames.Name(spec.configuration)),
+          std::string(kLengthUnitNames.Name(spec.length_unit)),
+          std::string(kAngleUnitNames.Name(spec.angle_unit)),
+          std::string(kPairingNames.Name(spec.pairing)),
+          std::string(kMethodNames.Name(spec.solver.method)),
+          std::string(kTranslationNormNames.Name(spec.solver.translation_norm)), spec.solver.refine,
           spec.solver.options_json, spec.auto_solve.enabled, spec.auto_solve.min_rotation_deg,
           spec.auto_solve.min_axis_angle_deg, now, std::string(IntakeName(spec.intake)));
       if (!inserted.empty()) return ReadPgSession(inserted[0]);

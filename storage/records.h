@@ -6,7 +6,9 @@
 //   converted from the client's units by the API layer before they reach the store.
 // - JSON text (`_json`) is produced and parsed by the API layer; the store checks only that it is
 //   well-formed JSON and keeps it byte for byte.
-// - Units are the API's spellings: length "m"|"mm", angle "rad"|"deg".
+// - Settings are enums here; the database keeps them as text, spelled as the API spells them
+//   (solver/setting_names.h and the tables in records.cc). A stored name the program does not know
+//   makes the read fail with kCorrupt naming the column and the value.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +18,9 @@
 #include <vector>
 
 #include "solver/geometry.h"
+#include "solver/hand_eye.h"
 #include "solver/motions.h"
+#include "solver/units.h"
 
 namespace handeye::storage {
 
@@ -39,10 +43,6 @@ std::string_view SessionStateName(SessionState state);  // "collecting", ...
 std::optional<SessionState> ParseSessionState(std::string_view name);
 std::string_view SolveTriggerName(SolveTrigger trigger);  // "auto" | "manual"
 std::optional<SolveTrigger> ParseSolveTrigger(std::string_view name);
-std::string_view ConfigurationName(Configuration configuration);  // "eye_in_hand" | "eye_to_hand"
-std::optional<Configuration> ParseConfiguration(std::string_view name);
-std::string_view PairingName(Pairing pairing);  // "all" | "consecutive"
-std::optional<Pairing> ParsePairing(std::string_view name);
 
 // What a session takes (issue 16): pose pairs, or two unsynchronised streams of timed samples
 // (the API's `"pairing": "stream"`), time-aligned by the solve.
@@ -55,11 +55,10 @@ enum class StreamKind { kRobot, kCamera };
 std::string_view StreamKindName(StreamKind kind);  // "robot" | "camera"
 std::optional<StreamKind> ParseStreamKind(std::string_view name);
 
-// The session's default solver choice (schema SolverSettings in api/openapi.yaml), as the API
-// spells it.
+// The session's default solver choice (schema SolverSettings in api/openapi.yaml).
 struct SolverSettings {
-  std::string method = "idq";             // "idq" | "cdq" | "tsai" | "park"
-  std::string translation_norm = "linf";  // "linf" | "l2"
+  Method method = Method::kIdq;
+  TranslationNorm translation_norm = TranslationNorm::kLinf;
   bool refine = true;               // maximum-likelihood refinement after the closed form (issue 5)
   std::string options_json = "{}";  // free-form further options, a JSON object (schema v2)
 };
@@ -76,8 +75,8 @@ struct AutoSolveSettings {
 struct SessionSpec {
   std::string name;
   Configuration configuration = Configuration::kEyeInHand;
-  std::string length_unit = "m";
-  std::string angle_unit = "rad";
+  LengthUnit length_unit = LengthUnit::kMetre;  // of the poses as the client sends and reads them
+  AngleUnit angle_unit = AngleUnit::kRadian;
   Pairing pairing = Pairing::kAll;  // stream sessions form all pairs of the samples they use
   Intake intake = Intake::kPairs;
   SolverSettings solver;
@@ -177,7 +176,7 @@ struct SessionStreams {
 // A solve to record; the store assigns its number and time.
 struct NewSolve {
   SolveTrigger trigger = SolveTrigger::kManual;
-  std::string method;               // "idq", ...
+  Method method = Method::kIdq;
   std::string options_json = "{}";  // the options the solve ran with, a JSON object
   std::string calibration_json;     // schema Calibration in api/openapi.yaml
   // When set, the session's state and reason are updated in the same transaction (unless the
@@ -192,7 +191,7 @@ struct NewSolve {
 struct SolveRecord {
   std::int64_t number = 0;  // 1-based within the session, in the order solves were stored
   SolveTrigger trigger = SolveTrigger::kManual;
-  std::string method;
+  Method method = Method::kIdq;
   std::string options_json;
   std::string calibration_json;
   std::int64_t created_at_ms = 0;

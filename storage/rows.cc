@@ -19,20 +19,16 @@ static_assert(std::endian::native == std::endian::little,
               "pose blobs are little-endian doubles; add byte swapping for this platform");
 constexpr int kPoseBytes = 16 * static_cast<int>(sizeof(double));
 
-template <typename Enum>
-Enum ParseOrThrow(std::optional<Enum> (*parse)(std::string_view), const std::string& text,
-                  const char* column) {
-  const std::optional<Enum> value = parse(text);
-  if (!value) throw CorruptRow(std::string("unknown ") + column + " '" + text + "'");
-  return *value;
-}
-
 std::optional<std::string> OptionalText(const SQLite::Column& column) {
   if (column.isNull()) return std::nullopt;
   return column.getString();
 }
 
 }  // namespace
+
+void ThrowUnknownName(const char* column, const std::string& text) {
+  throw CorruptRow(std::string("column ") + column + " holds unknown value '" + text + "'");
+}
 
 std::string EncodePose(const Pose& T) {
   std::array<double, 16> rows;
@@ -77,25 +73,26 @@ Session ReadSession(const SQLite::Statement& row) {
   s.id = row.getColumn(0).getString();
   s.spec.name = row.getColumn(1).getString();
   s.spec.configuration =
-      ParseOrThrow(&ParseConfiguration, row.getColumn(2).getString(), "configuration");
-  s.spec.length_unit = row.getColumn(3).getString();
-  s.spec.angle_unit = row.getColumn(4).getString();
-  s.spec.pairing = ParseOrThrow(&ParsePairing, row.getColumn(5).getString(), "pairing");
-  s.spec.solver.method = row.getColumn(6).getString();
-  s.spec.solver.translation_norm = row.getColumn(7).getString();
+      StoredEnum(kConfigurationNames, row.getColumn(2).getString(), "configuration");
+  s.spec.length_unit = StoredEnum(kLengthUnitNames, row.getColumn(3).getString(), "length_unit");
+  s.spec.angle_unit = StoredEnum(kAngleUnitNames, row.getColumn(4).getString(), "angle_unit");
+  s.spec.pairing = StoredEnum(kPairingNames, row.getColumn(5).getString(), "pairing");
+  s.spec.solver.method = StoredEnum(kMethodNames, row.getColumn(6).getString(), "solver_method");
+  s.spec.solver.translation_norm =
+      StoredEnum(kTranslationNormNames, row.getColumn(7).getString(), "solver_translation_norm");
   s.spec.solver.refine = row.getColumn(8).getInt() != 0;
   s.spec.solver.options_json = row.getColumn(9).getString();
   s.spec.auto_solve.enabled = row.getColumn(10).getInt() != 0;
   s.spec.auto_solve.min_rotation_deg = row.getColumn(11).getDouble();
   s.spec.auto_solve.min_axis_angle_deg = row.getColumn(12).getDouble();
-  s.state = ParseOrThrow(&ParseSessionState, row.getColumn(13).getString(), "state");
+  s.state = StoredEnum(&ParseSessionState, row.getColumn(13).getString(), "state");
   s.state_reason = row.getColumn(14).getString();
   s.pair_count = row.getColumn(15).getInt64();
   s.solve_count = row.getColumn(16).getInt64();
   s.created_at_ms = row.getColumn(17).getInt64();
   s.updated_at_ms = row.getColumn(18).getInt64();
   s.revision = row.getColumn(19).getInt64();
-  s.spec.intake = ParseOrThrow(&ParseIntake, row.getColumn(20).getString(), "intake");
+  s.spec.intake = StoredEnum(&ParseIntake, row.getColumn(20).getString(), "intake");
   s.robot_sample_count = row.getColumn(21).getInt64();
   s.camera_sample_count = row.getColumn(22).getInt64();
   return s;
@@ -129,8 +126,8 @@ StreamSampleRecord ReadStreamSample(const SQLite::Statement& row) {
 SolveRecord ReadSolve(const SQLite::Statement& row) {
   SolveRecord s;
   s.number = row.getColumn(0).getInt64();
-  s.trigger = ParseOrThrow(&ParseSolveTrigger, row.getColumn(1).getString(), "solve trigger");
-  s.method = row.getColumn(2).getString();
+  s.trigger = StoredEnum(&ParseSolveTrigger, row.getColumn(1).getString(), "solve_trigger");
+  s.method = StoredEnum(kMethodNames, row.getColumn(2).getString(), "method");
   s.options_json = row.getColumn(3).getString();
   s.calibration_json = row.getColumn(4).getString();
   s.created_at_ms = row.getColumn(5).getInt64();

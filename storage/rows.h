@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "solver/setting_names.h"
 #include "storage/records.h"
 
 namespace SQLite {
@@ -19,6 +20,25 @@ class Connection;
 // A pose as 16 little-endian doubles, the 4x4 matrix row by row (128 bytes).
 std::string EncodePose(const Pose& T);
 Pose DecodePose(const void* data, int size);
+
+// The enumerator named `text`, read from column `column` (both engines' row decoding), through
+// `find` (a Parse* function of records.h) or a table of solver/setting_names.h. A name the program
+// does not know (a damaged or newer database) throws CorruptRow naming the column and the value:
+// never a default in its place.
+[[noreturn]] void ThrowUnknownName(const char* column, const std::string& text);
+template <typename Enum>
+Enum StoredEnum(std::optional<Enum> (*find)(std::string_view), const std::string& text,
+                const char* column) {
+  const std::optional<Enum> value = find(text);
+  if (!value) ThrowUnknownName(column, text);
+  return *value;
+}
+template <typename Enum, std::size_t N>
+Enum StoredEnum(const NameTable<Enum, N>& names, const std::string& text, const char* column) {
+  const std::optional<Enum> value = names.Find(text);
+  if (!value) ThrowUnknownName(column, text);
+  return *value;
+}
 
 // Column lists for SELECTs whose rows the Read* functions below decode, in this order.
 extern const char* const kSessionColumns;  // from `sessions`

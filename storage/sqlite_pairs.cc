@@ -236,7 +236,7 @@ StoreResult<SolveRecord> SqliteStore::AddSolve(const std::string& session_id,
     insert->bind(1, session->seq);
     insert->bind(2, record.number);
     insert->bind(3, std::string(SolveTriggerName(record.trigger)));
-    insert->bindNoCopy(4, record.method);
+    insert->bind(4, std::string(kMethodNames.Name(record.method)));
     insert->bindNoCopy(5, record.options_json);
     insert->bindNoCopy(6, record.calibration_json);
     insert->bind(7, record.created_at_ms);

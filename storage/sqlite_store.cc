@@ -253,12 +253,12 @@ StoreResult<Session> SqliteStore::CreateSession(const SessionSpec& spec) {
     int column = 0;
     insert->bind(++column, id);
     insert->bind(++column, spec.name);
-    insert->bind(++column, std::string(ConfigurationName(spec.configuration)));
-    insert->bind(++column, spec.length_unit);
-    insert->bind(++column, spec.angle_unit);
-    insert->bind(++column, std::string(PairingName(spec.pairing)));
-    insert->bind(++column, spec.solver.method);
-    insert->bind(++column, spec.solver.translation_norm);
+    insert->bind(++column, std::string(kConfigurationNames.Name(spec.configuration)));
+    insert->bind(++column, std::string(kLengthUnitNames.Name(spec.length_unit)));
+    insert->bind(++column, std::string(kAngleUnitNames.Name(spec.angle_unit)));
+    insert->bind(++column, std::string(kPairingNames.Name(spec.pairing)));
+    insert->bind(++column, std::string(kMethodNames.Name(spec.solver.method)));
+    insert->bind(++column, std::string(kTranslationNormNames.Name(spec.solver.translation_norm)));
     insert->bind(++column, spec.solver.refine ? 1 : 0);
     insert->bind(++column, spec.solver.options_json);
     insert->bind(++column, spec.auto_solve.enabled ? 1 : 0);

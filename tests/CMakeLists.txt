@@ -90,7 +90,7 @@ if(HANDEYE_OPENCV_CORE_INCLUDE AND HANDEYE_OPENCV_CORE_LIBRARY)
   target_include_directories(opencv_filestorage_test SYSTEM PRIVATE
                              ${HANDEYE_OPENCV_CORE_INCLUDE})
 endif()
-handeye_add_test(storage_test storage_test.cc LIBS handeye_storage)
+handeye_add_test(storage_test storage_test.cc LIBS handeye_storage SQLite::SQLite3)
 handeye_add_test(storage_streams_test storage_streams_test.cc LIBS handeye_storage)
 # The PostgreSQL store alone (tests/postgres_fixture.h starts a server per binary; skipped where
 # PostgreSQL is not installed). storage_test and storage_streams_test run on both engines.
@@ -172,7 +172,7 @@ add_test(NAME doc_references_test
          COMMAND ${PROJECT_SOURCE_DIR}/deploy/check-doc-refs.sh ${PROJECT_SOURCE_DIR})
 
 # SolveAndRecord (server/session_solver.h) on a real store, without HTTP.
-handeye_add_test(session_solver_test session_solver_test.cc LIBS handeye_server)
+handeye_add_test(session_solver_test session_solver_test.cc LIBS handeye_server SQLite::SQLite3)
 handeye_add_test(status_cache_test status_cache_test.cc LIBS handeye_server)
 handeye_add_test(config_keys_test config_keys_test.cc LIBS handeye_server CLI11::CLI11)
 # `handeye solve --format ...` read back by PyYAML and xml.etree and compared with the JSON X to

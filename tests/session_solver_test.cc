@@ -56,21 +56,21 @@ TEST(SolveAndRecord, ASolveThatCannotBeStoredLeavesTheSessionFailedWithTheReason
   EXPECT_EQ(store->LatestSolve(id).value(), std::nullopt);
 }
 
-// Issue 19 item 3: a stored setting the program does not know (a damaged or newer database) is a
-// failed solve that names it, never a solve with a default in its place (it used to be IDQ).
+// Issue 19 item 3: a stored setting the program does not know (a damaged or newer database) fails
+// the solve with the store's kCorrupt naming it, never a solve with a default in its place (it
+// used to be IDQ).
 TEST(SolveAndRecord, AnUnknownStoredMethodFailsNamingIt) {
   TempDir dir;
   const std::string path = dir.File("unknown.db");
   const std::string id = FillSession(path, 8);
+  storage::testing::RawSqliteExec(path, "UPDATE sessions SET solver_method = 'newton'");
   std::unique_ptr<storage::Store> store = MustOpen(path);
-  storage::SolverSettings settings = store->GetSession(id)->spec.solver;
-  settings.method = "newton";
-  const auto outcome = SolveAndRecord(*store, id, storage::SolveTrigger::kManual, settings);
-  ASSERT_TRUE(outcome.ok()) << outcome.status().ToString();
-  EXPECT_EQ(outcome->state, SessionState::kFailed);
-  EXPECT_NE(outcome->reason.find("stored solver method 'newton' is unknown"), std::string::npos)
-      << outcome->reason;
-  EXPECT_EQ(store->GetSession(id)->state, SessionState::kFailed);
+  const auto outcome = SolveAndRecord(*store, id, storage::SolveTrigger::kManual, std::nullopt);
+  ASSERT_FALSE(outcome.ok());
+  EXPECT_TRUE(outcome.status().IsCorrupt()) << outcome.status().ToString();
+  EXPECT_NE(outcome.status().message().find("column solver_method holds unknown value 'newton'"),
+            std::string::npos)
+      << outcome.status().ToString();
   EXPECT_EQ(store->LatestSolve(id).value(), std::nullopt);
 }
 

@@ -158,7 +158,7 @@ TEST_F(SessionLimit, ConcurrentWritersNeverPassTheLimit) {
 // A solve records the revision it read; pairs changed since make it stale.
 NewSolve SolveAt(std::int64_t read_revision, const std::string& calibration) {
   NewSolve solve;
-  solve.method = "idq";
+  solve.method = Method::kIdq;
   solve.calibration_json = calibration;
   solve.new_state = SessionState::kSolved;
   solve.read_revision = read_revision;

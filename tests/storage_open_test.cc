@@ -19,17 +19,6 @@
 namespace handeye::storage::testing {
 namespace {
 
-// Runs SQL on a raw sqlite3 connection, outside the store.
-void RawExec(const std::string& path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-  char* error = nullptr;
-  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error);
-  EXPECT_EQ(rc, SQLITE_OK) << (error ? error : "");
-  sqlite3_free(error);
-  sqlite3_close(db);
-}
-
 int RawUserVersion(const std::string& path) {
   sqlite3* db = nullptr;
   sqlite3_open(path.c_str(), &db);
@@ -45,7 +34,7 @@ int RawUserVersion(const std::string& path) {
 TEST(Migrations, FromVersion1KeepsTheDataAndAddsSolverOptions) {
   TempDir dir;
   const std::string path = dir.File("v1.db");
-  RawExec(path, std::string(MigrationSql(1)) + R"sql(
+  RawSqliteExec(path, std::string(MigrationSql(1)) + R"sql(
       PRAGMA user_version = 1;
       INSERT INTO sessions (id, name, configuration, length_unit, angle_unit, pairing,
         solver_method, solver_translation_norm, solver_refine, auto_solve_enabled,
@@ -60,7 +49,7 @@ TEST(Migrations, FromVersion1KeepsTheDataAndAddsSolverOptions) {
   const StoreResult<Session> session = store->GetSession("oldsession000001");
   ASSERT_OK(session);
   EXPECT_EQ(session->spec.name, "from v1");
-  EXPECT_EQ(session->spec.length_unit, "mm");
+  EXPECT_EQ(session->spec.length_unit, LengthUnit::kMillimetre);
   EXPECT_EQ(session->spec.solver.options_json, "{}");
   ASSERT_OK(store->AppendPairs("oldsession000001", SampleBatch(0, 2, "p")));
   store.reset();
@@ -73,7 +62,7 @@ TEST(Migrations, FromVersion1KeepsTheDataAndAddsSolverOptions) {
 TEST(Migrations, ANewerSchemaIsRefused) {
   TempDir dir;
   const std::string path = dir.File("future.db");
-  RawExec(path, "PRAGMA user_version = 99;");
+  RawSqliteExec(path, "PRAGMA user_version = 99;");
   const Status status = OpenSqliteStore(path).status();
   EXPECT_TRUE(status.IsInvalid()) << status.ToString();
   EXPECT_NE(status.message().find("99"), std::string::npos);

@@ -110,7 +110,7 @@ TEST_F(PostgresStoreTest, AStaleSolveIsDetectedAcrossStores) {
   ASSERT_OK(a->AppendPairs(id, SampleBatch(0, 3, "p")));
   const std::int64_t read_at = a->GetSessionPairs(id)->session.revision;
   ASSERT_OK(b->AppendPairs(id, SampleBatch(3, 1, "q")));  // another daemon, meanwhile
-  NewSolve solve{SolveTrigger::kAuto, "idq", "{}", "{}", SessionState::kSolved, "", read_at};
+  NewSolve solve{SolveTrigger::kAuto, Method::kIdq, "{}", "{}", SessionState::kSolved, "", read_at};
   const StoreResult<SolveRecord> stored = a->AddSolve(id, solve);
   ASSERT_OK(stored);
   EXPECT_TRUE(stored->stale);

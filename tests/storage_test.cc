@@ -36,13 +36,31 @@ INSTANTIATE_TEST_SUITE_P(Engines, Sessions, kEngines, EngineName());
 INSTANTIATE_TEST_SUITE_P(Engines, Pairs, kEngines, EngineName());
 INSTANTIATE_TEST_SUITE_P(Engines, Solves, kEngines, EngineName());
 
+// The settings' enums as the store keeps them (text, solver/setting_names.h).
+class StoredNames : public StoreTest {
+ protected:
+  // Writes `value` into `table`.`column` of the rows matching `where`, as a damaged database or a
+  // newer version's wider schema could hold it: the column's CHECK of allowed names (where it has
+  // one) set aside.
+  void WriteRaw(const std::string& table, const std::string& column, const std::string& value,
+                const std::string& where) {
+    const std::string update =
+        "UPDATE " + table + " SET " + column + " = '" + value + "' WHERE " + where + ";";
+    database_.RawSql(GetParam() == Engine::kSqlite
+                         ? "PRAGMA ignore_check_constraints = ON; " + update
+                         : "ALTER TABLE " + table + " DROP CONSTRAINT IF EXISTS " + table + "_" +
+                               column + "_check; " + update);
+  }
+};
+INSTANTIATE_TEST_SUITE_P(Engines, StoredNames, kEngines, EngineName());
+
 TEST_P(Sessions, CreateAndRead) {
   SessionSpec spec = SampleSpec("bench cell");
   spec.configuration = Configuration::kEyeToHand;
-  spec.length_unit = "mm";
-  spec.angle_unit = "deg";
+  spec.length_unit = LengthUnit::kMillimetre;
+  spec.angle_unit = AngleUnit::kDegree;
   spec.pairing = Pairing::kConsecutive;
-  spec.solver = {"cdq", "l2", true, R"({"max_iterations": 20})"};
+  spec.solver = {Method::kCdq, TranslationNorm::kL2, true, R"({"max_iterations": 20})"};
   spec.auto_solve = {false, 7.5, 12.0};
   const StoreResult<Session> created = store_->CreateSession(spec);
   ASSERT_OK(created);
@@ -56,11 +74,11 @@ TEST_P(Sessions, CreateAndRead) {
   const Session read = Get(created->id);
   EXPECT_EQ(read.spec.name, "bench cell");
   EXPECT_EQ(read.spec.configuration, Configuration::kEyeToHand);
-  EXPECT_EQ(read.spec.length_unit, "mm");
-  EXPECT_EQ(read.spec.angle_unit, "deg");
+  EXPECT_EQ(read.spec.length_unit, LengthUnit::kMillimetre);
+  EXPECT_EQ(read.spec.angle_unit, AngleUnit::kDegree);
   EXPECT_EQ(read.spec.pairing, Pairing::kConsecutive);
-  EXPECT_EQ(read.spec.solver.method, "cdq");
-  EXPECT_EQ(read.spec.solver.translation_norm, "l2");
+  EXPECT_EQ(read.spec.solver.method, Method::kCdq);
+  EXPECT_EQ(read.spec.solver.translation_norm, TranslationNorm::kL2);
   EXPECT_TRUE(read.spec.solver.refine);
   EXPECT_EQ(read.spec.solver.options_json, R"({"max_iterations": 20})");
   EXPECT_FALSE(read.spec.auto_solve.enabled);
@@ -78,9 +96,6 @@ TEST_P(Sessions, IdsAreUnique) {
 
 TEST_P(Sessions, InvalidSpecIsRejected) {
   SessionSpec spec = SampleSpec();
-  spec.length_unit = "furlong";
-  EXPECT_TRUE(store_->CreateSession(spec).status().IsInvalid());
-  spec = SampleSpec();
   spec.solver.options_json = "[1, 2";
   EXPECT_TRUE(store_->CreateSession(spec).status().IsInvalid());
 }
@@ -107,7 +122,7 @@ TEST_P(Sessions, DeleteRemovesSessionPairsAndSolves) {
   const std::string kept = NewSessionId();
   ASSERT_OK(store_->AppendPairs(doomed, SampleBatch(0, 3, "p")));
   ASSERT_OK(store_->AppendPairs(kept, SampleBatch(0, 2, "p")));
-  ASSERT_OK(store_->AddSolve(doomed, {SolveTrigger::kAuto, "idq", "{}", "{}", {}, "", {}}));
+  ASSERT_OK(store_->AddSolve(doomed, {SolveTrigger::kAuto, Method::kIdq, "{}", "{}", {}, "", {}}));
   ASSERT_OK(store_->DeleteSession(doomed));
   EXPECT_TRUE(store_->GetSession(doomed).status().IsNotFound());
   EXPECT_TRUE(store_->GetPairs(doomed).status().IsNotFound());
@@ -293,7 +308,7 @@ TEST_P(Solves, HistoryIsNumberedAndListedNewestFirst) {
   EXPECT_EQ(store_->LatestSolve(id).value(), std::nullopt);
   for (int n = 1; n <= 5; ++n) {
     NewSolve solve{n % 2 ? SolveTrigger::kAuto : SolveTrigger::kManual,
-                   n < 3 ? "idq" : "cdq",
+                   n < 3 ? Method::kIdq : Method::kCdq,
                    R"({"refine": false})",
                    R"({"pose_count": )" + std::to_string(n) + "}",
                    {},
@@ -305,7 +320,7 @@ TEST_P(Solves, HistoryIsNumberedAndListedNewestFirst) {
   }
   const SolveRecord second = store_->GetSolve(id, 2).value();
   EXPECT_EQ(second.trigger, SolveTrigger::kManual);
-  EXPECT_EQ(second.method, "idq");
+  EXPECT_EQ(second.method, Method::kIdq);
   EXPECT_EQ(second.options_json, R"({"refine": false})");
   EXPECT_EQ(second.calibration_json, R"({"pose_count": 2})");
   EXPECT_TRUE(store_->GetSolve(id, 6).status().IsNotFound());
@@ -325,17 +340,88 @@ TEST_P(Solves, HistoryIsNumberedAndListedNewestFirst) {
 
 TEST_P(Solves, ASolveCarriesItsStateChangeInTheSameTransaction) {
   const std::string id = NewSessionId();
-  NewSolve solve{SolveTrigger::kAuto, "idq", "{}", "{}", SessionState::kSolved, "rms 0.1 deg", {}};
+  NewSolve solve{SolveTrigger::kAuto,   Method::kIdq,  "{}", "{}",
+                 SessionState::kSolved, "rms 0.1 deg", {}};
   ASSERT_OK(store_->AddSolve(id, solve));
   const Session session = Get(id);
   EXPECT_EQ(session.state, SessionState::kSolved);
   EXPECT_EQ(session.state_reason, "rms 0.1 deg");
   EXPECT_EQ(session.revision, 2);
   // A calibration that is not JSON is refused, and takes the state change down with it.
-  solve = {SolveTrigger::kAuto, "idq", "{}", "{not json", SessionState::kFailed, "x", {}};
+  solve = {SolveTrigger::kAuto, Method::kIdq, "{}", "{not json", SessionState::kFailed, "x", {}};
   EXPECT_TRUE(store_->AddSolve(id, solve).status().IsInvalid());
   EXPECT_EQ(Get(id).state, SessionState::kSolved);
   EXPECT_EQ(Get(id).solve_count, 1);
+}
+
+TEST_P(StoredNames, EverySettingComesBackAsItself) {
+  int i = 0;
+  for (Method method : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
+    for (TranslationNorm norm : {TranslationNorm::kLinf, TranslationNorm::kL2}) {
+      for (LengthUnit length : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
+        for (AngleUnit angle : {AngleUnit::kRadian, AngleUnit::kDegree}) {
+          SessionSpec spec = SampleSpec("settings " + std::to_string(i));
+          spec.configuration = i % 2 ? Configuration::kEyeToHand : Configuration::kEyeInHand;
+          spec.pairing = i / 2 % 2 ? Pairing::kConsecutive : Pairing::kAll;
+          spec.intake = i / 4 % 2 ? Intake::kStream : Intake::kPairs;
+          spec.solver.method = method;
+          spec.solver.translation_norm = norm;
+          spec.length_unit = length;
+          spec.angle_unit = angle;
+          const StoreResult<Session> created = store_->CreateSession(spec);
+          ASSERT_OK(created);
+          const Session read = Get(created->id);
+          SCOPED_TRACE(spec.name);
+          EXPECT_EQ(read.spec.solver.method, method);
+          EXPECT_EQ(read.spec.solver.translation_norm, norm);
+          EXPECT_EQ(read.spec.length_unit, length);
+          EXPECT_EQ(read.spec.angle_unit, angle);
+          EXPECT_EQ(read.spec.configuration, spec.configuration);
+          EXPECT_EQ(read.spec.pairing, spec.pairing);
+          EXPECT_EQ(read.spec.intake, spec.intake);
+          ++i;
+        }
+      }
+    }
+    const std::string id = NewSessionId();
+    ASSERT_OK(store_->AddSolve(id, {SolveTrigger::kManual, method, "{}", "{}", {}, "", {}}));
+    EXPECT_EQ(store_->LatestSolve(id).value()->method, method);
+  }
+}
+
+// Issue 19 item 3: a stored name the program does not know (a damaged database, or one a newer
+// version wrote) fails the read with kCorrupt naming the column and the value; never a default
+// in its place (an unknown method used to be read as it was, and solved as IDQ).
+TEST_P(StoredNames, AnUnknownStoredNameFailsTheReadNamingTheColumnAndTheValue) {
+  struct Case {
+    const char* column;
+    const char* value;
+  };
+  for (const Case& c : {Case{"solver_method", "newton"}, Case{"solver_translation_norm", "l1"},
+                        Case{"length_unit", "furlong"}, Case{"angle_unit", "grad"},
+                        Case{"configuration", "eye_on_hand"}, Case{"pairing", "random"},
+                        Case{"intake", "trickle"}, Case{"state", "asleep"}}) {
+    SCOPED_TRACE(c.column);
+    const std::string id = NewSessionId();
+    WriteRaw("sessions", c.column, c.value, "id = '" + id + "'");
+    const Status status = store_->GetSession(id).status();
+    EXPECT_TRUE(status.IsCorrupt()) << status.ToString();
+    EXPECT_NE(status.message().find(std::string("column ") + c.column), std::string::npos)
+        << status.ToString();
+    EXPECT_NE(status.message().find(std::string("'") + c.value + "'"), std::string::npos)
+        << status.ToString();
+    EXPECT_TRUE(store_->GetSessionPairs(id).status().IsCorrupt());
+  }
+}
+
+TEST_P(StoredNames, AnUnknownStoredSolveMethodFailsTheRead) {
+  const std::string id = NewSessionId();
+  ASSERT_OK(store_->AddSolve(id, {SolveTrigger::kAuto, Method::kCdq, "{}", "{}", {}, "", {}}));
+  WriteRaw("solves", "method", "newton", "number = 1");
+  const Status status = store_->LatestSolve(id).status();
+  EXPECT_TRUE(status.IsCorrupt()) << status.ToString();
+  EXPECT_NE(status.message().find("column method holds unknown value 'newton'"), std::string::npos)
+      << status.ToString();
 }
 
 TEST(Names, RoundTrip) {

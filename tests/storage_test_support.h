@@ -4,6 +4,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -40,6 +41,18 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// Runs `sql` on the SQLite file at `path` on a raw sqlite3 connection, outside the store (a binary
+// that calls it links SQLite::SQLite3).
+inline void RawSqliteExec(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* error = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error);
+  EXPECT_EQ(rc, SQLITE_OK) << (error ? error : "");
+  sqlite3_free(error);
+  sqlite3_close(db);
+}
+
 // The engines a contract suite runs on (INSTANTIATE_TEST_SUITE_P(..., kEngines, EngineName())).
 enum class Engine { kSqlite, kPostgres };
 inline const auto kEngines = ::testing::Values(Engine::kSqlite, Engine::kPostgres);
@@ -53,7 +66,7 @@ struct EngineName {
 // the binary's PostgreSQL server. `db` is what OpenStore takes; empty when the engine is absent,
 // and then `skip_reason` says why.
 struct TestDatabase {
-  explicit TestDatabase(Engine engine) {
+  explicit TestDatabase(Engine which) : engine(which) {
     if (engine == Engine::kSqlite) {
       db = dir.File("handeye.db");
     } else if (handeye::testing::PostgresServer* server =
@@ -63,6 +76,16 @@ struct TestDatabase {
       skip_reason = handeye::testing::PostgresServer::SkipReason();
     }
   }
+  // Runs `sql` on the database outside the store (sqlite3, or psql): rows the store never writes.
+  void RawSql(const std::string& sql) const {
+    if (engine == Engine::kSqlite) {
+      RawSqliteExec(db, sql);
+    } else {
+      handeye::testing::PostgresServer::Shared()->Psql(db, sql);
+    }
+  }
+
+  Engine engine;
   TempDir dir;
   std::string db;
   std::string skip_reason;
