@@ -2,9 +2,11 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "api/calibration_json.h"
 #include "api/dataset_json.h"
+#include "solver/setting_names.h"
 #include "tools/backup_command.h"
 #include "tools/paper_experiments.h"
 #include "tools/scara_experiment.h"
@@ -13,6 +15,12 @@
 #include "tools/suggest_command.h"
 
 namespace {
+
+// A flag's check that its value is one of `table`'s names.
+template <typename Enum, std::size_t N>
+CLI::IsMember OneOf(const handeye::NameTable<Enum, N>& table) {
+  return CLI::IsMember(std::vector<std::string>(table.names.begin(), table.names.end()));
+}
 
 // Choice flags are read as names and mapped after parsing, so --help shows the names.
 struct SolveFlags {
@@ -30,13 +38,13 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
       "solve", "Solve a dataset document (JSON) and print the calibration document");
   solve->add_option("FILE", options.input, "Dataset document, or - for stdin")->required();
   solve->add_option("--method", flags.method, "idq (default, the paper's method), cdq, tsai, park")
-      ->check(CLI::IsMember({"idq", "cdq", "tsai", "park"}));
+      ->check(OneOf(handeye::kMethodNames));
   solve
       ->add_option("--translation-norm", flags.translation_norm,
                    "IDQ translation step: linf (the paper's, default) or l2")
-      ->check(CLI::IsMember({"linf", "l2"}));
+      ->check(OneOf(handeye::kTranslationNormNames));
   solve->add_option("--pairing", flags.pairing, "Override the document's pairing: all, consecutive")
-      ->check(CLI::IsMember({"all", "consecutive"}));
+      ->check(OneOf(handeye::kPairingNames));
   solve->add_flag("--refine,!--no-refine", options.refine,
                   "Maximum-likelihood refinement after the closed form, with outlier flags and "
                   "uncertainty (default; --no-refine serves the closed form)");
@@ -112,7 +120,7 @@ void AddSimulateStreamCommand(CLI::App& simulate, handeye::SimulateStreamOptions
       "Write a synthetic stream dataset (JSON, metres and radians): a robot stream and a camera "
       "stream on clocks offset by a known δ, the true X as reference_X; input for handeye solve");
   stream->add_option("--configuration", configuration, "eye_in_hand (default) or eye_to_hand")
-      ->check(CLI::IsMember({"eye_in_hand", "eye_to_hand"}));
+      ->check(OneOf(handeye::kConfigurationNames));
   stream->add_option("--duration-s", options.duration_s, "Length of the recording, seconds")
       ->check(CLI::Range(1.0, 3600.0))
       ->capture_default_str();
