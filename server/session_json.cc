@@ -41,8 +41,8 @@ std::optional<Error> ReadString(const json& object, const std::string& path, con
 template <typename Enum, std::size_t N>
 std::optional<Error> ReadName(const json& object, const std::string& path, const char* key,
                               const NameTable<Enum, N>& names, Enum* out) {
-  std::string name;
   if (!object.contains(key)) return std::nullopt;
+  std::string name;
   if (auto e = ReadString(object, path, key, &name)) return e;
   const Result<Enum> value = names.Parse(name);
   if (!value) return Invalid(JsonPointerChild(path, key), value.error().message);
