@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cassert>
+#include <concepts>
 #include <string>
 #include <utility>
 #include <variant>
@@ -39,12 +40,22 @@ struct Error {
   std::string ToString() const { return path.empty() ? message : path + ": " + message; }
 };
 
-// Either a T or an Error. Accessing the wrong alternative is a bug and asserts.
-template <typename T>
+// An error type with an ok state (storage::Status): default-constructed it means success.
+template <typename E>
+concept HasOkState = std::default_initializable<E> && requires(const E& e) {
+  { e.ok() } -> std::convertible_to<bool>;
+};
+
+// Either a T or an E (by default the solver's Error; the store uses storage::Status, see
+// storage::StoreResult). An E with an ok state must not be ok here. Accessing the wrong
+// alternative is a bug and asserts.
+template <typename T, typename E = Error>
 class Result {
  public:
-  Result(T value) : state_(std::move(value)) {}      // NOLINT(google-explicit-constructor)
-  Result(Error error) : state_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
+  Result(T value) : state_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(E error) : state_(std::move(error)) {   // NOLINT(google-explicit-constructor)
+    if constexpr (HasOkState<E>) assert(!std::get<E>(state_).ok());
+  }
 
   bool ok() const { return std::holds_alternative<T>(state_); }
   explicit operator bool() const { return ok(); }
@@ -66,13 +77,16 @@ class Result {
   const T* operator->() const { return &value(); }
   T* operator->() { return &value(); }
 
-  const Error& error() const {
+  const E& error() const {
     assert(!ok());
-    return std::get<Error>(state_);
+    return std::get<E>(state_);
   }
 
+  // For an E with an ok state: the failure, or E() (ok) when a value is held.
+  E status() const requires HasOkState<E> { return ok() ? E() : std::get<E>(state_); }
+
  private:
-  std::variant<T, Error> state_;
+  std::variant<T, E> state_;
 };
 
 }  // namespace handeye

@@ -1,11 +1,12 @@
 // Outcomes of store calls: a Status (ok, or a category and a message), and StoreResult<T> (a value
-// or a non-ok Status). The API layer turns a category into an HTTP status in one place.
+// or a non-ok Status: the project's one Result type, solver/status.h). The server turns a category
+// into an HTTP problem in one place (server/problems.h).
 #pragma once
 
-#include <cassert>
 #include <string>
 #include <utility>
-#include <variant>
+
+#include "solver/status.h"
 
 namespace handeye::storage {
 
@@ -77,40 +78,8 @@ class Status {
   std::string message_;
 };
 
-// Either a T or a non-ok Status. Reading the wrong alternative is a bug and asserts.
+// Either a T or a non-ok Status: status() is the failure, or Status::Ok() when a value is held.
 template <typename T>
-class StoreResult {
- public:
-  StoreResult(T value) : state_(std::move(value)) {}        // NOLINT(google-explicit-constructor)
-  StoreResult(Status status) : state_(std::move(status)) {  // NOLINT(google-explicit-constructor)
-    assert(!std::get<Status>(state_).ok());
-  }
-
-  bool ok() const { return std::holds_alternative<T>(state_); }
-  explicit operator bool() const { return ok(); }
-
-  const T& value() const& {
-    assert(ok());
-    return std::get<T>(state_);
-  }
-  T& value() & {
-    assert(ok());
-    return std::get<T>(state_);
-  }
-  T&& value() && {
-    assert(ok());
-    return std::get<T>(std::move(state_));
-  }
-  const T& operator*() const& { return value(); }
-  T& operator*() & { return value(); }
-  const T* operator->() const { return &value(); }
-  T* operator->() { return &value(); }
-
-  // The failure; Status::Ok() when a value is held.
-  Status status() const { return ok() ? Status::Ok() : std::get<Status>(state_); }
-
- private:
-  std::variant<T, Status> state_;
-};
+using StoreResult = Result<T, Status>;
 
 }  // namespace handeye::storage
