@@ -1373,7 +1373,10 @@ components:
             `not-ready`, `payload-too-large`, `unsupported-media-type`, `invalid-input`,
             `storage-full`, `storage-unavailable`, `read-only`, `solve-failed`, `conflict`,
             `session-full`, `header-fields-too-large`, `uri-too-long`, `not-implemented`,
-            `request-timeout`, `misdirected-request`, `cross-origin`, `too-many-connections`, ...
+            `request-timeout`, `misdirected-request`, `cross-origin`, `too-many-connections`,
+            `duplicate`, `solving`, `inconsistent`; and for faults of the daemon (`500`):
+            `storage-error` (a corrupt database), `export-failed`, `internal-error`, and
+            `http-error` for a status the daemon answered without a handler.
           examples: [https://handeye.dev/problems/not-ready]
         title:
           type: string
