@@ -30,6 +30,7 @@ add_library(handeye_server
   request_guard.cc
   metrics.cc
   pair_refusals.cc
+  problems.cc
   routes.cc
   session_json.cc
   session_solver.cc

@@ -13,8 +13,7 @@ std::optional<CalibrationView> ReadCalibrationView(const httplib::Request& req,
   if (req.has_param("include")) {
     const std::string include = req.get_param_value("include");
     if (include != "motions") {
-      WriteProblem(res, 400, "bad-request", "Bad request",
-                   "include must be 'motions', got '" + include + "'",
+      WriteProblem(res, Problem::kBadRequest, "include must be 'motions', got '" + include + "'",
                    json::array({{{"path", "?include"}, {"message", "must be motions"}}}));
       return std::nullopt;
     }
@@ -26,8 +25,7 @@ std::optional<CalibrationView> ReadCalibrationView(const httplib::Request& req,
     if (!format || (!allow_format && *format != ExportFormat::kJson)) {
       const std::string expected =
           allow_format ? "json, summary, opencv, ros or urdf" : "json (this route answers JSON)";
-      WriteProblem(res, 400, "bad-request", "Bad request",
-                   "format must be " + expected + ", got '" + name + "'",
+      WriteProblem(res, Problem::kBadRequest, "format must be " + expected + ", got '" + name + "'",
                    json::array({{{"path", "?format"}, {"message", "must be " + expected}}}));
       return std::nullopt;
     }
@@ -46,7 +44,7 @@ void WriteCalibration(httplib::Response& res, json document, const CalibrationVi
   if (view.format == ExportFormat::kJson) return WriteJson(res, 200, document);
   Result<std::string> text = ExportCalibration(document, view.format);
   if (!text) {
-    return WriteProblem(res, 500, "export-failed", "Export failed", text.error().ToString());
+    return WriteProblem(res, Problem::kExportFailed, text.error().ToString());
   }
   res.status = 200;
   res.set_content(*text, ExportContentType(view.format));

@@ -111,7 +111,7 @@ void DeadlineServer::RefuseTooManyConnections(socket_t sock, const std::string& 
     return;
   }
   const std::string response = RawProblemResponse(
-      503, "Service Unavailable", "too-many-connections", "Too many connections",
+      Problem::kTooManyConnections, "Service Unavailable",
       "this address already holds " + std::to_string(limits_.max_connections_per_client) +
           " open connections (--max-connections-per-client): close idle ones, or reuse them");
   // A fresh socket's buffer takes the few hundred bytes at once.

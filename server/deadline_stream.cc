@@ -79,14 +79,13 @@ void EndpointOf(socket_t sock, int (*get_name)(int, sockaddr*, socklen_t*), std:
   port = std::atoi(service.data());
 }
 
-std::string RawProblemResponse(int status, const char* reason, const std::string& slug,
-                               const std::string& title, const std::string& detail) {
-  httplib::Response problem;
-  WriteProblem(problem, status, slug, title, detail);
-  return "HTTP/1.1 " + std::to_string(status) + " " + reason + "\r\n" +
+std::string RawProblemResponse(Problem problem, const char* reason, const std::string& detail) {
+  httplib::Response response;
+  WriteProblem(response, problem, detail);
+  return "HTTP/1.1 " + std::to_string(response.status) + " " + reason + "\r\n" +
          "Content-Type: " + kProblemJson + "\r\n" +
-         "Content-Length: " + std::to_string(problem.body.size()) + "\r\n" +
-         "Connection: close\r\n\r\n" + problem.body;
+         "Content-Length: " + std::to_string(response.body.size()) + "\r\n" +
+         "Connection: close\r\n\r\n" + response.body;
 }
 
 DeadlineStream::DeadlineStream(const Connection& connection, Timeouts timeouts,
@@ -244,7 +243,7 @@ ssize_t DeadlineStream::AnswerRequestTimeout() {
           : "the request did not arrive completely within " +
                 std::to_string(timeouts_.deadlines.request_timeout.count()) + " s";
   const std::string response =
-      RawProblemResponse(408, "Request Timeout", "request-timeout", "Request timeout", detail);
+      RawProblemResponse(Problem::kRequestTimeout, "Request Timeout", detail);
   // Logged first: once the client has the 408 it may close, and the socket has no peer then.
   std::string ip;
   int port = 0;

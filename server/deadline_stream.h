@@ -14,6 +14,7 @@
 #include "server/deadline_server.h"
 #include "server/httplib_include.h"
 #include "server/idle_connections.h"
+#include "server/problems.h"
 
 namespace handeye::server {
 
@@ -76,8 +77,8 @@ void EndpointOf(socket_t sock, int (*get_name)(int, sockaddr*, socklen_t*), std:
                 int& port);
 
 // A complete problem+json response with Connection: close, as raw bytes, for the answers the
-// connection layer writes itself (408, 503): cpp-httplib never sees those requests.
-std::string RawProblemResponse(int status, const char* reason, const std::string& slug,
-                               const std::string& title, const std::string& detail);
+// connection layer writes itself (408, 503): cpp-httplib never sees those requests. `reason` is
+// the status line's reason phrase ("Request Timeout").
+std::string RawProblemResponse(Problem problem, const char* reason, const std::string& detail);
 
 }  // namespace handeye::server

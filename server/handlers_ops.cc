@@ -12,7 +12,7 @@ void Healthz(DaemonContext&, const Request&, Response& res) {
 void Readyz(DaemonContext& ctx, const Request&, Response& res) {
   const storage::Status status = ctx.store->Ping();
   if (!status.ok()) {
-    return WriteProblem(res, 503, "not-ready", "Database not answering", status.ToString());
+    return WriteProblem(res, Problem::kDatabaseNotReady, status.ToString());
   }
   WriteJson(res, 200, {{"status", "ready"}});
 }
@@ -44,7 +44,7 @@ void WriteUiAsset(const UiAsset& asset, const Request& req, Response& res) {
 void Dashboard(DaemonContext&, const Request& req, Response& res) {
   const UiAsset* page = FindUiAsset("index.html");
   if (!page) {
-    return WriteProblem(res, 404, "not-found", "Not found", "the dashboard is not built in");
+    return WriteProblem(res, Problem::kNotFound, "the dashboard is not built in");
   }
   // Its Content-Security-Policy is set for every dashboard response (server/routes.cc).
   WriteUiAsset(*page, req, res);
@@ -53,7 +53,7 @@ void Dashboard(DaemonContext&, const Request& req, Response& res) {
 void UiFile(DaemonContext&, const Request& req, Response& res) {
   const std::string name = req.matches[1];
   const UiAsset* asset = FindUiAsset(name);
-  if (!asset) return WriteProblem(res, 404, "not-found", "Not found", "no dashboard file " + name);
+  if (!asset) return WriteProblem(res, Problem::kNotFound, "no dashboard file " + name);
   WriteUiAsset(*asset, req, res);
 }
 

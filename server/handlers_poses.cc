@@ -91,7 +91,7 @@ void PostPoses(DaemonContext& ctx, const Request& req, Response& res,
   if (!session) return DiscardBody(ctx, req, content, res);
   const std::string type = MediaType(req);
   if (session->spec.intake == storage::Intake::kStream) {
-    WriteProblem(res, 409, "conflict", "Conflict",
+    WriteProblem(res, Problem::kConflict,
                  "session '" + session->id +
                      "' takes streams: POST its samples to .../streams/robot and "
                      ".../streams/camera");
@@ -102,7 +102,7 @@ void PostPoses(DaemonContext& ctx, const Request& req, Response& res,
     return IngestNdjson(ctx, session->id, req, content, res, batch);
   }
   if (type != kJson) {
-    WriteProblem(res, 415, "unsupported-media-type", "Unsupported media type",
+    WriteProblem(res, Problem::kUnsupportedMediaType,
                  "send application/json (one pair or {\"pairs\": [...]}) or "
                  "application/x-ndjson (one pair per line)");
     return DiscardBody(ctx, req, content, res);
@@ -139,7 +139,7 @@ void PatchPose(DaemonContext& ctx, const Request& req, Response& res) {
   try {
     index = std::stoll(req.matches[2]);
   } catch (const std::exception&) {
-    return WriteProblem(res, 404, "not-found", "Not found", "no such pose index");
+    return WriteProblem(res, Problem::kNotFound, "no such pose index");
   }
   auto pair = ctx.store->SetExcluded(req.matches[1], index, (*body)["excluded"].get<bool>());
   if (!pair) return WriteStorageError(res, pair.status());

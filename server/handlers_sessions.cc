@@ -33,7 +33,7 @@ void CreateSession(DaemonContext& ctx, const Request& req, Response& res) {
   const std::optional<json> body = ParseJsonBody(req, res);
   if (!body) return;
   Result<storage::SessionSpec> spec = ParseSessionSpec(*body);
-  if (!spec) return WriteValidationError(res, spec.error());
+  if (!spec) return WriteError(res, spec.error());
   auto session = ctx.store->CreateSession(*spec);
   if (!session) return WriteStorageError(res, session.status());
   const std::optional<json> doc = SessionDocument(ctx, *session, res);

@@ -15,10 +15,6 @@ namespace {
 
 using nlohmann::json;
 
-void WriteNotReady(Response& res, const std::string& reason) {
-  WriteProblem(res, 409, "not-ready", "No calibration yet", reason);
-}
-
 // A manual solve takes the session's solve claim as a background one does, so that no two solves
 // of a session run at once, on this daemon or another one on the same database. A solve in
 // progress is waited for (up to `wait`): it ends in seconds. False after the wait, with the
@@ -35,7 +31,7 @@ bool ClaimForManualSolve(DaemonContext& ctx, const std::string& id, Response& re
     }
     if (*claimed) return true;
     if (std::chrono::steady_clock::now() > deadline) {
-      WriteProblem(res, 409, "solving", "Being solved",
+      WriteProblem(res, Problem::kSolving,
                    "another solve of this session is still running; ask again when it has ended");
       return false;
     }
@@ -58,7 +54,7 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   }
   Result<storage::SolverSettings> settings =
       ParseSolveRequest(body, session->spec.solver, session->spec.length_unit);
-  if (!settings) return WriteValidationError(res, settings.error());
+  if (!settings) return WriteError(res, settings.error());
   if (!ClaimForManualSolve(ctx, session->id, res)) return;
   auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
   if (auto released = ctx.store->ReleaseSolve(session->id); !released.ok()) {
@@ -72,11 +68,7 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   ctx.metrics.RecordSolve("manual", std::string(storage::SessionStateName(outcome->state)),
                           outcome->seconds);
   if (outcome->state != storage::SessionState::kSolved) {
-    if (outcome->state == storage::SessionState::kDegenerate)
-      return WriteNotReady(res, outcome->reason);
-    if (outcome->state == storage::SessionState::kInconsistent)
-      return WriteProblem(res, 409, "inconsistent", "Inconsistent data", outcome->reason);
-    return WriteProblem(res, 500, "solve-failed", "Solve failed", outcome->reason);
+    return WriteProblem(res, ProblemForSolveState(outcome->state), outcome->reason);
   }
   WriteCalibration(res, outcome->calibration, *view);
 }
@@ -94,7 +86,7 @@ void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
     const std::string reason = !session->state_reason.empty() ? session->state_reason
                                : status->diagnostics.ready ? "ready: the solve is queued or running"
                                                            : status->diagnostics.reason;
-    return WriteNotReady(res, reason);
+    return WriteProblem(res, Problem::kNotReady, reason);
   }
   res.set_header("ETag", "\"" + std::to_string(session->revision) + "\"");
   WriteCalibration(res, CalibrationJsonForView((*latest)->calibration_json, *view), *view);
@@ -116,7 +108,7 @@ void GetSolve(DaemonContext& ctx, const Request& req, Response& res) {
   try {
     number = std::stoll(req.matches[2]);
   } catch (const std::exception&) {
-    return WriteProblem(res, 404, "not-found", "Not found", "no such solve");
+    return WriteProblem(res, Problem::kNotFound, "no such solve");
   }
   const std::optional<CalibrationView> view = ReadCalibrationView(req, res, false);
   if (!view) return;

@@ -26,7 +26,7 @@ void WriteSampleConflict(Response& res, storage::StreamKind stream,
   const std::string message = "t = " + conflict.client_id + " is taken in the " +
                               std::string(storage::StreamKindName(stream)) +
                               " stream: " + conflict.reason;
-  WriteProblem(res, 409, "conflict", "Conflict",
+  WriteProblem(res, Problem::kConflict,
                place + ": " + message + ". Nothing of the batch was stored.",
                json::array({{{"path", where.value("path", "") + "/t"}, {"message", message}}}));
   json problem = json::parse(res.body);
@@ -87,7 +87,7 @@ storage::StreamKind StreamOf(const Request& req) {
 // Stream routes answer 409 for a session that takes pairs.
 bool TakesStreams(const storage::Session& session, Response& res) {
   if (session.spec.intake == storage::Intake::kStream) return true;
-  WriteProblem(res, 409, "conflict", "Conflict",
+  WriteProblem(res, Problem::kConflict,
                "session '" + session.id +
                    "' takes pose pairs (POST .../poses); create a session with \"pairing\": "
                    "\"stream\" for streams");
@@ -105,7 +105,7 @@ void PostStreamSamples(DaemonContext& ctx, const Request& req, Response& res,
   const std::string type = MediaType(req);
   if (type == kNdjson) return IngestNdjson(ctx, session->id, req, content, res, batch);
   if (type != kJson) {
-    WriteProblem(res, 415, "unsupported-media-type", "Unsupported media type",
+    WriteProblem(res, Problem::kUnsupportedMediaType,
                  "send application/json (one sample {\"t\", \"pose\"} or {\"samples\": [...]}) "
                  "or application/x-ndjson (one sample per line)");
     return DiscardBody(ctx, req, content, res);

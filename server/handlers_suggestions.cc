@@ -36,7 +36,7 @@ void Answer(DaemonContext& ctx, const storage::Session& session,
   const std::optional<std::vector<PosePair>> stops = IncludedStops(ctx, session.id, res);
   if (!stops) return;
   Result<json> doc = SuggestionsDocument(session, *model, *stops, candidates, count);
-  if (!doc) return WriteProblem(res, 409, "not-ready", "No suggestions yet", doc.error().message);
+  if (!doc) return WriteProblem(res, Problem::kNoSuggestions, doc.error().message);
   WriteJson(res, 200, *doc);
 }
 
@@ -60,8 +60,7 @@ void GetSuggestions(DaemonContext& ctx, const Request& req, Response& res) {
     int value = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (ec != std::errc() || end != text.data() + text.size() || value < 1 || value > kMaxCount) {
-      return WriteProblem(res, 400, "bad-request", "Bad request",
-                          "count must be an integer from 1 to 10");
+      return WriteProblem(res, Problem::kBadRequest, "count must be an integer from 1 to 10");
     }
     count = value;
   }
@@ -73,32 +72,30 @@ void PostSuggestions(DaemonContext& ctx, const Request& req, Response& res) {
   if (!session) return;
   const std::optional<json> body = ParseJsonBody(req, res);
   if (!body) return;
-  if (!body->is_object()) return WriteValidationError(res, TypeError("", "object", *body));
+  if (!body->is_object()) return WriteError(res, TypeError("", "object", *body));
   for (const auto& [key, value] : body->items()) {
     if (key != "candidates" && key != "count") {
-      return WriteValidationError(
+      return WriteError(
           res, Error::InvalidInput(JsonPointerChild("", key), "unknown field '" + key + "'"));
     }
   }
   int count = kDefaultCount;
   if (body->contains("count")) {
-    if (auto e = ReadCount((*body)["count"], "/count", &count))
-      return WriteValidationError(res, *e);
+    if (auto e = ReadCount((*body)["count"], "/count", &count)) return WriteError(res, *e);
   }
   const json& list = body->value("candidates", json());
   if (!list.is_array() || list.empty()) {
-    return WriteValidationError(
-        res, Error::InvalidInput("/candidates", "must be a non-empty array of poses"));
+    return WriteError(res,
+                      Error::InvalidInput("/candidates", "must be a non-empty array of poses"));
   }
   if (list.size() > 10000) {
-    return WriteValidationError(res,
-                                Error::InvalidInput("/candidates", "at most 10000 candidates"));
+    return WriteError(res, Error::InvalidInput("/candidates", "at most 10000 candidates"));
   }
   const Units units = SessionUnits(*session);
   std::vector<Pose> candidates;
   for (std::size_t k = 0; k < list.size(); ++k) {
     Result<Pose> pose = ParsePose(list[k], units, "/candidates/" + std::to_string(k));
-    if (!pose) return WriteValidationError(res, pose.error());
+    if (!pose) return WriteError(res, pose.error());
     candidates.push_back(*pose);
   }
   Answer(ctx, *session, candidates, count, res);

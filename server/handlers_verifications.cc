@@ -32,12 +32,11 @@ void PostVerification(DaemonContext& ctx, const Request& req, Response& res) {
   const Units units = SessionUnits(*session);
   std::string id;
   Result<PosePair> pair = ParsePairJson(*body, units, "", 0, &id);
-  if (!pair) return WriteValidationError(res, pair.error());
+  if (!pair) return WriteError(res, pair.error());
   auto model = LoadSolvedModel(*ctx.store, *session);
   if (!model) return WriteStorageError(res, model.status());
   if (!*model || !(*model)->covariance) {
-    return WriteProblem(res, 409, "not-ready", "No calibration yet",
-                        "a verification needs a solve to test against");
+    return WriteProblem(res, Problem::kNotReady, "a verification needs a solve to test against");
   }
   const SolvedModel& m = **model;
   const GuidanceSettings settings =

@@ -25,6 +25,18 @@ json EscapedErrors(const json& errors) {
   return out;
 }
 
+void WriteProblemDocument(httplib::Response& res, int status, Problem problem,
+                          const std::string& detail, const json& errors) {
+  const ProblemType& type = TypeOf(problem);
+  json body = {{"type", std::string("https://handeye.dev/problems/") + type.slug},
+               {"title", type.title},
+               {"status", status},
+               {"detail", EscapeInvalidUtf8(detail)}};
+  if (!errors.empty()) body["errors"] = EscapedErrors(errors);
+  res.status = status;
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), kProblemJson);
+}
+
 }  // namespace
 
 void WriteJson(httplib::Response& res, int status, const json& body) {
@@ -33,55 +45,39 @@ void WriteJson(httplib::Response& res, int status, const json& body) {
   res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), kJson);
 }
 
-void WriteProblem(httplib::Response& res, int status, const std::string& slug,
-                  const std::string& title, const std::string& detail, const json& errors) {
-  json body = {{"type", "https://handeye.dev/problems/" + slug},
-               {"title", title},
-               {"status", status},
-               {"detail", EscapeInvalidUtf8(detail)}};
-  if (!errors.empty()) body["errors"] = EscapedErrors(errors);
-  res.status = status;
-  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), kProblemJson);
+void WriteProblemWithStatus(httplib::Response& res, int status, Problem problem,
+                            const std::string& detail) {
+  WriteProblemDocument(res, status, problem, detail, json::array());
+}
+
+void WriteProblem(httplib::Response& res, Problem problem, const std::string& detail,
+                  const json& errors) {
+  WriteProblemDocument(res, TypeOf(problem).status, problem, detail, errors);
 }
 
 void WriteValidationErrors(httplib::Response& res, const json& errors) {
   const std::string detail =
       errors.size() == 1 ? errors[0].value("path", "") + ": " + errors[0].value("message", "")
                          : std::to_string(errors.size()) + " invalid fields";
-  WriteProblem(res, 422, "invalid-input", "Invalid input", detail, errors);
+  WriteProblem(res, Problem::kInvalidInput, detail, errors);
 }
 
-void WriteValidationError(httplib::Response& res, const Error& error) {
-  WriteValidationErrors(res, json::array({{{"path", error.path}, {"message", error.message}}}));
+void WriteError(httplib::Response& res, const Error& error) {
+  if (error.code == ErrorCode::kInvalidInput) {
+    return WriteValidationErrors(res,
+                                 json::array({{{"path", error.path}, {"message", error.message}}}));
+  }
+  WriteProblem(res, ProblemFor(error.code), error.ToString());
 }
 
 void WriteStorageError(httplib::Response& res, const storage::Status& status) {
-  using storage::StorageError;
-  switch (status.code()) {
-    case StorageError::kNotFound:
-      return WriteProblem(res, 404, "not-found", "Not found", status.message());
-    case StorageError::kConflict:
-      return WriteProblem(res, 409, "conflict", "Conflict", status.message());
-    case StorageError::kDuplicate:
-      return WriteProblem(res, 409, "duplicate", "Duplicate", status.message());
-    case StorageError::kFull:
-      return WriteProblem(
-          res, 507, "storage-full", "Insufficient storage",
-          "the database is full; nothing of this request was stored: " + status.message());
-    case StorageError::kReadOnly:
-      return WriteProblem(res, 503, "read-only", "Storage is read-only", status.message());
-    case StorageError::kIo:
-      return WriteProblem(res, 503, "storage-unavailable", "Storage unavailable", status.message());
-    case StorageError::kInvalid:
-      return WriteProblem(res, 400, "bad-request", "Bad request", status.message());
-    case StorageError::kSessionFull:
-      return WriteProblem(res, 409, "session-full", "Session full",
-                          status.message() + "; nothing of this request was stored");
-    case StorageError::kCorrupt:
-    case StorageError::kOk:
-      break;
+  std::string detail = status.message();
+  if (status.IsFull()) {
+    detail = "the database is full; nothing of this request was stored: " + detail;
+  } else if (status.IsSessionFull()) {
+    detail += "; nothing of this request was stored";
   }
-  WriteProblem(res, 500, "storage-error", "Storage error", status.message());
+  WriteProblem(res, ProblemFor(status.code()), detail);
 }
 
 bool HasBody(const httplib::Request& req) {
@@ -104,7 +100,7 @@ std::string MediaType(const httplib::Request& req) {
 std::optional<json> ParseJsonBody(const httplib::Request& req, httplib::Response& res) {
   const std::string type = MediaType(req);
   if (type != kJson) {
-    WriteProblem(res, 415, "unsupported-media-type", "Unsupported media type",
+    WriteProblem(res, Problem::kUnsupportedMediaType,
                  "send Content-Type: application/json" +
                      std::string(type.empty() ? "" : " (got " + type + ")"));
     return std::nullopt;
@@ -116,10 +112,10 @@ std::optional<json> ParseJsonOr400(std::string_view text, httplib::Response& res
   Result<json> parsed = ParseJsonText(text);
   if (parsed) return std::move(*parsed);
   if (!parsed.error().path.empty()) {  // a duplicate key: valid JSON, an invalid document
-    WriteValidationError(res, parsed.error());
+    WriteError(res, parsed.error());
     return std::nullopt;
   }
-  WriteProblem(res, 400, "bad-json", "Malformed JSON", parsed.error().message);
+  WriteProblem(res, Problem::kBadJson, parsed.error().message);
   return std::nullopt;
 }
 
@@ -137,7 +133,7 @@ bool ReadBody(const httplib::Request& req, const httplib::ContentReader& content
   if (too_large) {
     WriteBodyTooLarge(res, limit);
   } else {
-    WriteProblem(res, 400, "bad-request", "Bad request",
+    WriteProblem(res, Problem::kBadRequest,
                  "the body ended early or its chunked framing is malformed");
   }
   CloseAfterResponse(res);
@@ -146,7 +142,7 @@ bool ReadBody(const httplib::Request& req, const httplib::ContentReader& content
 
 void WriteBodyTooLarge(httplib::Response& res, std::size_t limit) {
   WriteProblem(
-      res, 413, "payload-too-large", "Payload too large",
+      res, Problem::kPayloadTooLarge,
       "the request body exceeds the daemon's limit of " + std::to_string(limit) + " bytes");
 }
 
@@ -177,7 +173,7 @@ bool ReadPageParams(const httplib::Request& req, httplib::Response& res, int* li
       used = 0;
     }
     if (used != text.size() || value < 1 || value > 1000) {
-      WriteProblem(res, 400, "bad-request", "Bad request",
+      WriteProblem(res, Problem::kBadRequest,
                    "limit must be an integer from 1 to 1000, got '" + text + "'",
                    json::array({{{"path", "?limit"}, {"message", "must be 1..1000"}}}));
       return false;

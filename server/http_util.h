@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "server/httplib_include.h"
+#include "server/problems.h"
 #include "solver/status.h"
 #include "storage/status.h"
 
@@ -20,18 +21,27 @@ inline constexpr const char* kNdjson = "application/x-ndjson";
 
 void WriteJson(httplib::Response& res, int status, const nlohmann::json& body);
 
-// A problem document: `type` is "https://handeye.dev/problems/<slug>", `errors` the field errors.
-// Client bytes that `detail` or the errors echo (a path, a header, a JSON token) are escaped where
-// they are not UTF-8 (EscapeInvalidUtf8: "\xFF"), so the document is always valid JSON in UTF-8.
-void WriteProblem(httplib::Response& res, int status, const std::string& slug,
-                  const std::string& title, const std::string& detail,
+// The problem document of `problem` (server/problems.h): its status, its `type`
+// "https://handeye.dev/problems/<slug>" and its title, with `detail` and the field errors
+// `errors`. Client bytes that `detail` or the errors echo (a path, a header, a JSON token) are
+// escaped where they are not UTF-8 (EscapeInvalidUtf8: "\xFF"), so the document is always valid
+// JSON in UTF-8.
+void WriteProblem(httplib::Response& res, Problem problem, const std::string& detail,
                   const nlohmann::json& errors = nlohmann::json::array());
 
-// Field errors from the parsers: 422 with {"path", "message"}.
-void WriteValidationError(httplib::Response& res, const Error& error);
+// The same with another HTTP status than the table's: for Problem::kHttpError, the status
+// cpp-httplib chose.
+void WriteProblemWithStatus(httplib::Response& res, int status, Problem problem,
+                            const std::string& detail);
+
+// A solver or parser error as its problem (ProblemFor): invalid input is 422 with the one field
+// error {"path", "message"}; the other categories carry the message as the detail.
+void WriteError(httplib::Response& res, const Error& error);
+
+// Field errors from the parsers: 422 with {"path", "message"} each.
 void WriteValidationErrors(httplib::Response& res, const nlohmann::json& errors);
 
-// The one mapping of storage categories to HTTP: not found 404, conflict 409, full 507, read-only
+// A store failure as its problem (ProblemFor): not found 404, conflict 409, full 507, read-only
 // and I/O 503, corrupt 500, invalid 400.
 void WriteStorageError(httplib::Response& res, const storage::Status& status);
 

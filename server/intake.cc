@@ -52,7 +52,7 @@ void IngestJson(DaemonContext& ctx, const std::string& session_id, const json& b
                  {{{"path", ""}, {"message", "a batch holds only \"" + std::string(key) + "\""}}}));
   }
   if (many && !body[key].is_array()) {
-    return WriteValidationError(res, TypeError(list, "array", body[key]));
+    return WriteError(res, TypeError(list, "array", body[key]));
   }
   json errors = json::array();
   std::size_t invalid = 0;
@@ -68,7 +68,7 @@ void IngestJson(DaemonContext& ctx, const std::string& session_id, const json& b
     add(body, "");
   }
   if (invalid > kMaxListedRejections) {  // atomic: nothing stored
-    return WriteProblem(res, 422, "invalid-input", "Invalid input",
+    return WriteProblem(res, Problem::kInvalidInput,
                         std::to_string(invalid) + " invalid " + key + "; the first " +
                             std::to_string(kMaxListedRejections) + " are listed",
                         errors);
@@ -221,7 +221,7 @@ void IngestNdjson(DaemonContext& ctx, const std::string& session_id, const httpl
     return reader.AnswerProblemWithLinesSoFar();
   }
   if (!read) {
-    WriteProblem(res, 400, "bad-request", "Bad request",
+    WriteProblem(res, Problem::kBadRequest,
                  "the body ended early or its chunked framing is malformed");
     return CloseAfterResponse(res);
   }

@@ -12,7 +12,7 @@ void WritePairConflict(httplib::Response& res, const storage::PairConflict& conf
   if (where.contains("line")) place += " (line " + std::to_string(where["line"].get<int>()) + ")";
   const std::string message = "id '" + conflict.client_id + "' is taken: " + conflict.reason +
                               "; send a new id for a new stop";
-  WriteProblem(res, 409, "conflict", "Conflict",
+  WriteProblem(res, Problem::kConflict,
                place + ": " + message + ". Nothing of the batch was stored.",
                json::array({{{"path", where.value("path", "") + "/id"}, {"message", message}}}));
   json problem = json::parse(res.body);

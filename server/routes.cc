@@ -160,20 +160,20 @@ bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& r
   if (header.size() < prefix.size() ||
       !EqualsIgnoringCase(std::string_view(header).substr(0, prefix.size()), prefix)) {
     res.set_header("WWW-Authenticate", "Bearer realm=\"handeye\"");
-    WriteProblem(res, 401, "unauthorized", "Unauthorized", "send Authorization: Bearer <token>");
+    WriteProblem(res, Problem::kUnauthorized, "send Authorization: Bearer <token>");
     return true;
   }
   const std::string token = header.substr(prefix.size());
   for (const ApiToken& t : ctx.config.tokens) {
     if (t.token != token) continue;
     if (static_cast<int>(t.role) >= static_cast<int>(route.role)) return false;
-    WriteProblem(res, 403, "forbidden", "Forbidden",
+    WriteProblem(res, Problem::kForbidden,
                  std::string("this token has the ") + RoleName(t.role) + " role; " + route.method +
                      " " + route.label + " needs " + RoleName(route.role));
     return true;
   }
   res.set_header("WWW-Authenticate", "Bearer realm=\"handeye\", error=\"invalid_token\"");
-  WriteProblem(res, 401, "unauthorized", "Unauthorized", "unknown token");
+  WriteProblem(res, Problem::kUnauthorized, "unknown token");
   return true;
 }
 
@@ -199,18 +199,18 @@ bool RefusedFraming(const DaemonContext& ctx, const Request& req, Response& res)
     declared = UINT64_MAX;
   }
   if (req.headers.size() > kMaxHeaderFields) {
-    WriteProblem(res, 431, "header-fields-too-large", "Request header fields too large",
+    WriteProblem(res, Problem::kHeaderFieldsTooLarge,
                  std::to_string(req.headers.size()) + " header fields; at most " +
                      std::to_string(kMaxHeaderFields) + " are accepted");
   } else if (codings > 0 && lengths > 0) {
-    WriteProblem(res, 400, "bad-request", "Bad request",
+    WriteProblem(res, Problem::kBadRequest,
                  "Transfer-Encoding and Content-Length together: the body length is ambiguous");
   } else if (codings > 1 || (codings == 1 && !EqualsIgnoringCase(coding, "chunked"))) {
-    WriteProblem(res, 501, "not-implemented", "Not implemented",
+    WriteProblem(res, Problem::kNotImplemented,
                  "Transfer-Encoding '" + coding + "' is not supported: send the body with " +
                      "Content-Length, or as a single chunked coding");
   } else if (lengths > 1 || (lengths == 1 && !IsDecimal(length))) {
-    WriteProblem(res, 400, "bad-request", "Bad request",
+    WriteProblem(res, Problem::kBadRequest,
                  "Content-Length must be one decimal number, got '" + length + "'" +
                      (lengths > 1 ? " and " + std::to_string(lengths - 1) + " more" : ""));
   } else if (declared > ctx.config.body_limit_bytes) {
@@ -227,13 +227,13 @@ bool RefusedFraming(const DaemonContext& ctx, const Request& req, Response& res)
 bool RefusedByGuard(const RequestGuard& guard, const Request& req, Response& res) {
   const std::string host = req.get_header_value("Host");
   if (!guard.HostAllowed(host)) {
-    WriteProblem(res, 421, "misdirected-request", "Misdirected request",
+    WriteProblem(res, Problem::kMisdirectedRequest,
                  "this daemon does not serve the host '" + host +
                      "' (a DNS rebinding attempt?); add it with --allowed-hosts if it is the "
                      "daemon's own name");
   } else if (const std::string origin = req.get_header_value("Origin");
              !guard.OriginAllowed(req.method, origin, host)) {
-    WriteProblem(res, 403, "cross-origin", "Cross-origin request refused",
+    WriteProblem(res, Problem::kCrossOrigin,
                  req.method + " from the origin '" + origin +
                      "' refused: changes are accepted from the daemon's own pages only");
   } else {
@@ -311,18 +311,17 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
     };
     if (!allowed.empty() && !match) {
       res.set_header("Allow", allowed);
-      WriteProblem(res, 405, "method-not-allowed", "Method not allowed",
+      WriteProblem(res, Problem::kMethodNotAllowed,
                    req.method + " is not allowed on " + current_request.label +
                        " (allowed: " + allowed + ")");
       return refused();
     }
     if (!match) {  // answered here: cpp-httplib would read the body first, a chunked one whole
-      WriteProblem(res, 404, "not-found", "Not found", "no route for " + req.path);
+      WriteProblem(res, Problem::kNotFound, "no route for " + req.path);
       return refused();
     }
     if (HasBody(req) && std::string_view(match->method) == "GET") {  // HEAD too
-      WriteProblem(res, 400, "bad-request", "Bad request",
-                   req.method + " " + match->label + " takes no body");
+      WriteProblem(res, Problem::kBadRequest, req.method + " " + match->label + " takes no body");
       return refused();
     }
     if (Unauthorized(ctx, *match, req, res)) return refused();
@@ -343,24 +342,23 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
     }
     switch (res.status) {
       case 404:
-        WriteProblem(res, 404, "not-found", "Not found", "no route for " + req.path);
+        WriteProblem(res, Problem::kNotFound, "no route for " + req.path);
         break;
       case 413:
-        WriteProblem(res, 413, "payload-too-large", "Payload too large",
-                     "the request body exceeds the daemon's limit");
+        WriteProblem(res, Problem::kPayloadTooLarge, "the request body exceeds the daemon's limit");
         break;
       case 400:  // cpp-httplib could not parse the request line or a header
-        WriteProblem(res, 400, "bad-request", "Bad request",
+        WriteProblem(res, Problem::kBadRequest,
                      "the request line or a header is malformed, or a header line is longer "
                      "than 8192 bytes");
         break;
       case 414:
-        WriteProblem(res, 414, "uri-too-long", "URI too long",
-                     "the request line is longer than 8192 bytes");
+        WriteProblem(res, Problem::kUriTooLong, "the request line is longer than 8192 bytes");
         break;
       default:
-        WriteProblem(res, res.status, "http-error", "HTTP error",
-                     "the request could not be served (status " + std::to_string(res.status) + ")");
+        WriteProblemWithStatus(
+            res, res.status, Problem::kHttpError,
+            "the request could not be served (status " + std::to_string(res.status) + ")");
     }
     // After a request cpp-httplib could not parse, the rest of it (headers, a body) must not be
     // taken for the next request.
@@ -377,7 +375,7 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
     } catch (...) {
     }
     spdlog::error("{} {}: unhandled exception: {}", req.method, req.path, what);
-    WriteProblem(res, 500, "internal-error", "Internal error", "the daemon hit an internal error");
+    WriteProblem(res, Problem::kInternalError, "the daemon hit an internal error");
   });
 
   server.set_logger([&ctx](const Request& req, const Response& res) {
