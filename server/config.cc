@@ -23,12 +23,16 @@ namespace {
 
 using nlohmann::json;
 
-// "HOST:PORT" (IPv6 as "[::1]:8080") into host and port.
-bool ParseListen(const std::string& listen, ServerConfig* config, std::string* error) {
+struct ListenAddress {
+  std::string host;
+  int port = 0;
+};
+
+// "HOST:PORT" (IPv6 as "[::1]:8080") into host and port; an empty host is every interface.
+Result<ListenAddress> ParseListen(const std::string& listen) {
   const auto colon = listen.rfind(':');
   if (colon == std::string::npos || colon + 1 == listen.size()) {
-    *error = "listen: expected HOST:PORT, got '" + listen + "'";
-    return false;
+    return Error::InvalidInput("listen", "expected HOST:PORT, got '" + listen + "'");
   }
   std::string host = listen.substr(0, colon);
   if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
@@ -42,12 +46,9 @@ bool ParseListen(const std::string& listen, ServerConfig* config, std::string* e
     port = -1;
   }
   if (port < 0 || port > 65535) {
-    *error = "listen: bad port in '" + listen + "'";
-    return false;
+    return Error::InvalidInput("listen", "bad port in '" + listen + "'");
   }
-  config->host = host.empty() ? "0.0.0.0" : host;
-  config->port = port;
-  return true;
+  return ListenAddress{host.empty() ? "0.0.0.0" : host, port};
 }
 
 // Applies a JSON config file through the key table; throws std::runtime_error naming the key on
@@ -128,40 +129,44 @@ std::vector<std::string> AllowedHostNames(const ServerConfig& config) {
   return names;
 }
 
-std::string ValidateServerConfig(const ServerConfig& config) {
+Result<ServerConfig> ValidateServerConfig(ServerConfig config) {
+  const auto unusable = [](std::string why) { return Error::InvalidInput("", std::move(why)); };
   if (!IsLoopbackHost(config.host) && config.tokens.empty() && !config.insecure) {
-    return "refusing to listen on " + config.host +
-           " without API tokens: configure \"tokens\" in the config file, or pass --insecure";
+    return unusable(
+        "refusing to listen on " + config.host +
+        " without API tokens: configure \"tokens\" in the config file, or pass --insecure");
   }
   if (config.tls_cert.empty() != config.tls_key.empty()) {
-    return "--tls-cert and --tls-key must be given together";
+    return unusable("--tls-cert and --tls-key must be given together");
   }
   if (config.durability != "full" && config.durability != "normal") {
-    return "durability must be full or normal, got '" + config.durability + "'";
+    return unusable("durability must be full or normal, got '" + config.durability + "'");
   }
   if (config.log_format != "text" && config.log_format != "json") {
-    return "log-format must be text or json, got '" + config.log_format + "'";
+    return unusable("log-format must be text or json, got '" + config.log_format + "'");
   }
-  if (config.threads < 1 || config.solver_threads < 1) return "thread counts must be at least 1";
+  if (config.threads < 1 || config.solver_threads < 1)
+    return unusable("thread counts must be at least 1");
   if (config.solve_settle_ms < 0 || config.solve_max_delay_ms < 0) {
-    return "solve delays must not be negative";
+    return unusable("solve delays must not be negative");
   }
-  if (config.max_pairs_per_session < 1) return "max_pairs_per_session must be at least 1";
-  if (config.max_stream_samples < 1) return "max_stream_samples must be at least 1";
+  if (config.max_pairs_per_session < 1) return unusable("max_pairs_per_session must be at least 1");
+  if (config.max_stream_samples < 1) return unusable("max_stream_samples must be at least 1");
   if (config.solve_claim_lease_s < 1 || config.catch_up_interval_s < 1) {
-    return "solve_claim_lease_s and catch_up_interval_s must be at least 1";
+    return unusable("solve_claim_lease_s and catch_up_interval_s must be at least 1");
   }
   if (!(config.pose_tolerance >= 0 && config.pose_tolerance < 0.5)) {
-    return "pose-tolerance must be from 0 to 0.5";
+    return unusable("pose-tolerance must be from 0 to 0.5");
   }
   if (config.header_timeout_s < 1 || config.request_timeout_s < 1) {
-    return "header and request timeouts must be at least 1 s";
+    return unusable("header and request timeouts must be at least 1 s");
   }
-  if (config.max_connections_per_client < 1) return "max-connections-per-client must be at least 1";
+  if (config.max_connections_per_client < 1)
+    return unusable("max-connections-per-client must be at least 1");
   for (const ApiToken& token : config.tokens) {
-    if (token.token.empty()) return "tokens: a token must not be empty";
+    if (token.token.empty()) return unusable("tokens: a token must not be empty");
   }
-  return "";
+  return config;
 }
 
 std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream& out,
@@ -196,19 +201,22 @@ std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream
     *exit_status = app.exit(e, out, err) == 0 ? 0 : 2;
     return std::nullopt;
   }
-  std::string error;
-  if (!ParseListen(listen, &config, &error)) {
-    err << "handeyed: " << error << "\n";
+  Result<ListenAddress> address = ParseListen(listen);
+  if (!address) {
+    err << "handeyed: " << address.error().ToString() << "\n";
     *exit_status = 2;
     return std::nullopt;
   }
-  if (const std::string why = ValidateServerConfig(config); !why.empty()) {
-    err << "handeyed: " << why << "\n";
+  config.host = std::move(address->host);
+  config.port = address->port;
+  Result<ServerConfig> valid = ValidateServerConfig(std::move(config));
+  if (!valid) {
+    err << "handeyed: " << valid.error().ToString() << "\n";
     *exit_status = 2;
     return std::nullopt;
   }
   *exit_status = 0;
-  return config;
+  return std::move(valid).value();
 }
 
 }  // namespace handeye

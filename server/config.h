@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/status.h"
+
 namespace handeye {
 
 enum class Role { kRead = 0, kWrite = 1, kAdmin = 2 };  // each includes the ones before it
@@ -61,8 +63,9 @@ struct ServerConfig {
 std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream& out,
                                              std::ostream& err, int* exit_status);
 
-// "" when the configuration is usable, else why not (e.g. a public listener without tokens).
-std::string ValidateServerConfig(const ServerConfig& config);
+// `config` when it is usable, else why not (e.g. a public listener without tokens; a
+// kInvalidInput error whose message is the whole reason).
+Result<ServerConfig> ValidateServerConfig(ServerConfig config);
 
 // True for "localhost" and for a numeric address in 127.0.0.0/8 or ::1 (also IPv4-mapped):
 // decided by the parsed address, so "127.0.0.1.example.invalid" is not loopback.

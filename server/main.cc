@@ -101,13 +101,13 @@ void SetUpLogging(const ServerConfig& config) {
 std::unique_ptr<handeye::server::DeadlineServer> MakeServer(const ServerConfig& config) {
   std::unique_ptr<handeye::server::TlsContext> tls;
   if (!config.tls_cert.empty()) {
-    std::string error;
-    tls = handeye::server::TlsContext::Load(config.tls_cert, config.tls_key, &error);
-    if (!tls) {
+    auto loaded = handeye::server::TlsContext::Load(config.tls_cert, config.tls_key);
+    if (!loaded) {
       spdlog::critical("cannot load TLS certificate {} / key {}: {}", config.tls_cert,
-                       config.tls_key, error);
+                       config.tls_key, loaded.error().message);
       return nullptr;
     }
+    tls = std::move(loaded).value();
   }
   const handeye::server::RequestDeadlines deadlines{std::chrono::seconds(config.header_timeout_s),
                                                     std::chrono::seconds(config.request_timeout_s)};

@@ -62,13 +62,10 @@ TlsStep TlsSession::Write(const char* data, std::size_t size) {
 
 bool TlsSession::Pending() const { return SSL_pending(ssl_) > 0; }
 
-std::unique_ptr<TlsContext> TlsContext::Load(const std::string& cert, const std::string& key,
-                                             std::string* error) {
+Result<std::unique_ptr<TlsContext>> TlsContext::Load(const std::string& cert,
+                                                     const std::string& key) {
   SSL_CTX* ctx = SSL_CTX_new(TLS_server_method());
-  if (ctx == nullptr) {
-    *error = OpenSslError();
-    return nullptr;
-  }
+  if (ctx == nullptr) return Error::InvalidInput("", OpenSslError());
   SSL_CTX_set_min_proto_version(ctx, TLS1_2_VERSION);
   SSL_CTX_set_options(ctx, SSL_OP_NO_COMPRESSION | SSL_OP_NO_RENEGOTIATION);
   // Writes may be partial and resumed from a moved buffer (SendAll's loop).
@@ -76,9 +73,9 @@ std::unique_ptr<TlsContext> TlsContext::Load(const std::string& cert, const std:
   if (SSL_CTX_use_certificate_chain_file(ctx, cert.c_str()) != 1 ||
       SSL_CTX_use_PrivateKey_file(ctx, key.c_str(), SSL_FILETYPE_PEM) != 1 ||
       SSL_CTX_check_private_key(ctx) != 1) {
-    *error = OpenSslError();
+    const std::string why = OpenSslError();
     SSL_CTX_free(ctx);
-    return nullptr;
+    return Error::InvalidInput("", why);
   }
   return std::unique_ptr<TlsContext>(new TlsContext(ctx));
 }

@@ -10,6 +10,8 @@
 #include <memory>
 #include <string>
 
+#include "solver/status.h"
+
 struct ssl_ctx_st;
 struct ssl_st;
 
@@ -45,10 +47,9 @@ class TlsSession {
 
 class TlsContext {
  public:
-  // The PEM certificate chain and private key; nullptr and *error when they do not load or do
-  // not match.
-  static std::unique_ptr<TlsContext> Load(const std::string& cert, const std::string& key,
-                                          std::string* error);
+  // The PEM certificate chain and private key, or OpenSSL's reason (a kInvalidInput error) when
+  // they do not load or do not match.
+  static Result<std::unique_ptr<TlsContext>> Load(const std::string& cert, const std::string& key);
   ~TlsContext();
   TlsContext(const TlsContext&) = delete;
   TlsContext& operator=(const TlsContext&) = delete;

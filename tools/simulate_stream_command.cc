@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
 #include "api/dataset_json.h"
 #include "solver/geometry.h"
+#include "solver/status.h"
 #include "solver/stream_simulation.h"
 #include "tools/solve_command.h"
 
@@ -39,17 +41,22 @@ json MatrixPose(const Pose& T) {
   return {{"matrix", rows}};
 }
 
-// Why an option is out of range, or "" (the CLI's checks say the same; this guards in-process use).
-std::string OptionProblem(const SimulateStreamOptions& o) {
-  if (!(o.duration_s >= 1.0 && o.duration_s <= 3600.0)) return "--duration-s: from 1 to 3600";
+// The option out of range (its flag as the path), if any: the CLI's checks say the same; this
+// guards in-process use.
+std::optional<Error> OptionError(const SimulateStreamOptions& o) {
+  if (!(o.duration_s >= 1.0 && o.duration_s <= 3600.0)) {
+    return Error::InvalidInput("--duration-s", "from 1 to 3600");
+  }
   if (!(o.robot_rate_hz >= 1.0 && o.robot_rate_hz <= 2000.0)) {
-    return "--robot-rate-hz: from 1 to 2000";
+    return Error::InvalidInput("--robot-rate-hz", "from 1 to 2000");
   }
   if (!(o.camera_rate_hz >= 1.0 && o.camera_rate_hz <= 200.0)) {
-    return "--camera-rate-hz: from 1 to 200";
+    return Error::InvalidInput("--camera-rate-hz", "from 1 to 200");
   }
-  if (!(std::abs(o.time_offset_ms) <= 10000.0)) return "--time-offset-ms: from -10000 to 10000";
-  return "";
+  if (!(std::abs(o.time_offset_ms) <= 10000.0)) {
+    return Error::InvalidInput("--time-offset-ms", "from -10000 to 10000");
+  }
+  return std::nullopt;
 }
 
 // The document with one sample per line: indented throughout, a 30 s stream would be 4 MB.
@@ -109,8 +116,8 @@ json SimulatedStreamDataset(const SimulateStreamOptions& options) {
 
 int RunSimulateStreamCommand(const SimulateStreamOptions& options, std::ostream& out,
                              std::ostream& err) {
-  if (const std::string problem = OptionProblem(options); !problem.empty()) {
-    err << "handeye simulate stream: invalid option " << problem << "\n";
+  if (const std::optional<Error> error = OptionError(options)) {
+    err << "handeye simulate stream: invalid option " << error->ToString() << "\n";
     return kExitBadInput;
   }
   const std::string text = DocumentText(SimulatedStreamDataset(options));
