@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/status.h"
+
 namespace handeye {
 
 enum class Role { kRead = 0, kWrite = 1, kAdmin = 2 };  // each includes the ones before it
@@ -66,8 +68,9 @@ struct ServerConfig {
 std::optional<ServerConfig> LoadServerConfig(int argc, char** argv, std::ostream& out,
                                              std::ostream& err, int* exit_status);
 
-// "" when the configuration is usable, else why not (e.g. a public listener without tokens).
-std::string ValidateServerConfig(const ServerConfig& config);
+// `config` when it is usable, else why not (e.g. a public listener without tokens; a
+// kInvalidInput error whose message is the whole reason).
+Result<ServerConfig> ValidateServerConfig(ServerConfig config);
 
 // The background solve workers: solver_threads, or one per core when it is 0.
 int SolverWorkers(const ServerConfig& config);

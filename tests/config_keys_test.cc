@@ -49,7 +49,9 @@ TEST(ConfigKeys, SolverWorkersDefaultToOnePerCore) {
   config.solver_threads = 3;
   EXPECT_EQ(SolverWorkers(config), 3);
   config.solver_threads = -1;
-  EXPECT_NE(ValidateServerConfig(config).find("solver_threads"), std::string::npos);
+  const Result<ServerConfig> invalid = ValidateServerConfig(config);
+  ASSERT_FALSE(invalid.ok());
+  EXPECT_NE(invalid.error().message.find("solver_threads"), std::string::npos);
 }
 
 // The three sources of one setting set the same field: flag, environment, file.
