@@ -76,21 +76,26 @@ TEST(OpenErrors, AFileThatIsNotADatabaseIsCorrupt) {
   EXPECT_TRUE(status.IsCorrupt()) << status.ToString();
 }
 
-TEST(OpenErrors, ADamagedPageIsFoundByQuickCheck) {
-  TempDir dir;
-  const std::string path = dir.File("damaged.db");
+// A database of 5 sessions of 100 pairs whose fourth page is then overwritten: its schema reads,
+// a b-tree page past page 1 does not.
+void WriteDamagedDatabase(const std::string& path) {
   {
     std::unique_ptr<Store> store = MustOpen(path);
     for (int i = 0; i < 5; ++i) {
       const std::string id = store->CreateSession(SampleSpec()).value().id;
       ASSERT_OK(store->AppendPairs(id, SampleBatch(0, 100, "")));
     }
+    EXPECT_TRUE(store->CheckIntegrity().ok());
   }  // closing checkpoints the WAL into the main file
-  {
-    std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
-    file.seekp(3 * 4096 + 16);  // inside a b-tree page, past page 1's header
-    file << std::string(2000, '\xA5');
-  }
+  std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+  file.seekp(3 * 4096 + 16);  // inside a b-tree page, past page 1's header
+  file << std::string(2000, '\xA5');
+}
+
+TEST(OpenErrors, ADamagedPageIsFoundByQuickCheck) {
+  TempDir dir;
+  const std::string path = dir.File("damaged.db");
+  WriteDamagedDatabase(path);
   const Status status = OpenSqliteStore(path).status();
   EXPECT_TRUE(status.IsCorrupt()) << status.ToString();
 }
@@ -99,19 +104,7 @@ TEST(OpenErrors, ADamagedPageIsFoundByQuickCheck) {
 TEST(OpenErrors, WithoutQuickCheckADamagedPageOpensAndCheckIntegrityFindsIt) {
   TempDir dir;
   const std::string path = dir.File("damaged.db");
-  {
-    std::unique_ptr<Store> store = MustOpen(path);
-    for (int i = 0; i < 5; ++i) {
-      const std::string id = store->CreateSession(SampleSpec()).value().id;
-      ASSERT_OK(store->AppendPairs(id, SampleBatch(0, 100, "")));
-    }
-    EXPECT_TRUE(store->CheckIntegrity().ok());
-  }
-  {
-    std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
-    file.seekp(3 * 4096 + 16);
-    file << std::string(2000, '\xA5');
-  }
+  WriteDamagedDatabase(path);
   StoreOptions fast;
   fast.quick_check = false;
   std::unique_ptr<Store> store = MustOpen(path, fast);
