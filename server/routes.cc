@@ -460,18 +460,19 @@ void LogRequest(DaemonContext& ctx, const Request& req, const Response& res) {
 
 }  // namespace
 
-void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
+void RegisterRoutes(httplib::Server& server, DaemonContext& context) {
   auto routes = std::make_shared<const std::vector<Route>>(RouteTable());
-  RegisterHandlers(server, ctx, *routes);
-  auto guard = std::make_shared<const RequestGuard>(AllowedHostNames(ctx.config),
-                                                    !ctx.config.tls_cert.empty());
-  server.set_pre_routing_handler([routes, guard, &ctx](const Request& req, Response& res) {
-    return PreRoute(*routes, *guard, ctx, req, res);
+  RegisterHandlers(server, context, *routes);
+  auto guard = std::make_shared<const RequestGuard>(AllowedHostNames(context.config),
+                                                    !context.config.tls_cert.empty());
+  server.set_pre_routing_handler([routes, guard, &context](const Request& req, Response& res) {
+    return PreRoute(*routes, *guard, context, req, res);
   });
   server.set_post_routing_handler(AddDashboardPolicy);
   server.set_error_handler(httplib::Server::HandlerWithResponse(AnswerServerError));
   server.set_exception_handler(AnswerException);
-  server.set_logger([&ctx](const Request& req, const Response& res) { LogRequest(ctx, req, res); });
+  server.set_logger(
+      [&context](const Request& req, const Response& res) { LogRequest(context, req, res); });
 }
 
 }  // namespace handeye::server
