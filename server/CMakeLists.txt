@@ -32,6 +32,7 @@ add_library(handeye_server
   pair_refusals.cc
   problems.cc
   routes.cc
+  routes_checks.cc
   session_json.cc
   session_solver.cc
   solve_pruning.cc

@@ -1,14 +1,10 @@
-// Every route of the daemon in one table, and the concerns that cut across them: the framing of
-// request bodies (refused before anything reads them when they cannot be delimited safely; read
-// within the body limit), bearer-token roles, 405 for a known path with the wrong method,
-// problem+json for every error (never an HTML page), the access log line and the request metrics.
+// Every route of the daemon in one table, one list per resource, and the concerns that cut across
+// them: the checks before routing (server/routes_checks.h: body framing, Host and Origin, bearer
+// tokens), 405 for a known path with the wrong method, bodies read within the limit, problem+json
+// for every error (never an HTML page), the access log line and the request metrics.
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <chrono>
-#include <cstdint>
 #include <exception>
 #include <iterator>
 #include <memory>
@@ -21,6 +17,7 @@
 #include "server/handlers.h"
 #include "server/http_util.h"
 #include "server/request_guard.h"
+#include "server/routes_checks.h"
 
 namespace handeye::server {
 
@@ -33,8 +30,6 @@ using ReaderHandler = void (*)(DaemonContext&, const Request&, Response&,
 
 constexpr const char* kId = "([A-Za-z0-9_-]{1,64})";
 constexpr const char* kNumber = "([0-9]{1,18})";
-// More header fields than any client sends (curl sends 3, a browser about 15).
-constexpr std::size_t kMaxHeaderFields = 100;
 
 struct Route {
   const char* method;
@@ -132,59 +127,6 @@ std::vector<Route> RouteTable() {
   return table;
 }
 
-// Liveness and readiness reveal nothing and are asked by probes that send whatever Host they
-// like (a container's address): exempt from the Host check as from tokens.
-bool IsProbe(const std::string& path) { return path == "/healthz" || path == "/readyz"; }
-
-// Paths anyone may read, token or not: probes and the dashboard page and files (it asks for a
-// token itself).
-bool IsPublic(const std::string& label) {
-  return label == "/healthz" || label == "/readyz" || label == "/" || label == "/ui/{file}";
-}
-
-// One path segment against one segment of a route label: a literal, or a parameter with the
-// same character rules as the route's regex ({id}: [A-Za-z0-9_-]{1,64}; {index}, {n}: 1 to 18
-// digits; {stream}: robot or camera; {file}: name.ext). Hand-written so the per-request check costs
-// no regex.
-bool SegmentMatches(std::string_view segment, std::string_view pattern) {
-  auto all_of = [&](auto ok, std::string_view text) {
-    for (char ch : text) {
-      if (!ok(static_cast<unsigned char>(ch))) return false;
-    }
-    return true;
-  };
-  auto id_char = [](unsigned char ch) { return std::isalnum(ch) || ch == '_' || ch == '-'; };
-  if (pattern == "{id}")
-    return !segment.empty() && segment.size() <= 64 && all_of(id_char, segment);
-  if (pattern == "{index}" || pattern == "{n}") {
-    return !segment.empty() && segment.size() <= 18 &&
-           all_of([](unsigned char ch) { return std::isdigit(ch) != 0; }, segment);
-  }
-  if (pattern == "{stream}") return segment == "robot" || segment == "camera";
-  if (pattern == "{file}") {
-    const auto dot = segment.rfind('.');
-    if (dot == std::string_view::npos || dot == 0 || dot > 64) return false;
-    const std::string_view ext = segment.substr(dot + 1);
-    return all_of(id_char, segment.substr(0, dot)) && !ext.empty() && ext.size() <= 8 &&
-           all_of([](unsigned char ch) { return std::islower(ch) != 0; }, ext);
-  }
-  return segment == pattern;
-}
-
-bool PathMatchesLabel(std::string_view path, std::string_view label) {
-  for (;;) {
-    if (path.empty() || label.empty()) return path.empty() && label.empty();
-    if (path[0] != '/' || label[0] != '/') return false;
-    path.remove_prefix(1);
-    label.remove_prefix(1);
-    const std::size_t p = std::min(path.find('/'), path.size());
-    const std::size_t l = std::min(label.find('/'), label.size());
-    if (!SegmentMatches(path.substr(0, p), label.substr(0, l))) return false;
-    path.remove_prefix(p);
-    label.remove_prefix(l);
-  }
-}
-
 // What the pre-routing step learned about a request, for the logger that runs after it (same
 // thread: cpp-httplib handles a request on one worker).
 struct RequestScope {
@@ -192,108 +134,6 @@ struct RequestScope {
   const char* label = "unmatched";
 };
 thread_local RequestScope current_request;
-
-const char* RoleName(Role role) {
-  return role == Role::kAdmin ? "admin" : role == Role::kWrite ? "write" : "read";
-}
-
-bool EqualsIgnoringCase(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
-         });
-}
-
-// 401 / 403 written and true when the request may not proceed.
-bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& req, Response& res) {
-  if (ctx.config.tokens.empty() || IsPublic(route.label)) return false;
-  const std::string header = req.get_header_value("Authorization");
-  const std::string prefix = "Bearer ";  // the scheme is case-insensitive (RFC 9110 11.1)
-  if (header.size() < prefix.size() ||
-      !EqualsIgnoringCase(std::string_view(header).substr(0, prefix.size()), prefix)) {
-    res.set_header("WWW-Authenticate", "Bearer realm=\"handeye\"");
-    WriteProblem(res, Problem::kUnauthorized, "send Authorization: Bearer <token>");
-    return true;
-  }
-  const std::string token = header.substr(prefix.size());
-  for (const ApiToken& t : ctx.config.tokens) {
-    if (t.token != token) continue;
-    if (static_cast<int>(t.role) >= static_cast<int>(route.role)) return false;
-    WriteProblem(res, Problem::kForbidden,
-                 std::string("this token has the ") + RoleName(t.role) + " role; " + route.method +
-                     " " + route.label + " needs " + RoleName(route.role));
-    return true;
-  }
-  res.set_header("WWW-Authenticate", "Bearer realm=\"handeye\", error=\"invalid_token\"");
-  WriteProblem(res, Problem::kUnauthorized, "unknown token");
-  return true;
-}
-
-bool IsDecimal(std::string_view text) {
-  return !text.empty() && std::all_of(text.begin(), text.end(),
-                                      [](unsigned char ch) { return std::isdigit(ch) != 0; });
-}
-
-// A request whose body cannot be delimited safely is answered before anything reads it, and its
-// connection closed (RFC 9112 section 6): a Transfer-Encoding other than chunked, Transfer-Encoding
-// together with Content-Length, a Content-Length that is not one decimal number (the forms of
-// request smuggling: a proxy and the daemon would disagree on where the next request starts);
-// more header fields than any client sends; a declared body beyond the limit (413 at once, where
-// cpp-httplib would first read, say, 10 GB and throw them away). True when refused.
-bool RefusedFraming(const DaemonContext& ctx, const Request& req, Response& res) {
-  const std::size_t codings = req.get_header_value_count("Transfer-Encoding");
-  const std::size_t lengths = req.get_header_value_count("Content-Length");
-  const std::string coding = req.get_header_value("Transfer-Encoding");
-  const std::string length = req.get_header_value("Content-Length");
-  std::uint64_t declared = 0;  // stays 0 unless `length` starts with digits
-  if (std::from_chars(length.data(), length.data() + length.size(), declared).ec ==
-      std::errc::result_out_of_range) {
-    declared = UINT64_MAX;
-  }
-  if (req.headers.size() > kMaxHeaderFields) {
-    WriteProblem(res, Problem::kHeaderFieldsTooLarge,
-                 std::to_string(req.headers.size()) + " header fields; at most " +
-                     std::to_string(kMaxHeaderFields) + " are accepted");
-  } else if (codings > 0 && lengths > 0) {
-    WriteProblem(res, Problem::kBadRequest,
-                 "Transfer-Encoding and Content-Length together: the body length is ambiguous");
-  } else if (codings > 1 || (codings == 1 && !EqualsIgnoringCase(coding, "chunked"))) {
-    WriteProblem(res, Problem::kNotImplemented,
-                 "Transfer-Encoding '" + coding + "' is not supported: send the body with " +
-                     "Content-Length, or as a single chunked coding");
-  } else if (lengths > 1 || (lengths == 1 && !IsDecimal(length))) {
-    WriteProblem(res, Problem::kBadRequest,
-                 "Content-Length must be one decimal number, got '" + length + "'" +
-                     (lengths > 1 ? " and " + std::to_string(lengths - 1) + " more" : ""));
-  } else if (declared > ctx.config.body_limit_bytes) {
-    WriteBodyTooLarge(res, ctx.config.body_limit_bytes);
-  } else {
-    return false;
-  }
-  CloseAfterResponse(res);
-  return true;
-}
-
-// 421 for a Host that does not name the daemon, 403 for a state-changing request from another
-// origin (server/request_guard.h); the body is left unread, so the connection closes.
-bool RefusedByGuard(const RequestGuard& guard, const Request& req, Response& res) {
-  const std::string host = req.get_header_value("Host");
-  if (!guard.HostAllowed(host)) {
-    WriteProblem(res, Problem::kMisdirectedRequest,
-                 "this daemon does not serve the host '" + host +
-                     "' (a DNS rebinding attempt?); add it with --allowed-hosts if it is the "
-                     "daemon's own name");
-  } else if (const std::string origin = req.get_header_value("Origin");
-             !guard.OriginAllowed(req.method, origin, host)) {
-    WriteProblem(res, Problem::kCrossOrigin,
-                 req.method + " from the origin '" + origin +
-                     "' refused: changes are accepted from the daemon's own pages only");
-  } else {
-    return false;
-  }
-  CloseAfterResponse(res);
-  return true;
-}
 
 // The dashboard's policy, on every response under / and /ui/ (errors and 304 too): the page
 // loads nothing from any other origin, and no other page may frame it (clickjacking).
@@ -388,7 +228,7 @@ httplib::Server::HandlerResponse PreRoute(const std::vector<Route>& routes,
     WriteProblem(res, Problem::kBadRequest, req.method + " " + match->label + " takes no body");
     return refused();
   }
-  if (Unauthorized(ctx, *match, req, res)) return refused();
+  if (Unauthorized(ctx, match->method, match->label, match->role, req, res)) return refused();
   return httplib::Server::HandlerResponse::Unhandled;
 }
 
