@@ -1,21 +1,23 @@
-// Every route of the daemon in one table, and the concerns that cut across them: the framing of
-// request bodies (refused before anything reads them when they cannot be delimited safely; read
-// within the body limit), bearer-token roles, 405 for a known path with the wrong method,
-// problem+json for every error (never an HTML page), the access log line and the request metrics.
+// Every route of the daemon in one table, one list per resource, and the concerns that cut across
+// them: the checks before routing (server/routes_checks.h: body framing, Host and Origin, bearer
+// tokens), 405 for a known path with the wrong method, bodies read within the limit, problem+json
+// for every error (never an HTML page), the access log line and the request metrics.
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <chrono>
-#include <cstdint>
+#include <exception>
+#include <iterator>
+#include <memory>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "server/daemon.h"
 #include "server/deadline_server.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
 #include "server/request_guard.h"
+#include "server/routes_checks.h"
 
 namespace handeye::server {
 
@@ -28,8 +30,6 @@ using ReaderHandler = void (*)(DaemonContext&, const Request&, Response&,
 
 constexpr const char* kId = "([A-Za-z0-9_-]{1,64})";
 constexpr const char* kNumber = "([0-9]{1,18})";
-// More header fields than any client sends (curl sends 3, a browser about 15).
-constexpr std::size_t kMaxHeaderFields = 100;
 
 struct Route {
   const char* method;
@@ -41,28 +41,58 @@ struct Route {
   ReaderHandler reader_handler = nullptr;  // for bodies read as they stream in
 };
 
-std::vector<Route> RouteTable() {
-  const std::string session = std::string("/v1/sessions/") + kId;
+// The route table, one group per resource, in the order cpp-httplib tries them and the Allow
+// header lists their methods.
+
+std::string SessionPath() { return std::string("/v1/sessions/") + kId; }
+
+std::vector<Route> SessionRoutes() {
+  const std::string session = SessionPath();
   return {
       {"POST", "/v1/sessions", "/v1/sessions", Role::kWrite, CreateSession},
       {"GET", "/v1/sessions", "/v1/sessions", Role::kRead, ListSessions},
       {"GET", session, "/v1/sessions/{id}", Role::kRead, GetSession},
       {"DELETE", session, "/v1/sessions/{id}", Role::kAdmin, DeleteSession},
+  };
+}
+
+std::vector<Route> PoseRoutes() {
+  const std::string session = SessionPath();
+  return {
       {"POST", session + "/poses", "/v1/sessions/{id}/poses", Role::kWrite, nullptr, PostPoses},
       {"GET", session + "/poses", "/v1/sessions/{id}/poses", Role::kRead, ListPoses},
       {"PATCH", session + "/poses/" + kNumber, "/v1/sessions/{id}/poses/{index}", Role::kWrite,
        PatchPose},
+  };
+}
+
+std::vector<Route> StreamRoutes() {
+  const std::string session = SessionPath();
+  return {
       {"POST", session + "/streams/(robot|camera)", "/v1/sessions/{id}/streams/{stream}",
        Role::kWrite, nullptr, PostStreamSamples},
       {"GET", session + "/streams/(robot|camera)", "/v1/sessions/{id}/streams/{stream}",
        Role::kRead, ListStreamSamples},
       {"GET", session + "/streams", "/v1/sessions/{id}/streams", Role::kRead, GetStreams},
+  };
+}
+
+std::vector<Route> SolveRoutes() {
+  const std::string session = SessionPath();
+  return {
       {"POST", session + "/solve", "/v1/sessions/{id}/solve", Role::kWrite, PostSolve},
       {"GET", session + "/calibration", "/v1/sessions/{id}/calibration", Role::kRead,
        GetCalibration},
       {"GET", session + "/solves", "/v1/sessions/{id}/solves", Role::kRead, ListSolves},
       {"GET", session + "/solves/" + kNumber, "/v1/sessions/{id}/solves/{n}", Role::kRead,
        GetSolve},
+  };
+}
+
+// Checking a calibration (verifications) and choosing the next poses (suggestions).
+std::vector<Route> GuidanceRoutes() {
+  const std::string session = SessionPath();
+  return {
       {"POST", session + "/verifications", "/v1/sessions/{id}/verifications", Role::kWrite,
        PostVerification},
       {"GET", session + "/verifications", "/v1/sessions/{id}/verifications", Role::kRead,
@@ -71,6 +101,12 @@ std::vector<Route> RouteTable() {
        GetSuggestions},
       {"POST", session + "/suggestions", "/v1/sessions/{id}/suggestions", Role::kRead,
        PostSuggestions},
+  };
+}
+
+// Probes, metrics, the API document and the dashboard.
+std::vector<Route> OperationRoutes() {
+  return {
       {"GET", "/healthz", "/healthz", Role::kRead, Healthz},
       {"GET", "/readyz", "/readyz", Role::kRead, Readyz},
       {"GET", "/metrics", "/metrics", Role::kRead, MetricsText},
@@ -80,57 +116,15 @@ std::vector<Route> RouteTable() {
   };
 }
 
-// Liveness and readiness reveal nothing and are asked by probes that send whatever Host they
-// like (a container's address): exempt from the Host check as from tokens.
-bool IsProbe(const std::string& path) { return path == "/healthz" || path == "/readyz"; }
-
-// Paths anyone may read, token or not: probes and the dashboard page and files (it asks for a
-// token itself).
-bool IsPublic(const std::string& label) {
-  return label == "/healthz" || label == "/readyz" || label == "/" || label == "/ui/{file}";
-}
-
-// One path segment against one segment of a route label: a literal, or a parameter with the
-// same character rules as the route's regex ({id}: [A-Za-z0-9_-]{1,64}; {index}, {n}: 1 to 18
-// digits; {stream}: robot or camera; {file}: name.ext). Hand-written so the per-request check costs
-// no regex.
-bool SegmentMatches(std::string_view segment, std::string_view pattern) {
-  auto all_of = [&](auto ok, std::string_view text) {
-    for (char ch : text) {
-      if (!ok(static_cast<unsigned char>(ch))) return false;
-    }
-    return true;
-  };
-  auto id_char = [](unsigned char ch) { return std::isalnum(ch) || ch == '_' || ch == '-'; };
-  if (pattern == "{id}")
-    return !segment.empty() && segment.size() <= 64 && all_of(id_char, segment);
-  if (pattern == "{index}" || pattern == "{n}") {
-    return !segment.empty() && segment.size() <= 18 &&
-           all_of([](unsigned char ch) { return std::isdigit(ch) != 0; }, segment);
+std::vector<Route> RouteTable() {
+  std::vector<Route> table;
+  for (auto group :
+       {SessionRoutes, PoseRoutes, StreamRoutes, SolveRoutes, GuidanceRoutes, OperationRoutes}) {
+    std::vector<Route> part = group();
+    table.insert(table.end(), std::make_move_iterator(part.begin()),
+                 std::make_move_iterator(part.end()));
   }
-  if (pattern == "{stream}") return segment == "robot" || segment == "camera";
-  if (pattern == "{file}") {
-    const auto dot = segment.rfind('.');
-    if (dot == std::string_view::npos || dot == 0 || dot > 64) return false;
-    const std::string_view ext = segment.substr(dot + 1);
-    return all_of(id_char, segment.substr(0, dot)) && !ext.empty() && ext.size() <= 8 &&
-           all_of([](unsigned char ch) { return std::islower(ch) != 0; }, ext);
-  }
-  return segment == pattern;
-}
-
-bool PathMatchesLabel(std::string_view path, std::string_view label) {
-  for (;;) {
-    if (path.empty() || label.empty()) return path.empty() && label.empty();
-    if (path[0] != '/' || label[0] != '/') return false;
-    path.remove_prefix(1);
-    label.remove_prefix(1);
-    const std::size_t p = std::min(path.find('/'), path.size());
-    const std::size_t l = std::min(label.find('/'), label.size());
-    if (!SegmentMatches(path.substr(0, p), label.substr(0, l))) return false;
-    path.remove_prefix(p);
-    label.remove_prefix(l);
-  }
+  return table;
 }
 
 // What the pre-routing step learned about a request, for the logger that runs after it (same
@@ -141,108 +135,6 @@ struct RequestScope {
 };
 thread_local RequestScope current_request;
 
-const char* RoleName(Role role) {
-  return role == Role::kAdmin ? "admin" : role == Role::kWrite ? "write" : "read";
-}
-
-bool EqualsIgnoringCase(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
-         });
-}
-
-// 401 / 403 written and true when the request may not proceed.
-bool Unauthorized(const DaemonContext& ctx, const Route& route, const Request& req, Response& res) {
-  if (ctx.config.tokens.empty() || IsPublic(route.label)) return false;
-  const std::string header = req.get_header_value("Authorization");
-  const std::string prefix = "Bearer ";  // the scheme is case-insensitive (RFC 9110 11.1)
-  if (header.size() < prefix.size() ||
-      !EqualsIgnoringCase(std::string_view(header).substr(0, prefix.size()), prefix)) {
-    res.set_header("WWW-Authenticate", "Bearer realm=\"handeye\"");
-    WriteProblem(res, Problem::kUnauthorized, "send Authorization: Bearer <token>");
-    return true;
-  }
-  const std::string token = header.substr(prefix.size());
-  for (const ApiToken& t : ctx.config.tokens) {
-    if (t.token != token) continue;
-    if (static_cast<int>(t.role) >= static_cast<int>(route.role)) return false;
-    WriteProblem(res, Problem::kForbidden,
-                 std::string("this token has the ") + RoleName(t.role) + " role; " + route.method +
-                     " " + route.label + " needs " + RoleName(route.role));
-    return true;
-  }
-  res.set_header("WWW-Authenticate", "Bearer realm=\"handeye\", error=\"invalid_token\"");
-  WriteProblem(res, Problem::kUnauthorized, "unknown token");
-  return true;
-}
-
-bool IsDecimal(std::string_view text) {
-  return !text.empty() && std::all_of(text.begin(), text.end(),
-                                      [](unsigned char ch) { return std::isdigit(ch) != 0; });
-}
-
-// A request whose body cannot be delimited safely is answered before anything reads it, and its
-// connection closed (RFC 9112 section 6): a Transfer-Encoding other than chunked, Transfer-Encoding
-// together with Content-Length, a Content-Length that is not one decimal number (the forms of
-// request smuggling: a proxy and the daemon would disagree on where the next request starts);
-// more header fields than any client sends; a declared body beyond the limit (413 at once, where
-// cpp-httplib would first read, say, 10 GB and throw them away). True when refused.
-bool RefusedFraming(const DaemonContext& ctx, const Request& req, Response& res) {
-  const std::size_t codings = req.get_header_value_count("Transfer-Encoding");
-  const std::size_t lengths = req.get_header_value_count("Content-Length");
-  const std::string coding = req.get_header_value("Transfer-Encoding");
-  const std::string length = req.get_header_value("Content-Length");
-  std::uint64_t declared = 0;  // stays 0 unless `length` starts with digits
-  if (std::from_chars(length.data(), length.data() + length.size(), declared).ec ==
-      std::errc::result_out_of_range) {
-    declared = UINT64_MAX;
-  }
-  if (req.headers.size() > kMaxHeaderFields) {
-    WriteProblem(res, Problem::kHeaderFieldsTooLarge,
-                 std::to_string(req.headers.size()) + " header fields; at most " +
-                     std::to_string(kMaxHeaderFields) + " are accepted");
-  } else if (codings > 0 && lengths > 0) {
-    WriteProblem(res, Problem::kBadRequest,
-                 "Transfer-Encoding and Content-Length together: the body length is ambiguous");
-  } else if (codings > 1 || (codings == 1 && !EqualsIgnoringCase(coding, "chunked"))) {
-    WriteProblem(res, Problem::kNotImplemented,
-                 "Transfer-Encoding '" + coding + "' is not supported: send the body with " +
-                     "Content-Length, or as a single chunked coding");
-  } else if (lengths > 1 || (lengths == 1 && !IsDecimal(length))) {
-    WriteProblem(res, Problem::kBadRequest,
-                 "Content-Length must be one decimal number, got '" + length + "'" +
-                     (lengths > 1 ? " and " + std::to_string(lengths - 1) + " more" : ""));
-  } else if (declared > ctx.config.body_limit_bytes) {
-    WriteBodyTooLarge(res, ctx.config.body_limit_bytes);
-  } else {
-    return false;
-  }
-  CloseAfterResponse(res);
-  return true;
-}
-
-// 421 for a Host that does not name the daemon, 403 for a state-changing request from another
-// origin (server/request_guard.h); the body is left unread, so the connection closes.
-bool RefusedByGuard(const RequestGuard& guard, const Request& req, Response& res) {
-  const std::string host = req.get_header_value("Host");
-  if (!guard.HostAllowed(host)) {
-    WriteProblem(res, Problem::kMisdirectedRequest,
-                 "this daemon does not serve the host '" + host +
-                     "' (a DNS rebinding attempt?); add it with --allowed-hosts if it is the "
-                     "daemon's own name");
-  } else if (const std::string origin = req.get_header_value("Origin");
-             !guard.OriginAllowed(req.method, origin, host)) {
-    WriteProblem(res, Problem::kCrossOrigin,
-                 req.method + " from the origin '" + origin +
-                     "' refused: changes are accepted from the daemon's own pages only");
-  } else {
-    return false;
-  }
-  CloseAfterResponse(res);
-  return true;
-}
-
 // The dashboard's policy, on every response under / and /ui/ (errors and 304 too): the page
 // loads nothing from any other origin, and no other page may frame it (clickjacking).
 constexpr const char* kDashboardPolicy =
@@ -251,11 +143,28 @@ constexpr const char* kDashboardPolicy =
 
 bool IsDashboardPath(const std::string& path) { return path == "/" || path.rfind("/ui/", 0) == 0; }
 
-}  // namespace
+// A handler for a method that may carry a body. Every such route is read with a content reader, so
+// that the daemon reads the body, not cpp-httplib: it would read a chunked body whole, whatever
+// its size, and wait for the connection to close when a POST declares no length. A plain handler
+// gets the body read within the limit, in a copy of the request.
+httplib::Server::HandlerWithContentReader BodyHandler(DaemonContext* c, const Route& route) {
+  if (route.reader_handler) {
+    ReaderHandler h = route.reader_handler;
+    return [c, h](const Request& req, Response& res, const httplib::ContentReader& reader) {
+      h(*c, req, res, reader);
+    };
+  }
+  PlainHandler h = route.handler;
+  return [c, h](const Request& req, Response& res, const httplib::ContentReader& reader) {
+    Request with_body = req;
+    if (!ReadBody(req, reader, c->config.body_limit_bytes, res, &with_body.body)) return;
+    h(*c, with_body, res);
+  };
+}
 
-void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
-  auto routes = std::make_shared<std::vector<Route>>(RouteTable());
-  for (const Route& route : *routes) {
+void RegisterHandlers(httplib::Server& server, DaemonContext& ctx,
+                      const std::vector<Route>& routes) {
+  for (const Route& route : routes) {
     DaemonContext* c = &ctx;
     const std::string method = route.method;
     if (method == "GET") {
@@ -263,135 +172,147 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& ctx) {
       server.Get(route.pattern, [c, h](const Request& req, Response& res) { h(*c, req, res); });
       continue;
     }
-    // Every method that may carry a body is routed with a content reader, so that the daemon
-    // reads the body, not cpp-httplib: it would read a chunked body whole, whatever its size, and
-    // wait for the connection to close when a POST declares no length. A plain handler gets the
-    // body read within the limit, in a copy of the request.
-    httplib::Server::HandlerWithContentReader call;
-    if (route.reader_handler) {
-      ReaderHandler h = route.reader_handler;
-      call = [c, h](const Request& req, Response& res, const httplib::ContentReader& reader) {
-        h(*c, req, res, reader);
-      };
-    } else {
-      PlainHandler h = route.handler;
-      call = [c, h](const Request& req, Response& res, const httplib::ContentReader& reader) {
-        Request with_body = req;
-        if (!ReadBody(req, reader, c->config.body_limit_bytes, res, &with_body.body)) return;
-        h(*c, with_body, res);
-      };
-    }
+    const httplib::Server::HandlerWithContentReader call = BodyHandler(c, route);
     if (method == "POST") server.Post(route.pattern, call);
     if (method == "PATCH") server.Patch(route.pattern, call);
     if (method == "DELETE") server.Delete(route.pattern, call);
   }
+}
 
-  auto guard =
-      std::make_shared<RequestGuard>(AllowedHostNames(ctx.config), !ctx.config.tls_cert.empty());
-  server.set_pre_routing_handler([routes, guard, &ctx](const Request& req, Response& res) {
-    current_request = {Clock::now(), "unmatched"};
-    if (RefusedFraming(ctx, req, res)) return httplib::Server::HandlerResponse::Handled;
-    if (!IsProbe(req.path) && RefusedByGuard(*guard, req, res)) {
-      return httplib::Server::HandlerResponse::Handled;
+// The route whose label the path matches and whose method is the request's (HEAD serves as GET),
+// or nullptr; `allowed` gets the methods of every route on the path (empty: no route has it),
+// and current_request.label the path's label.
+const Route* MatchRoute(const std::vector<Route>& routes, const Request& req,
+                        std::string& allowed) {
+  const Route* match = nullptr;
+  for (const Route& r : routes) {
+    if (!PathMatchesLabel(req.path, r.label)) continue;
+    current_request.label = r.label;
+    allowed += (allowed.empty() ? "" : ", ") + std::string(r.method);
+    if (req.method == r.method || (req.method == "HEAD" && std::string(r.method) == "GET")) {
+      match = &r;
     }
-    std::string allowed;
-    const Route* match = nullptr;
-    for (const Route& r : *routes) {
-      if (!PathMatchesLabel(req.path, r.label)) continue;
-      current_request.label = r.label;
-      allowed += (allowed.empty() ? "" : ", ") + std::string(r.method);
-      if (req.method == r.method || (req.method == "HEAD" && std::string(r.method) == "GET")) {
-        match = &r;
-      }
-    }
-    // Refused here, the body is never read: the connection cannot carry another request.
-    auto refused = [&] {
-      if (HasBody(req)) CloseAfterResponse(res);
-      return httplib::Server::HandlerResponse::Handled;
-    };
-    if (!allowed.empty() && !match) {
-      res.set_header("Allow", allowed);
-      WriteProblem(res, Problem::kMethodNotAllowed,
-                   req.method + " is not allowed on " + current_request.label +
-                       " (allowed: " + allowed + ")");
-      return refused();
-    }
-    if (!match) {  // answered here: cpp-httplib would read the body first, a chunked one whole
-      WriteProblem(res, Problem::kNotFound, "no route for " + req.path);
-      return refused();
-    }
-    if (HasBody(req) && std::string_view(match->method) == "GET") {  // HEAD too
-      WriteProblem(res, Problem::kBadRequest, req.method + " " + match->label + " takes no body");
-      return refused();
-    }
-    if (Unauthorized(ctx, *match, req, res)) return refused();
-    return httplib::Server::HandlerResponse::Unhandled;
-  });
+  }
+  return match;
+}
 
-  server.set_post_routing_handler([](const Request& req, Response& res) {
-    if (IsDashboardPath(req.path)) res.set_header("Content-Security-Policy", kDashboardPolicy);
-  });
-
-  // Errors produced by cpp-httplib itself (404, 413, 400 on a bad request line, 414) get a problem
-  // body too; handlers' own problem bodies (in res.body, or sent by CloseAfterResponse's content
-  // provider) are left as they are.
-  server.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req,
-                                                                   Response& res) {
-    if (!res.body.empty() || res.content_provider_) {
-      return httplib::Server::HandlerResponse::Unhandled;
-    }
-    switch (res.status) {
-      case 404:
-        WriteProblem(res, Problem::kNotFound, "no route for " + req.path);
-        break;
-      case 413:
-        WriteProblem(res, Problem::kPayloadTooLarge, "the request body exceeds the daemon's limit");
-        break;
-      case 400:  // cpp-httplib could not parse the request line or a header
-        WriteProblem(res, Problem::kBadRequest,
-                     "the request line or a header is malformed, or a header line is longer "
-                     "than 8192 bytes");
-        break;
-      case 414:
-        WriteProblem(res, Problem::kUriTooLong, "the request line is longer than 8192 bytes");
-        break;
-      default:
-        WriteProblemWithStatus(
-            res, res.status, Problem::kHttpError,
-            "the request could not be served (status " + std::to_string(res.status) + ")");
-    }
-    // After a request cpp-httplib could not parse, the rest of it (headers, a body) must not be
-    // taken for the next request.
-    if (res.status == 400 || res.status == 414) CloseAfterResponse(res);
+// Before routing: framing, Host and Origin, 404 and 405, a body where none is taken, and tokens.
+// Handled when the request was answered here.
+httplib::Server::HandlerResponse PreRoute(const std::vector<Route>& routes,
+                                          const RequestGuard& guard, const DaemonContext& ctx,
+                                          const Request& req, Response& res) {
+  current_request = {Clock::now(), "unmatched"};
+  if (RefusedFraming(ctx, req, res)) return httplib::Server::HandlerResponse::Handled;
+  if (!IsProbe(req.path) && RefusedByGuard(guard, req, res)) {
     return httplib::Server::HandlerResponse::Handled;
-  }));
+  }
+  std::string allowed;
+  const Route* match = MatchRoute(routes, req, allowed);
+  // Refused here, the body is never read: the connection cannot carry another request.
+  auto refused = [&] {
+    if (HasBody(req)) CloseAfterResponse(res);
+    return httplib::Server::HandlerResponse::Handled;
+  };
+  if (!allowed.empty() && !match) {
+    res.set_header("Allow", allowed);
+    WriteProblem(
+        res, Problem::kMethodNotAllowed,
+        req.method + " is not allowed on " + current_request.label + " (allowed: " + allowed + ")");
+    return refused();
+  }
+  if (!match) {  // answered here: cpp-httplib would read the body first, a chunked one whole
+    WriteProblem(res, Problem::kNotFound, "no route for " + req.path);
+    return refused();
+  }
+  if (HasBody(req) && std::string_view(match->method) == "GET") {  // HEAD too
+    WriteProblem(res, Problem::kBadRequest, req.method + " " + match->label + " takes no body");
+    return refused();
+  }
+  if (Unauthorized(ctx, match->method, match->label, match->role, req, res)) return refused();
+  return httplib::Server::HandlerResponse::Unhandled;
+}
 
-  server.set_exception_handler([](const Request& req, Response& res, std::exception_ptr ep) {
-    std::string what = "unknown exception";
-    try {
-      if (ep) std::rethrow_exception(ep);
-    } catch (const std::exception& e) {
-      what = e.what();
-    } catch (...) {
-    }
-    spdlog::error("{} {}: unhandled exception: {}", req.method, req.path, what);
-    WriteProblem(res, Problem::kInternalError, "the daemon hit an internal error");
-  });
+void AddDashboardPolicy(const Request& req, Response& res) {
+  if (IsDashboardPath(req.path)) res.set_header("Content-Security-Policy", kDashboardPolicy);
+}
 
-  server.set_logger([&ctx](const Request& req, const Response& res) {
-    const int status = CurrentRequestTimedOut() ? 408 : res.status;
-    if (current_request.start == Clock::time_point{}) {
-      // Refused before routing (unparsable, or cut by a deadline): no start time to measure from.
-      ctx.metrics.RecordRequest(req.method, current_request.label, status, 0.0);
-      spdlog::info("{} {} {} (not routed)", req.method, req.path, status);
-    } else {
-      const double seconds =
-          std::chrono::duration<double>(Clock::now() - current_request.start).count();
-      ctx.metrics.RecordRequest(req.method, current_request.label, status, seconds);
-      spdlog::info("{} {} {} {:.3f} ms", req.method, req.path, status, seconds * 1e3);
-    }
-    current_request = RequestScope{};  // the next request on this worker starts afresh
+// Errors produced by cpp-httplib itself (404, 413, 400 on a bad request line, 414) get a problem
+// body too; handlers' own problem bodies (in res.body, or sent by CloseAfterResponse's content
+// provider) are left as they are.
+httplib::Server::HandlerResponse AnswerServerError(const Request& req, Response& res) {
+  if (!res.body.empty() || res.content_provider_) {
+    return httplib::Server::HandlerResponse::Unhandled;
+  }
+  switch (res.status) {
+    case 404:
+      WriteProblem(res, Problem::kNotFound, "no route for " + req.path);
+      break;
+    case 413:
+      WriteProblem(res, Problem::kPayloadTooLarge, "the request body exceeds the daemon's limit");
+      break;
+    case 400:  // cpp-httplib could not parse the request line or a header
+      WriteProblem(res, Problem::kBadRequest,
+                   "the request line or a header is malformed, or a header line is longer "
+                   "than 8192 bytes");
+      break;
+    case 414:
+      WriteProblem(res, Problem::kUriTooLong, "the request line is longer than 8192 bytes");
+      break;
+    default:
+      WriteProblemWithStatus(
+          res, res.status, Problem::kHttpError,
+          "the request could not be served (status " + std::to_string(res.status) + ")");
+  }
+  // After a request cpp-httplib could not parse, the rest of it (headers, a body) must not be
+  // taken for the next request.
+  if (res.status == 400 || res.status == 414) CloseAfterResponse(res);
+  return httplib::Server::HandlerResponse::Handled;
+}
+
+// The last resort: a 500 problem, and the exception's message in the log, not in the response.
+void AnswerException(const Request& req, Response& res, const std::exception_ptr& ep) {
+  std::string what = "unknown exception";
+  try {
+    if (ep) std::rethrow_exception(ep);
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+  }
+  spdlog::error("{} {}: unhandled exception: {}", req.method, req.path, what);
+  WriteProblem(res, Problem::kInternalError, "the daemon hit an internal error");
+}
+
+// The access log line and the request metrics, labelled by route.
+void LogRequest(DaemonContext& ctx, const Request& req, const Response& res) {
+  const int status = CurrentRequestTimedOut() ? 408 : res.status;
+  if (current_request.start == Clock::time_point{}) {
+    // Refused before routing (unparsable, or cut by a deadline): no start time to measure from.
+    ctx.metrics.RecordRequest(req.method, current_request.label, status, 0.0);
+    spdlog::info("{} {} {} (not routed)", req.method, req.path, status);
+  } else {
+    const double seconds =
+        std::chrono::duration<double>(Clock::now() - current_request.start).count();
+    ctx.metrics.RecordRequest(req.method, current_request.label, status, seconds);
+    spdlog::info("{} {} {} {:.3f} ms", req.method, req.path, status, seconds * 1e3);
+  }
+  current_request = RequestScope{};  // the next request on this worker starts afresh
+}
+
+}  // namespace
+
+void RegisterRoutes(httplib::Server& server, DaemonContext& context) {
+  auto routes = std::make_shared<const std::vector<Route>>(RouteTable());
+  RegisterHandlers(server, context, *routes);
+  auto guard = std::make_shared<const RequestGuard>(AllowedHostNames(context.config),
+                                                    !context.config.tls_cert.empty());
+  server.set_pre_routing_handler([routes, guard, &context](const Request& req, Response& res) {
+    return PreRoute(*routes, *guard, context, req, res);
   });
+  server.set_post_routing_handler(AddDashboardPolicy);
+  server.set_error_handler(httplib::Server::HandlerWithResponse(AnswerServerError));
+  server.set_exception_handler(AnswerException);
+  server.set_logger(
+      [&context](const Request& req, const Response& res) { LogRequest(context, req, res); });
 }
 
 }  // namespace handeye::server
