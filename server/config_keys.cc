@@ -22,7 +22,7 @@ CLI::Option* Checked(CLI::Option* option, Check check) {
 template <typename T>
 ConfigKey Field(std::string file_key, std::string flag, std::string env, T ServerConfig::*field,
                 std::string help, Check check = Check::kNone,
-                std::vector<std::string> choices = {}) {
+                const std::vector<std::string>& choices = {}) {
   ConfigKey key{std::move(file_key), std::move(flag), std::move(env), std::move(help), {}, {}};
   key.add = [field, check, choices](CLI::App& app, ServerConfig& config, const ConfigKey& k) {
     CLI::Option* option = Checked(app.add_option(k.flag, config.*field, k.help), check);

@@ -192,7 +192,7 @@ void WritePage(httplib::Response& res, const char* key, json items,
 }
 
 std::string FormatTime(std::int64_t unix_ms) {
-  const std::time_t seconds = static_cast<std::time_t>(unix_ms / 1000);
+  const auto seconds = static_cast<std::time_t>(unix_ms / 1000);
   std::tm utc{};
   gmtime_r(&seconds, &utc);
   char buffer[40];

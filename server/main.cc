@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -198,7 +199,7 @@ int main(int argc, char** argv) {
   const int port = server->Bind(config->host, config->port);
   if (port < 0) {
     spdlog::critical("cannot listen on {}:{}", config->host, config->port);
-    pthread_kill(signal_thread.native_handle(), SIGTERM);
+    kill(getpid(), SIGTERM);  // the signal thread's sigwait takes it (all threads block it)
     signal_thread.join();
     return 1;
   }

@@ -43,6 +43,7 @@ struct StopPair {
   int i = 0;
   int j = 0;
   friend bool operator==(const StopPair&, const StopPair&) = default;
+  // NOLINTNEXTLINE(modernize-use-nullptr): clang-tidy 14 misreads a defaulted <=>
   friend auto operator<=>(const StopPair&, const StopPair&) = default;
 };
 

@@ -166,7 +166,7 @@ StoreResult<SessionStreams> PgStore::GetSessionStreams(const std::string& sessio
         std::string("SELECT ") + kSessionColumns + ", seq FROM sessions WHERE id = $1";
     const pqxx::result rows = tx.exec_params(kSql, session_id);
     if (rows.empty()) return NoSession(session_id);
-    const std::int64_t seq = rows[0][23].as<std::int64_t>();
+    const auto seq = rows[0][23].as<std::int64_t>();
     return SessionStreams{ReadPgSession(rows[0]), ReadStream(tx, seq, StreamKind::kRobot),
                           ReadStream(tx, seq, StreamKind::kCamera)};
   });

@@ -32,7 +32,7 @@ class DaemonAuthTest : public ::testing::Test {
   // A session created with the write token.
   static std::string NewSession() {
     daemon_->set_token("w");
-    const std::string id = daemon_->CreateSession({{"configuration", "eye_in_hand"}});
+    std::string id = daemon_->CreateSession({{"configuration", "eye_in_hand"}});
     daemon_->set_token("");
     return id;
   }
@@ -154,10 +154,10 @@ TEST(DaemonListenTest, PublicAddressStartsWithInsecureOrTokens) {
     std::vector<std::string> args = {"--listen", "0.0.0.0:" + std::to_string(port), "--db",
                                      scratch.db_path()};
     if (with_tokens) {
-      args.push_back("--config");
+      args.emplace_back("--config");
       args.push_back(scratch.WriteFile("tokens.json", kTokens));
     } else {
-      args.push_back("--insecure");
+      args.emplace_back("--insecure");
     }
     const pid_t pid = SpawnDaemon(args, scratch.log_path());
     bool answered = false;

@@ -8,13 +8,13 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
-#include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -228,7 +228,7 @@ class Daemon {
 
   // A file in the temporary directory; returns its path.
   std::string WriteFile(const std::string& name, const std::string& content) const {
-    const std::string path = dir_ + "/" + name;
+    std::string path = dir_ + "/" + name;
     std::ofstream(path) << content;
     return path;
   }
@@ -248,7 +248,7 @@ class Daemon {
     // cpp-httplib writes headers and body separately: without this, Nagle's algorithm and the
     // daemon's delayed ACK cost 40 ms per POST.
     client.set_tcp_nodelay(true);
-    if (!token_.empty()) client.set_bearer_token_auth(token_.c_str());
+    if (!token_.empty()) client.set_bearer_token_auth(token_);
     return client;
   }
 
@@ -276,7 +276,7 @@ class Daemon {
   HttpReply Delete(const std::string& path) const { return Send("DELETE", path); }
 
   // POST /v1/sessions; returns the new id ("" and a test failure otherwise).
-  std::string CreateSession(json body) const {
+  std::string CreateSession(const json& body) const {
     const HttpReply reply = Post("/v1/sessions", body);
     EXPECT_EQ(reply.status, 201) << reply.body;
     return reply.status == 201 ? reply.doc.value("id", "") : "";

@@ -26,7 +26,7 @@ const char* ConfigurationJsonName(Configuration c) {
 
 class DaemonFlowTest : public SharedDaemonTest<> {
  protected:
-  static std::string NewSession(Configuration configuration, json extra = json::object()) {
+  static std::string NewSession(Configuration configuration, const json& extra = json::object()) {
     json body = {{"name", "flow"},
                  {"configuration", ConfigurationJsonName(configuration)},
                  {"solver", {{"method", "idq"}, {"translation_norm", "l2"}}}};

@@ -309,7 +309,7 @@ TEST_F(DaemonHostileTest, ChunkedBodyOverTheLimitIs413OnEveryRoute) {
   // cpp-httplib bounds only a declared Content-Length: a chunked body to a route without its own
   // reader used to be read whole, whatever its size.
   std::string chunks;
-  const std::string piece(64 * 1024, ' ');
+  const std::string piece(std::size_t{64} * 1024, ' ');
   for (std::size_t sent = 0; sent <= kBodyLimit; sent += piece.size()) {
     chunks += "10000\r\n" + piece + "\r\n";
   }
@@ -334,8 +334,8 @@ TEST_F(DaemonHostileTest, NdjsonLineBeyondTheLimitIs413AndSaysWhatWasStored) {
   for (int k = 0; k < 5; ++k) stream += PairText("[0, 0, " + std::to_string(k) + "]") + "\n";
   stream += R"({"id": ")" + std::string(kBodyLimit, 'i') + "\"}\n";  // one line past the limit
   std::string chunked;
-  for (std::size_t at = 0; at < stream.size(); at += 32 * 1024) {
-    const std::string piece = stream.substr(at, 32 * 1024);
+  for (std::size_t at = 0; at < stream.size(); at += std::size_t{32} * 1024) {
+    const std::string piece = stream.substr(at, std::size_t{32} * 1024);
     char size[16];
     std::snprintf(size, sizeof size, "%zx", piece.size());
     chunked += size + std::string("\r\n") + piece + "\r\n";
@@ -811,10 +811,10 @@ TEST_F(DaemonHostileTest, AmbiguousFramingIsRefusedBeforeTheBodyIsRead) {
 
 TEST_F(DaemonHostileTest, OversizedRequestLineAndHeaderLineAre4xx) {
   // cpp-httplib's limits (8 KiB each); the rest of the request is never taken for another one.
-  RawReply reply =
-      RawExchange(daemon_->port(), "GET /v1/sessions?name=" + std::string(100 * 1024, 'q') +
-                                       " HTTP/1.1\r\nHost: localhost\r\n\r\n" + "GET " + Ref() +
-                                       " HTTP/1.1\r\nHost: localhost\r\n\r\n");
+  RawReply reply = RawExchange(
+      daemon_->port(), "GET /v1/sessions?name=" + std::string(std::size_t{100} * 1024, 'q') +
+                           " HTTP/1.1\r\nHost: localhost\r\n\r\n" + "GET " + Ref() +
+                           " HTTP/1.1\r\nHost: localhost\r\n\r\n");
   EXPECT_TRUE(reply.closed);
   ExpectRefused(reply, 414, "the request line is longer than 8192 bytes");
   reply = RawExchange(daemon_->port(), "GET " + Ref() + " HTTP/1.1\r\nHost: localhost\r\nX-Long: " +

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -40,7 +41,8 @@ struct Latencies {
   static double Percentile(std::vector<double> seconds, double q) {
     if (seconds.empty()) return 1e9;
     std::sort(seconds.begin(), seconds.end());
-    const auto at = static_cast<std::size_t>(q * static_cast<double>(seconds.size() - 1) + 0.5);
+    const auto at =
+        static_cast<std::size_t>(std::lround(q * static_cast<double>(seconds.size() - 1)));
     return seconds[std::min(at, seconds.size() - 1)];
   }
   void Print(const char* what) const {

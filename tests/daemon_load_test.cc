@@ -70,7 +70,8 @@ LoadSession SimulateSession(int s) {
 // Writer w's n-th pair of its session: writers of one session interleave over the stops.
 std::string PairId(int w, int n) { return "w" + std::to_string(w) + "-" + std::to_string(n); }
 std::size_t StopOf(int w, int n) {
-  return static_cast<std::size_t>(n * kWritersPerSession + w % kWritersPerSession);
+  return static_cast<std::size_t>(n) * static_cast<std::size_t>(kWritersPerSession) +
+         static_cast<std::size_t>(w % kWritersPerSession);
 }
 
 // What one client thread saw: latency of every request (ms) and every answer outside the
@@ -87,7 +88,7 @@ struct ClientLog {
     latency_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count());
-    const HttpReply reply = ToReply(result);
+    HttpReply reply = ToReply(result);
     if (!allowed(reply)) {
       unexpected.push_back(what + " -> " + std::to_string(reply.status) + " " +
                            reply.body.substr(0, 300));

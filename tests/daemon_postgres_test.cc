@@ -146,8 +146,8 @@ TEST_F(DaemonPostgresTest, PairsSpreadOverTwoDaemonsSurviveKillsAndEverySessionE
     clients.emplace_back([&, c] {
       const Cell& cell = cells[static_cast<std::size_t>(c / kClientsPerSession)];
       for (int n = 0; n < kPairsPerClient; ++n) {
-        const std::size_t stop =
-            static_cast<std::size_t>(n * kClientsPerSession + c % kClientsPerSession);
+        const std::size_t stop = static_cast<std::size_t>(n) * std::size_t{kClientsPerSession} +
+                                 static_cast<std::size_t>(c % kClientsPerSession);
         const std::string pair_id = "c" + std::to_string(c) + "-" + std::to_string(n);
         const std::string body = PairJson(cell.run.pairs[stop], PoseForm::kMatrix, pair_id).dump();
         int target = (c + n) % 2;

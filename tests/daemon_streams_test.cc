@@ -39,7 +39,7 @@ Pose Turned(double angle_rad) {
 
 class DaemonStreamsTest : public SharedDaemonTest<> {
  protected:
-  static std::string NewStreamSession(json extra = json::object()) {
+  static std::string NewStreamSession(const json& extra = json::object()) {
     json body = {{"name", "streams"}, {"configuration", "eye_in_hand"}, {"pairing", "stream"}};
     body.update(extra);
     return daemon_->CreateSession(body);

@@ -90,7 +90,7 @@ class DaemonTlsTest : public ::testing::Test {
     client.enable_server_certificate_verification(false);
     client.set_connection_timeout(5, 0);
     client.set_read_timeout(20, 0);
-    return ToReply(client.Get(path.c_str()));
+    return ToReply(client.Get(path));
   }
 
   Daemon daemon_;

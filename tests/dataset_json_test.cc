@@ -76,8 +76,8 @@ TEST(DatasetJsonTest, ReadmeDatasetSnippetIsAccepted) {
   while (std::getline(readme, line)) {
     if (line.rfind("{\"configuration\": \"eye_in_hand\",", 0) == 0) inside = true;
     if (!inside) continue;
-    if (line.find_first_not_of(" ") != std::string::npos &&
-        line.substr(line.find_first_not_of(" ")) == "...") {
+    if (line.find_first_not_of(' ') != std::string::npos &&
+        line.substr(line.find_first_not_of(' ')) == "...") {
       continue;
     }
     snippet += line + "\n";

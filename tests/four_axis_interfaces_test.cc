@@ -44,7 +44,7 @@ struct CommandRun {
   std::string err;
 };
 
-CommandRun RunSolve(const json& doc, SolveCommandOptions options = {}) {
+CommandRun RunSolve(const json& doc, const SolveCommandOptions& options = {}) {
   std::istringstream in(doc.dump());
   std::ostringstream out, err;
   const int status = RunSolveCommand(options, in, out, err);

@@ -82,8 +82,8 @@ ReferenceResult ReferenceIdq(const std::vector<Motion>& motions) {
   for (int i = 0; i < n; ++i) {
     const auto [a, a_dual] = ReferenceDualQuat(motions[i].A);
     const auto [b, b_dual] = ReferenceDualQuat(motions[i].B);
-    L.middleRows<4>(4 * i) = ReferenceK(a, b);
-    L_dual.middleRows<4>(4 * i) = ReferenceK(a_dual, b_dual);
+    L.middleRows<4>(Eigen::Index{4} * i) = ReferenceK(a, b);
+    L_dual.middleRows<4>(Eigen::Index{4} * i) = ReferenceK(a_dual, b_dual);
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(L, Eigen::ComputeFullV);
   Vec4 q = svd.matrixV().col(3);

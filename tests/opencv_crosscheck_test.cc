@@ -119,7 +119,7 @@ QuatWxyz OpenCvRot2Quat(const Eigen::Matrix3d& m) {
 
 // Least-squares translation (R_A - I) t = R t_B - t_A, as OpenCV solves it (DECOMP_SVD).
 Eigen::Vector3d TranslationFor(const std::vector<Motion>& motions, const Eigen::Matrix3d& R) {
-  const Eigen::Index n = static_cast<Eigen::Index>(motions.size());
+  const auto n = static_cast<Eigen::Index>(motions.size());
   Eigen::MatrixXd lhs(3 * n, 3);
   Eigen::VectorXd rhs(3 * n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -132,7 +132,7 @@ Eigen::Vector3d TranslationFor(const std::vector<Motion>& motions, const Eigen::
 
 // Tsai–Lenz exactly as OpenCV runs it, OpenCV's sign rule included (motions in OpenCV's direction).
 Pose TsaiWithOpenCvSigns(const std::vector<Motion>& motions) {
-  const Eigen::Index n = static_cast<Eigen::Index>(motions.size());
+  const auto n = static_cast<Eigen::Index>(motions.size());
   Eigen::MatrixXd lhs(3 * n, 3);
   Eigen::VectorXd rhs(3 * n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -151,7 +151,7 @@ Pose TsaiWithOpenCvSigns(const std::vector<Motion>& motions) {
 
 // Daniilidis exactly as OpenCV runs it, OpenCV's sign rule included.
 Pose DaniilidisWithOpenCvSigns(const std::vector<Motion>& motions) {
-  const Eigen::Index n = static_cast<Eigen::Index>(motions.size());
+  const auto n = static_cast<Eigen::Index>(motions.size());
   Eigen::MatrixXd T = Eigen::MatrixXd::Zero(6 * n, 8);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Motion& m = motions[static_cast<std::size_t>(i)];

@@ -168,8 +168,7 @@ class PostgresServer {
       failure_ = "initdb failed (see " + dir_ + "/initdb.log)";
       return false;
     }
-    if (!StartServer()) return false;
-    return true;
+    return StartServer();
   }
 
   bool StartServer() {

@@ -14,7 +14,7 @@ inline nlohmann::json Rounded(const nlohmann::json& j, int decimals) {
   }
   nlohmann::json out = j;
   if (j.is_structured()) {
-    for (auto it = out.begin(); it != out.end(); ++it) *it = Rounded(*it, decimals);
+    for (nlohmann::json& value : out) value = Rounded(value, decimals);
   }
   return out;
 }

@@ -23,7 +23,7 @@ std::string FillSession(const std::string& path, int stops) {
   storage::SessionSpec spec;
   spec.name = "full disk";
   spec.solver.refine = false;
-  const std::string id = store->CreateSession(spec).value().id;
+  std::string id = store->CreateSession(spec).value().id;
   Rng rng(3);
   std::vector<storage::NewPair> pairs;
   for (const PosePair& pair :

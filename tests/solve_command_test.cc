@@ -103,7 +103,7 @@ struct CommandRun {
   std::string err;
 };
 
-CommandRun RunSolve(const std::string& input, SolveCommandOptions options = {}) {
+CommandRun RunSolve(const std::string& input, const SolveCommandOptions& options = {}) {
   std::istringstream in(input);
   std::ostringstream out, err;
   const int status = RunSolveCommand(options, in, out, err);

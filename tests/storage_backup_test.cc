@@ -13,7 +13,7 @@ namespace handeye::storage::testing {
 namespace {
 
 std::string FillSession(Store& store, int pairs) {
-  const std::string id = store.CreateSession(SampleSpec("to back up")).value().id;
+  std::string id = store.CreateSession(SampleSpec("to back up")).value().id;
   EXPECT_TRUE(store.AppendPairs(id, SampleBatch(0, pairs, "p")).ok());
   return id;
 }

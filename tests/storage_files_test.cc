@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 // after a crash): `dir/name` and `dir/name-wal`. Returns the session id.
 std::string CrashCopy(const TempDir& dir, const std::string& name) {
   std::unique_ptr<Store> store = MustOpen(dir.File("live.db"));
-  const std::string id = store->CreateSession(SampleSpec()).value().id;
+  std::string id = store->CreateSession(SampleSpec()).value().id;
   EXPECT_TRUE(store->AppendPairs(id, SampleBatch(0, 20, "p")).ok());
   fs::copy_file(dir.File("live.db"), dir.File(name));
   fs::copy_file(dir.File("live.db-wal"), dir.File(name + "-wal"));

@@ -171,7 +171,7 @@ TEST_F(PostgresStoreTest, LargeBatchesAreStoredWholeAndABadPairInOneIsNamed) {
   ASSERT_EQ(pairs.size(), 41u);
   ExpectDenseIndices(pairs);
   for (int i = 0; i < 40; ++i) {
-    const PairRecord& pair = pairs[static_cast<std::size_t>(i + 1)];
+    const PairRecord& pair = pairs[static_cast<std::size_t>(i) + 1];
     EXPECT_EQ(pair.T_base_flange.matrix(),
               batch[static_cast<std::size_t>(i)].T_base_flange.matrix());
     EXPECT_EQ(pair.T_cam_target.matrix(), batch[static_cast<std::size_t>(i)].T_cam_target.matrix());

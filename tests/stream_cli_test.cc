@@ -175,7 +175,7 @@ struct CommandRun {
   json document() const { return json::parse(out); }
 };
 
-CommandRun Solve(const json& dataset, SolveCommandOptions options = {}) {
+CommandRun Solve(const json& dataset, const SolveCommandOptions& options = {}) {
   std::istringstream in(dataset.dump());
   std::ostringstream out, err;
   const int status = RunSolveCommand(options, in, out, err);
