@@ -116,11 +116,7 @@ void DaemonContext::EvaluateAndSolve(const std::string& session_id) {
   }
   metrics.RecordSolve("auto", std::string(storage::SessionStateName(outcome->state)),
                       outcome->seconds);
-  if (outcome->calibration.contains("solve_number")) {
-    PruneOldSolveDocument(*store, session_id,
-                          outcome->calibration["solve_number"].get<std::int64_t>(),
-                          config.keep_solve_documents);
-  }
+  PruneAfterSolve(*store, session_id, *outcome, config.keep_solve_documents);
   if (outcome->stale) {  // the pairs changed while it ran: once more, on the current ones
     spdlog::info("session {}: pairs changed during the solve: solving again", session_id);
     scheduler.Schedule(session_id);

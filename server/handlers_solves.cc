@@ -63,11 +63,7 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
                  released.ToString());
   }
   if (!outcome) return WriteStorageError(res, outcome.status());
-  if (outcome->calibration.contains("solve_number")) {
-    PruneOldSolveDocument(*ctx.store, session->id,
-                          outcome->calibration["solve_number"].get<std::int64_t>(),
-                          ctx.config.keep_solve_documents);
-  }
+  PruneAfterSolve(*ctx.store, session->id, *outcome, ctx.config.keep_solve_documents);
   // Its pairs changed while it ran: the document (marked stale) is not the latest calibration,
   // and the session is evaluated again on its current pairs.
   if (outcome->stale) ctx.OnPairsChanged(session->id);

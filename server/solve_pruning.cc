@@ -25,17 +25,23 @@ bool IsPrunedDocument(const json& calibration) {
   return calibration.is_object() && calibration.value("pruned", false);
 }
 
-void PruneOldSolveDocument(storage::Store& store, const std::string& session_id,
-                           std::int64_t new_number, int keep) {
-  if (keep <= 0 || new_number <= keep) return;
+void PruneAfterSolve(storage::Store& store, const std::string& session_id,
+                     const SolveOutcome& outcome, int keep) {
+  if (keep <= 0 || !outcome.calibration.contains("solve_number")) return;
+  const auto new_number = outcome.calibration["solve_number"].get<std::int64_t>();
+  if (new_number <= keep) return;
   const std::int64_t number = new_number - keep;
-  auto latest = store.LatestSolve(session_id);
-  if (!latest) {
-    spdlog::warn("session {}: solve {} not pruned: {}", session_id, number,
-                 latest.status().ToString());
-    return;
+  // A solve that is not stale is the latest calibration itself; only after a stale one can an
+  // older solve still be the one served (reading it costs a whole document).
+  if (outcome.stale) {
+    auto latest = store.LatestSolve(session_id);
+    if (!latest) {
+      spdlog::warn("session {}: solve {} not pruned: {}", session_id, number,
+                   latest.status().ToString());
+      return;
+    }
+    if (*latest && (*latest)->number == number) return;  // the served calibration
   }
-  if (*latest && (*latest)->number == number) return;  // the served calibration
   auto solve = store.GetSolve(session_id, number);
   if (!solve) {
     if (!solve.status().IsNotFound()) {

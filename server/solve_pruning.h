@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "server/session_solver.h"
 #include "storage/store.h"
 
 namespace handeye::server {
@@ -18,10 +19,10 @@ namespace handeye::server {
 nlohmann::json PrunedDocument(const nlohmann::json& calibration);
 bool IsPrunedDocument(const nlohmann::json& calibration);
 
-// After solve `new_number` of `session_id` was stored: prunes solve new_number - keep unless it is
-// the latest calibration or already pruned. keep = 0: nothing is pruned. Errors are logged, not
-// returned: pruning never fails a solve.
-void PruneOldSolveDocument(storage::Store& store, const std::string& session_id,
-                           std::int64_t new_number, int keep);
+// After a solve of `session_id` was stored (outcome.calibration["solve_number"]): prunes the solve
+// `keep` before it unless that is the latest calibration or already pruned. keep = 0: nothing is
+// pruned. Errors are logged, not returned: pruning never fails a solve.
+void PruneAfterSolve(storage::Store& store, const std::string& session_id,
+                     const SolveOutcome& outcome, int keep);
 
 }  // namespace handeye::server
