@@ -30,8 +30,6 @@ Eigen::Matrix3d InverseLeftJacobian(const Eigen::Vector3d& phi) {
   return Eigen::Matrix3d::Identity() - 0.5 * K + c * K * K;
 }
 
-RigidT<double> Raw(const Pose& pose) { return {pose.linear(), pose.translation()}; }
-
 // The whitened Jacobian in tangent coordinates as Ceres' row-major ambient block (J · P⁺).
 void WriteAmbient(const Matrix12x6& tangent, const double* block, double* out) {
   Eigen::Matrix<double, 6, 7, Eigen::RowMajor> minus;
@@ -44,7 +42,7 @@ void WriteAmbient(const Matrix12x6& tangent, const double* block, double* out) {
 
 EivStopAnalyticCost::EivStopAnalyticCost(const Pose& G_obs, const Pose& C_obs, bool in_hand,
                                          const Weights* w)
-    : G_obs_(Raw(G_obs)), C_obs_(Raw(C_obs)), in_hand_(in_hand), w_(w) {}
+    : G_obs_(Cast<double>(G_obs)), C_obs_(Cast<double>(C_obs)), in_hand_(in_hand), w_(w) {}
 
 bool EivStopAnalyticCost::Evaluate(double const* const* parameters, double* residuals,
                                    double** jacobians) const {
