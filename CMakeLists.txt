@@ -46,6 +46,9 @@ if(HANDEYE_SANITIZE)
   add_link_options(-fsanitize=${HANDEYE_SANITIZE})
 endif()
 if(HANDEYE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HANDEYE_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
   add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzers in all our code
 endif()
 

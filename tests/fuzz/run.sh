@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (AddressSanitizer + UndefinedBehaviorSanitizer) and runs
 # each for FUZZ_SECONDS (default 60) from its corpus in tests/fuzz/corpus. A crash fails the run
-# and leaves the reproducer (crash-*) in the build folder.
+# and leaves the reproducer (crash-*) in the build folder. A BUILD_DIR already configured with
+# HANDEYE_FUZZ=ON (CI's sanitized test build) is reused as it is: only the three targets are built.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
 SECONDS_PER_TARGET=${FUZZ_SECONDS:-60}
-CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DHANDEYE_FUZZ=ON -DHANDEYE_SANITIZE=address,undefined -DHANDEYE_WERROR=ON \
-  -DHANDEYE_BUILD_TESTS=OFF -DHANDEYE_BUILD_BENCH=OFF >/dev/null
+if ! grep -qx 'HANDEYE_FUZZ:BOOL=ON' "$BUILD_DIR/CMakeCache.txt" 2>/dev/null; then
+  CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DHANDEYE_FUZZ=ON -DHANDEYE_SANITIZE=address,undefined -DHANDEYE_WERROR=ON \
+    -DHANDEYE_BUILD_TESTS=OFF -DHANDEYE_BUILD_BENCH=OFF >/dev/null
+fi
 cmake --build "$BUILD_DIR" -j"$(nproc)" --target dataset_fuzzer pose_fuzzer router_fuzzer
 for target in dataset pose router; do
   corpus=$(mktemp -d)  # new inputs go here; the committed seeds stay as they are
