@@ -16,7 +16,7 @@ import sys
 # (The top-level CMakeLists.txt sets the warning flags; the others list sources, and a new source
 # is a changed file of its own.)
 EVERYTHING = re.compile(
-    r"^(CMakeLists\.txt|\.clang-tidy|deploy/(check-tidy\.sh|tidy_scope\.py|install-deps\.sh))$")
+    r"^(CMakeLists\.txt|\.clang-tidy|deploy/(check-tidy\.sh|tidy_scope\.py))$")
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.MULTILINE)
 
 
