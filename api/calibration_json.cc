@@ -41,14 +41,7 @@ json ResidualsJson(const Calibration& c, LengthUnit unit, const std::vector<std:
                         {"outlier", r.outlier}});
   }
   j["per_pose"] = std::move(per_pose);
-  json per_motion = json::array();
-  for (const MotionResidual& r : c.residuals.per_motion) {
-    per_motion.push_back({{"i", r.i},
-                          {"j", r.j},
-                          {"rotation_deg", r.rotation_deg},
-                          {"translation", r.translation_m * per_metre}});
-  }
-  j["per_motion"] = std::move(per_motion);
+  j["per_motion"] = MotionResidualsToJson(c.residuals.per_motion, unit);
   return j;
 }
 
@@ -128,6 +121,18 @@ Result<Method> ParseMethod(std::string_view name) { return kMethodNames.Parse(na
 
 Result<TranslationNorm> ParseTranslationNorm(std::string_view name) {
   return kTranslationNormNames.Parse(name);
+}
+
+json MotionResidualsToJson(std::span<const MotionResidual> rows, LengthUnit unit) {
+  const double per_metre = 1.0 / MetresPer(unit);
+  json per_motion = json::array();
+  for (const MotionResidual& r : rows) {
+    per_motion.push_back({{"i", r.i},
+                          {"j", r.j},
+                          {"rotation_deg", r.rotation_deg},
+                          {"translation", r.translation_m * per_metre}});
+  }
+  return per_motion;
 }
 
 void DropMotionResiduals(json& document) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,9 +24,12 @@ nlohmann::json CalibrationToJson(const Calibration& calibration, LengthUnit unit
 
 // The calibration document leaves the per-motion residuals ("residuals.per_motion", one row per
 // motion: 13 732 rows, 1.2 MB for the bundled 169-stop example) out unless asked for; the per-pose
-// residuals stay. DropMotionResiduals removes them from a document; LeanCalibrationText parses a
+// residuals stay. DropMotionResiduals removes them from a document; LeanCalibrationJson parses a
 // stored document's text without them (their rows are never built).
 void DropMotionResiduals(nlohmann::json& document);
+// The rows of "residuals.per_motion": {i, j, rotation_deg, translation} per motion, translations
+// in `unit`.
+nlohmann::json MotionResidualsToJson(std::span<const MotionResidual> rows, LengthUnit unit);
 nlohmann::json LeanCalibrationJson(std::string_view document_text);
 
 // Adds the intake's repairs to a calibration document: "diagnostics.repaired_poses" {count,

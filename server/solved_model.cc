@@ -14,22 +14,6 @@ namespace {
 
 using nlohmann::json;
 
-std::optional<Pose> MatrixPose(const json& pose, double metres_per) {
-  if (!pose.is_object() || !pose.contains("matrix")) return std::nullopt;
-  const json& m = pose["matrix"];
-  if (!m.is_array() || m.size() != 4) return std::nullopt;
-  Pose T = Pose::Identity();
-  for (std::size_t r = 0; r < 3; ++r) {
-    if (!m[r].is_array() || m[r].size() != 4) return std::nullopt;
-    for (std::size_t c = 0; c < 4; ++c) {
-      if (!m[r][c].is_number()) return std::nullopt;
-      T.matrix()(static_cast<int>(r), static_cast<int>(c)) =
-          m[r][c].get<double>() * (c == 3 ? metres_per : 1.0);
-    }
-  }
-  return T;
-}
-
 // The camera time of a stream solve's per-pose row: its id "t=<camera time>".
 std::optional<double> RowTime(const json& row) {
   const json id = row.value("id", json());
@@ -81,6 +65,22 @@ storage::StoreResult<std::vector<PosePair>> StreamPairs(storage::Store& store,
 
 }  // namespace
 
+std::optional<Pose> StoredPose(const json& pose, double metres_per) {
+  if (!pose.is_object() || !pose.contains("matrix")) return std::nullopt;
+  const json& m = pose["matrix"];
+  if (!m.is_array() || m.size() != 4) return std::nullopt;
+  Pose T = Pose::Identity();
+  for (std::size_t r = 0; r < 3; ++r) {
+    if (!m[r].is_array() || m[r].size() != 4) return std::nullopt;
+    for (std::size_t c = 0; c < 4; ++c) {
+      if (!m[r][c].is_number()) return std::nullopt;
+      T.matrix()(static_cast<int>(r), static_cast<int>(c)) =
+          m[r][c].get<double>() * (c == 3 ? metres_per : 1.0);
+    }
+  }
+  return T;
+}
+
 Units SessionUnits(const storage::Session& session) {
   return {session.spec.length_unit, session.spec.angle_unit};
 }
@@ -97,8 +97,8 @@ storage::StoreResult<std::optional<SolvedModel>> LoadSolvedModel(storage::Store&
   const json doc = json::parse((*latest)->calibration_json, nullptr, false);
   if (!doc.is_object()) return std::optional<SolvedModel>();
   const double metres_per = SessionMetresPer(session);
-  const std::optional<Pose> X = MatrixPose(doc.value("X", json()), metres_per);
-  const std::optional<Pose> Y = MatrixPose(doc.value("Y", json()), metres_per);
+  const std::optional<Pose> X = StoredPose(doc.value("X", json()), metres_per);
+  const std::optional<Pose> Y = StoredPose(doc.value("Y", json()), metres_per);
   if (!X || !Y) return std::optional<SolvedModel>();
 
   SolvedModel model;

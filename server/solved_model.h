@@ -3,6 +3,7 @@
 // stored calibration document and pairs.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ struct SolvedModel {
 // The model of the latest solve, std::nullopt when there is none, or the storage failure.
 storage::StoreResult<std::optional<SolvedModel>> LoadSolvedModel(storage::Store& store,
                                                                  const storage::Session& session);
+
+// A pose of a stored document ({"matrix": 4x4 rows, translations in units of `metres_per` metres})
+// in metres; std::nullopt when it has no 4x4 matrix of numbers.
+std::optional<Pose> StoredPose(const nlohmann::json& pose, double metres_per);
 
 // The session's units, and metres in one of its length unit.
 Units SessionUnits(const storage::Session& session);
