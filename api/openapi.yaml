@@ -716,7 +716,14 @@ paths:
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '409':
-          $ref: '#/components/responses/NotReady'
+          description: >-
+            `not-ready` (see NotReady) while the session has no calibration, or
+            `motions-unavailable` with `?include=motions` when the solve's pairs can no longer be
+            reconstructed.
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '421':
           $ref: '#/components/responses/MisdirectedRequest'
         '503':
@@ -781,6 +788,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '409':
+          $ref: '#/components/responses/MotionsUnavailable'
         '421':
           $ref: '#/components/responses/MisdirectedRequest'
         '503':
@@ -1149,9 +1158,14 @@ components:
       in: query
       required: false
       description: >-
-        `motions` adds the per-motion residuals (`residuals.per_motion`, one row per motion: 13 732
-        rows, 1.2 MB for a 169-stop run), left out by default; the per-stop residuals are always
-        there. Any other value answers `400`.
+        `motions` adds the per-motion residuals (`residuals.per_motion`, one row per motion used:
+        thousands of rows for a long run), left out by default; the per-stop residuals are always
+        there. The daemon stores a pose session's solve without these rows and forms them again
+        on request from the solve's X and the pairs its per-pose rows list (later exclusions,
+        inclusions and pairs do not change them): the same rows the solve computed, to rounding.
+        When that solve's pairs can no longer be reconstructed the answer is `409`
+        `motions-unavailable` with the reason, never rows of other data. Any other value answers
+        `400`.
       schema:
         type: string
         enum: [motions]
@@ -1273,6 +1287,23 @@ components:
             title: No calibration yet
             status: 409
             detail: 'all rotations are about one axis: rotate the tool about a second axis'
+    MotionsUnavailable:
+      description: >-
+        `?include=motions` of a solve whose pairs can no longer be reconstructed (a pair its
+        document lists is not stored, or the motions formed again do not reproduce its residual
+        summary): the problem's `type` ends in `motions-unavailable` and its `detail` says why.
+        The document without `?include=motions` is still served.
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          example:
+            type: https://handeye.dev/problems/motions-unavailable
+            title: Per-motion residuals unavailable
+            status: 409
+            detail: >-
+              the per-motion residuals of this solve cannot be formed again: pair 7 of the solve
+              is not stored any more
     PayloadTooLarge:
       description: The request body is over the limit (8 MiB by default).
       content:
@@ -1378,7 +1409,7 @@ components:
             `storage-full`, `storage-unavailable`, `read-only`, `solve-failed`, `conflict`,
             `session-full`, `header-fields-too-large`, `uri-too-long`, `not-implemented`,
             `request-timeout`, `misdirected-request`, `cross-origin`, `too-many-connections`,
-            `duplicate`, `solving`, `inconsistent`; and for faults of the daemon (`500`):
+            `duplicate`, `solving`, `inconsistent`, `motions-unavailable`; and for faults of the daemon (`500`):
             `storage-error` (a corrupt database), `export-failed`, `internal-error`, and
             `http-error` for a status the daemon answered without a handler.
           examples: [https://handeye.dev/problems/not-ready]
@@ -2574,7 +2605,9 @@ components:
               items: {$ref: '#/components/schemas/PoseResidual'}
             per_motion:
               type: array
-              description: Only with `?include=motions` (`handeye solve --include motions`).
+              description: >-
+                Only with `?include=motions` (`handeye solve --include motions`); formed again on
+                request from the solve's pairs (see the `include` parameter).
               items: {$ref: '#/components/schemas/MotionResidual'}
     PoseResidual:
       type: object

@@ -41,6 +41,7 @@ add_library(handeye_server
   tls_session.cc
   stored_repairs.cc
   calibration_views.cc
+  motion_residuals.cc
 )
 target_include_directories(handeye_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(handeye_server PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")

@@ -6,6 +6,7 @@
 #include "server/calibration_views.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
+#include "server/motion_residuals.h"
 #include "server/session_json.h"
 #include "server/session_solver.h"
 #include "server/solve_pruning.h"
@@ -75,23 +76,56 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   WriteCalibration(res, outcome->calibration, *view);
 }
 
+namespace {
+
+// Adds the per-motion rows to a document stored without them, formed again from the session's
+// pairs (server/motion_residuals.h); false with the problem written when they cannot be.
+bool AddMotionResiduals(DaemonContext& ctx, const storage::Session& session, json& document,
+                        Response& res) {
+  if (!NeedsMotionResiduals(document)) return true;
+  auto pairs = ctx.store->GetPairs(session.id);
+  if (!pairs) {
+    WriteStorageError(res, pairs.status());
+    return false;
+  }
+  std::string why;
+  std::optional<json> rows = RebuildMotionResiduals(session, *pairs, document, &why);
+  if (!rows) {
+    WriteProblem(res, Problem::kMotionsUnavailable,
+                 "the per-motion residuals of this solve cannot be formed again: " + why);
+    return false;
+  }
+  document["residuals"]["per_motion"] = std::move(*rows);
+  return true;
+}
+
+// The latest calibration of `session` in the view, or the problem (409 while there is none).
+void RenderCalibration(DaemonContext& ctx, const storage::Session& session,
+                       const CalibrationView& view, Response& res) {
+  auto latest = ctx.store->LatestSolve(session.id);
+  if (!latest) return WriteStorageError(res, latest.status());
+  if (!*latest) {
+    auto status = ctx.status_cache.Get(*ctx.store, session);
+    if (!status) return WriteStorageError(res, status.status());
+    const std::string reason = !session.state_reason.empty() ? session.state_reason
+                               : status->diagnostics.ready ? "ready: the solve is queued or running"
+                                                           : status->diagnostics.reason;
+    return WriteProblem(res, Problem::kNotReady, reason);
+  }
+  json document = CalibrationJsonForView((*latest)->calibration_json, view);
+  if (view.include_motions && !AddMotionResiduals(ctx, session, document, res)) return;
+  WriteCalibration(res, std::move(document), view);
+}
+
+}  // namespace
+
 void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
   const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
   if (!session) return;
   const std::optional<CalibrationView> view = ReadCalibrationView(req, res, true);
   if (!view) return;
-  auto latest = ctx.store->LatestSolve(session->id);
-  if (!latest) return WriteStorageError(res, latest.status());
-  if (!*latest) {
-    auto status = ctx.status_cache.Get(*ctx.store, *session);
-    if (!status) return WriteStorageError(res, status.status());
-    const std::string reason = !session->state_reason.empty() ? session->state_reason
-                               : status->diagnostics.ready ? "ready: the solve is queued or running"
-                                                           : status->diagnostics.reason;
-    return WriteProblem(res, Problem::kNotReady, reason);
-  }
-  res.set_header("ETag", "\"" + std::to_string(session->revision) + "\"");
-  WriteCalibration(res, CalibrationJsonForView((*latest)->calibration_json, *view), *view);
+  RenderCalibration(ctx, *session, *view, res);
+  if (res.status == 200) res.set_header("ETag", "\"" + std::to_string(session->revision) + "\"");
 }
 
 void ListSolves(DaemonContext& ctx, const Request& req, Response& res) {
@@ -114,6 +148,9 @@ void GetSolve(DaemonContext& ctx, const Request& req, Response& res) {
   }
   const std::optional<CalibrationView> view = ReadCalibrationView(req, res, false);
   if (!view) return;
+  // The session only to form per-motion rows again (its settings and pairs).
+  std::optional<storage::Session> session;
+  if (view->include_motions && !(session = SessionOr404(ctx, req, res))) return;
   auto solve = ctx.store->GetSolve(req.matches[1], number);
   if (!solve) return WriteStorageError(res, solve.status());
   json doc = SolveSummaryJson(*solve);
@@ -122,6 +159,9 @@ void GetSolve(DaemonContext& ctx, const Request& req, Response& res) {
     doc["pruned"] = true;  // only its summary is kept (--keep-solve-documents)
   } else {
     doc["calibration"] = CalibrationJsonForView(solve->calibration_json, *view);
+    if (view->include_motions && !AddMotionResiduals(ctx, *session, doc["calibration"], res)) {
+      return;
+    }
   }
   WriteJson(res, 200, doc);
 }

@@ -31,6 +31,8 @@ constexpr Row kTable[] = {
     {Problem::kNoSuggestions, {409, "not-ready", "No suggestions yet"}},
     {Problem::kSolving, {409, "solving", "Being solved"}},
     {Problem::kInconsistent, {409, "inconsistent", "Inconsistent data"}},
+    {Problem::kMotionsUnavailable,
+     {409, "motions-unavailable", "Per-motion residuals unavailable"}},
     {Problem::kPayloadTooLarge, {413, "payload-too-large", "Payload too large"}},
     {Problem::kUriTooLong, {414, "uri-too-long", "URI too long"}},
     {Problem::kUnsupportedMediaType, {415, "unsupported-media-type", "Unsupported media type"}},

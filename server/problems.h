@@ -32,6 +32,7 @@ enum class Problem {
   kNoSuggestions,         // 409: no stops or no solve to suggest from
   kSolving,               // 409: another solve of the session is still running
   kInconsistent,          // 409: robot and camera cannot describe one rig (a length-unit mistake)
+  kMotionsUnavailable,    // 409: a solve's per-motion residuals cannot be formed again
   kPayloadTooLarge,       // 413
   kUriTooLong,            // 414
   kUnsupportedMediaType,  // 415

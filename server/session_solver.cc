@@ -8,6 +8,7 @@
 
 #include "api/calibration_json.h"
 #include "api/units.h"
+#include "server/motion_residuals.h"
 #include "server/session_json.h"
 #include "server/solved_model.h"
 #include "server/stored_repairs.h"
@@ -169,8 +170,8 @@ storage::StoreResult<SolveOutcome> SolveAndRecord(
     solve.trigger = trigger;
     solve.method = chosen.method;
     solve.options_json = OptionsJson(chosen);
-    solve.calibration_json =
-        outcome.calibration.dump(-1, ' ', false, json::error_handler_t::replace);
+    // Without the per-motion rows (pose sessions): they are formed again on request.
+    solve.calibration_json = StoredCalibrationText(outcome.calibration, session.spec.intake);
     solve.new_state = SessionState::kSolved;
     solve.read_revision = session.revision;
     auto stored = store.AddSolve(id, solve);

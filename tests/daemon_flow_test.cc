@@ -392,6 +392,17 @@ TEST_F(DaemonFlowTest, SolvesOlderThanTheKeptOnesKeepTheirSummary) {
     if (!pruned) {
       EXPECT_TRUE(one.doc["calibration"]["residuals"].contains("per_pose"));
     }
+    // A pruned solve answers its summary with or without ?include=motions; a kept one its rows,
+    // formed again from its pairs.
+    const HttpReply motions =
+        own.Get("/v1/sessions/" + id + "/solves/" + std::to_string(number) + "?include=motions");
+    ASSERT_EQ(motions.status, 200) << motions.body;
+    EXPECT_EQ(motions.doc.value("pruned", false), pruned) << number;
+    if (!pruned) {
+      const json& calibration = motions.doc["calibration"];
+      EXPECT_EQ(calibration["residuals"]["per_motion"].size(),
+                calibration["motions_used"].get<std::size_t>());
+    }
   }
   const HttpReply latest = own.Get("/v1/sessions/" + id + "/calibration");
   ASSERT_EQ(latest.status, 200);

@@ -11,6 +11,7 @@
 
 #include "daemon_fixture.h"
 #include "rounded_json.h"
+#include "solver/calibrate.h"
 #include "solver/simulation.h"
 #include "test_support.h"
 
@@ -123,6 +124,25 @@ std::vector<double> OpenCvData(const std::string& yaml, const std::string& name)
   return values;
 }
 
+// The per-motion rows the daemon forms again on request (it stores none) are the rows an
+// in-process solve of the same pairs with the same (default) settings writes.
+void ExpectRowsOfAnInProcessSolve(const json& rows, const SimulatedRun& run,
+                                  Configuration configuration) {
+  CalibrationOptions options;
+  options.configuration = configuration;
+  const Result<Calibration> solved = Calibrate(run.pairs, options);
+  ASSERT_TRUE(solved) << solved.error().message;
+  const std::vector<MotionResidual>& written = solved->residuals.per_motion;
+  ASSERT_EQ(rows.size(), written.size());
+  for (std::size_t k = 0; k < written.size(); ++k) {
+    EXPECT_EQ(rows[k]["i"], written[k].i) << k;
+    EXPECT_EQ(rows[k]["j"], written[k].j) << k;
+    const double rotation = written[k].rotation_deg, translation = written[k].translation_m;
+    EXPECT_NEAR(rows[k]["rotation_deg"].get<double>(), rotation, 1e-9 * rotation + 1e-12) << k;
+    EXPECT_NEAR(rows[k]["translation"].get<double>(), translation, 1e-9 * translation + 1e-12) << k;
+  }
+}
+
 TEST_P(DaemonIntakeTest, CalibrationIsLeanByDefaultAndExportsWithItsContentType) {
   const SimulatedRun run = Run(GetParam(), 14);
   const std::string id = daemon_->CreateSession(
@@ -140,14 +160,15 @@ TEST_P(DaemonIntakeTest, CalibrationIsLeanByDefaultAndExportsWithItsContentType)
   const HttpReply full = daemon_->Get(base + "?include=motions");
   ASSERT_EQ(full.status, 200);
   EXPECT_EQ(full.doc["residuals"]["per_motion"].size(), full.doc["motions_used"].get<size_t>());
+  ExpectRowsOfAnInProcessSolve(full.doc["residuals"]["per_motion"], run, GetParam());
   EXPECT_TRUE(daemon_->Get(base + "?include=everything").IsProblem(400));
   EXPECT_TRUE(daemon_->Get(base + "?format=pdf").IsProblem(400));
   const int solve = daemon_->Get("/v1/sessions/" + id).doc["latest_solve"]["number"].get<int>();
   const std::string solve_path = "/v1/sessions/" + id + "/solves/" + std::to_string(solve);
   EXPECT_FALSE(daemon_->Get(solve_path).doc["calibration"]["residuals"].contains("per_motion"));
-  EXPECT_TRUE(daemon_->Get(solve_path + "?include=motions")
-                  .doc["calibration"]["residuals"]
-                  .contains("per_motion"));
+  EXPECT_EQ(
+      daemon_->Get(solve_path + "?include=motions").doc["calibration"]["residuals"]["per_motion"],
+      full.doc["residuals"]["per_motion"]);
 
   const char* parent = GetParam() == Configuration::kEyeInHand ? "flange" : "cell_base";
   const HttpReply opencv = daemon_->Get(base + "?format=opencv");
