@@ -690,7 +690,7 @@ paths:
           description: The calibration document of the session's latest solve, or its export.
           headers:
             ETag:
-              $ref: '#/components/headers/ETag'
+              $ref: '#/components/headers/CalibrationETag'
           content:
             application/json:
               schema:
@@ -1190,6 +1190,15 @@ components:
   headers:
     ETag:
       description: The session's current revision as an entity tag.
+      schema:
+        type: string
+        examples: ['"17"']
+    CalibrationETag:
+      description: >-
+        An entity tag of this calibration: the session revision at which it was read. It changes
+        whenever the latest calibration does, but not with every change to the session (new pairs
+        leave it until they are solved). The daemon keeps rendered calibrations and answers them
+        without reading the database until a new solve is stored.
       schema:
         type: string
         examples: ['"17"']

@@ -16,6 +16,8 @@
 #
 # Measurements:
 #   get304       GET /v1/sessions/{id} with If-None-Match = current ETag -> 304 (bare: GET -> 200)
+#   getcal       GET /v1/sessions/{id}/calibration of a solved 20-stop session -> 200 with the
+#                whole document every time (bare: GET -> 200)
 #   post1        single-pair POST /v1/sessions/{id}/poses, auto_solve off (bare: same POST)
 #   post100      {"pairs": [100 pairs]} POST, auto_solve off (bare: same POST)
 #   post1-auto   single-pair POST into a session with auto_solve on (background solves compete)
@@ -126,7 +128,7 @@ cpu_ticks() {  # PID -> utime + stime in clock ticks
   awk '{print $14 + $15}' "/proc/$1/stat"
 }
 
-ONLY=${ONLY:-get304 post1 post100 post1-auto}
+ONLY=${ONLY:-get304 getcal post1 post100 post1-auto}
 wanted() { [[ " $ONLY " == *" $1 "* ]]; }
 RESULTS="$TMP/results"
 : >"$RESULTS"
@@ -160,6 +162,18 @@ ETAG=$(curl -sf -D - -o /dev/null "$DAEMON/v1/sessions/$POLL" | tr -d '\r' | sed
   die "GET with If-None-Match $ETAG does not answer 304"
 run get304 bare 0 "$BARE_URL/v1/sessions/$POLL" wrk_get_etag.lua BENCH_ETAG="$ETAG"
 run get304 daemon 0 "$DAEMON/v1/sessions/$POLL" wrk_get_etag.lua BENCH_ETAG="$ETAG"
+fi
+
+# (1b) GET of a calibration: a session solved on 20 stops, its document in full every time
+if wanted getcal; then
+CAL=$(create_session calibration false)
+head -n 20 "$TMP/single.bodies" | python3 -c 'import json, sys; print(json.dumps({"pairs": [json.loads(l) for l in sys.stdin]}))' |
+  curl -sf -o /dev/null -X POST -H 'Content-Type: application/json' --data-binary @- "$DAEMON/v1/sessions/$CAL/poses"
+curl -sf -o /dev/null -X POST "$DAEMON/v1/sessions/$CAL/solve" || die "the 20-stop session does not solve"
+CAL_BYTES=$(curl -sf "$DAEMON/v1/sessions/$CAL/calibration" | wc -c)
+log "GET .../calibration answers $CAL_BYTES bytes"
+run getcal bare 0 "$BARE_URL/v1/sessions/$CAL/calibration" wrk_get.lua
+run getcal daemon 0 "$DAEMON/v1/sessions/$CAL/calibration" wrk_get.lua
 fi
 
 # (2) single-pair POST, auto_solve off
@@ -210,6 +224,7 @@ def ms(us):
 
 labels = {
     "get304": "GET /v1/sessions/{id} If-None-Match -> 304",
+    "getcal": "GET /v1/sessions/{id}/calibration (20 stops)",
     "post1": "POST /poses, 1 pair, auto_solve off",
     "post100": 'POST /poses {"pairs": [100]}, auto_solve off',
     "post1-auto": "POST /poses, 1 pair, auto_solve ON",
@@ -221,7 +236,7 @@ header = (f"{'measurement':<45} {'server':<7} {'req/s':>9} {'pairs/s':>9} {'avg 
           f"{'p99 ms':>7} {'max ms':>8} {'srv CPU':>7} {'us/req':>6} {'errors':>6} {'vs bare':>7}")
 print(header)
 print("-" * len(header))
-for name in ["get304", "post1", "post100", "post1-auto"]:
+for name in ["get304", "getcal", "post1", "post100", "post1-auto"]:
     for server in ["bare", "daemon"]:
         r = rows.get((name, server))
         if r is None:
@@ -257,6 +272,10 @@ if ("get304", "daemon") in rows:
     g, gb = rows[("get304", "daemon")], rows[("get304", "bare")]
     checks.append(("304 at >= 60 % of the bare server's req/s", g["rps"] / gb["rps"] >= 0.60,
                    f"{g['rps'] / gb['rps'] * 100:.0f} %"))
+if ("getcal", "daemon") in rows:
+    c, cb = rows[("getcal", "daemon")], rows[("getcal", "bare")]
+    checks.append(("GET of a calibration at >= 60 % of the bare server's req/s", c["rps"] / cb["rps"] >= 0.60,
+                   f"{c['rps'] / cb['rps'] * 100:.0f} %"))
 if ("post1", "daemon") in rows:
     p1 = rows[("post1", "daemon")]
     checks.append(("single-pair POST >= 3,000 pairs/s durable, 16 connections", p1["pps"] >= 3000,

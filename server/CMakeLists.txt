@@ -41,6 +41,7 @@ add_library(handeye_server
   tls_session.cc
   stored_repairs.cc
   calibration_views.cc
+  calibration_cache.cc
   motion_residuals.cc
 )
 target_include_directories(handeye_server PUBLIC ${PROJECT_SOURCE_DIR})

@@ -34,6 +34,10 @@ std::optional<CalibrationView> ReadCalibrationView(const httplib::Request& req,
   return view;
 }
 
+std::string ViewKey(const CalibrationView& view) {
+  return (view.include_motions ? "motions/" : "") + std::to_string(static_cast<int>(view.format));
+}
+
 json CalibrationJsonForView(std::string_view stored, const CalibrationView& view) {
   if (view.include_motions) return json::parse(stored, nullptr, false);
   return LeanCalibrationJson(stored);

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "api/calibration_export.h"
@@ -21,6 +22,9 @@ struct CalibrationView {
 // nullopt. Without `allow_format`, ?format= is refused (a route that answers only JSON).
 std::optional<CalibrationView> ReadCalibrationView(const httplib::Request& req,
                                                    httplib::Response& res, bool allow_format);
+
+// A name of the view for caches: one per include and format.
+std::string ViewKey(const CalibrationView& view);
 
 // A stored document (its text as stored) as the view's JSON: without the per-motion residuals
 // unless included (they are never built then).

@@ -108,6 +108,7 @@ void DaemonContext::EvaluateAndSolve(const std::string& session_id) {
     return;
   }
   auto outcome = SolveAndRecord(*store, session_id, storage::SolveTrigger::kAuto, std::nullopt);
+  calibration_cache.Invalidate(session_id);
   if (!outcome) {
     spdlog::error("session {}: background solve not recorded: {}", session_id,
                   outcome.status().ToString());

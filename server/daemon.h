@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "server/calibration_cache.h"
 #include "server/config.h"
 #include "server/httplib_include.h"
 #include "server/metrics.h"
@@ -27,7 +28,8 @@ struct DaemonContext {
   std::unique_ptr<storage::Store> store;
   Metrics metrics;
   SessionStatusCache status_cache;
-  SolveScheduler scheduler;  // after the members its workers use
+  CalibrationBodyCache calibration_cache;  // rendered GET .../calibration bodies
+  SolveScheduler scheduler;                // after the members its workers use
 
   // After pairs were stored: moves a collecting session to ready when it becomes so, and schedules
   // a background solve when auto-solve is on and the session is ready.

@@ -59,6 +59,7 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   if (!settings) return WriteError(res, settings.error());
   if (!ClaimForManualSolve(ctx, session->id, res)) return;
   auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
+  ctx.calibration_cache.Invalidate(session->id);
   if (auto released = ctx.store->ReleaseSolve(session->id); !released.ok()) {
     spdlog::warn("session {}: claim not released (it expires with its lease): {}", session->id,
                  released.ToString());
@@ -117,15 +118,37 @@ void RenderCalibration(DaemonContext& ctx, const storage::Session& session,
   WriteCalibration(res, std::move(document), view);
 }
 
+void WriteKept(Response& res, CalibrationBodyCache::Body body) {
+  res.status = 200;
+  res.set_header("ETag", body.etag);
+  res.set_content(std::move(body.text), body.content_type);
+}
+
 }  // namespace
 
+// A kept body is served without reading the store, unless other processes write it (their solves
+// are not seen here: the body must then be of the session's current revision).
 void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
-  const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
-  if (!session) return;
   const std::optional<CalibrationView> view = ReadCalibrationView(req, res, true);
   if (!view) return;
+  const std::string id = req.matches[1], key = ViewKey(*view);
+  const bool shared = ctx.store->SharedByProcesses();
+  if (!shared) {
+    if (auto kept = ctx.calibration_cache.Find(id, key)) return WriteKept(res, std::move(*kept));
+  }
+  const CalibrationBodyCache::Ticket ticket = ctx.calibration_cache.Start();
+  const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
+  if (!session) return;
+  if (shared) {
+    auto kept = ctx.calibration_cache.Find(id, key, session->revision);
+    if (kept) return WriteKept(res, std::move(*kept));
+  }
   RenderCalibration(ctx, *session, *view, res);
-  if (res.status == 200) res.set_header("ETag", "\"" + std::to_string(session->revision) + "\"");
+  if (res.status != 200) return;
+  const std::string etag = "\"" + std::to_string(session->revision) + "\"";
+  res.set_header("ETag", etag);
+  ctx.calibration_cache.Keep(id, key, ticket, session->revision,
+                             {res.body, res.get_header_value("Content-Type"), etag});
 }
 
 void ListSolves(DaemonContext& ctx, const Request& req, Response& res) {

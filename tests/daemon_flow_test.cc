@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <set>
 
 #include "daemon_fixture.h"
 #include "solver/simulation.h"
@@ -408,6 +409,66 @@ TEST_F(DaemonFlowTest, SolvesOlderThanTheKeptOnesKeepTheirSummary) {
   ASSERT_EQ(latest.status, 200);
   EXPECT_TRUE(latest.doc["residuals"].contains("per_pose")) << latest.body;
   EXPECT_EQ(latest.Header("ETag"), own.Get("/v1/sessions/" + id).Header("ETag"));
+}
+
+// GET .../calibration keeps rendered bodies (server/calibration_cache.h): each view asked for
+// twice, so that the second answer is the kept one, and after every new solve (manual or in the
+// background) each view must show the new solve with a new ETag, never the body kept before it.
+TEST_F(DaemonFlowTest, ABodyKeptBeforeANewSolveIsNeverServedAfterIt) {
+  const SimulatedRun run = Simulate(Configuration::kEyeInHand, 8, 79);
+  const std::string id =
+      NewSession(Configuration::kEyeInHand, {{"auto_solve", {{"enabled", false}}}});
+  json batch = Batch(run);
+  const json last = batch["pairs"].back();
+  batch["pairs"].erase(batch["pairs"].size() - 1);
+  const json second_last = batch["pairs"].back();
+  batch["pairs"].erase(batch["pairs"].size() - 1);
+  ASSERT_EQ(daemon_->Post(Path(id, "/poses"), batch).status, 201);
+  const std::vector<std::string> views = {"", "?include=motions", "?format=summary"};
+  std::set<std::string> etags;
+  const auto expect_views_show = [&](const std::string& method, int pose_count) {
+    for (const std::string& view : views) {
+      std::string etag;
+      for (int ask = 0; ask < 2; ++ask) {
+        const HttpReply reply = daemon_->Get(Path(id, "/calibration" + view));
+        ASSERT_EQ(reply.status, 200) << view << ": " << reply.body;
+        if (ask == 1) {
+          EXPECT_EQ(reply.Header("ETag"), etag) << view;
+        }
+        etag = reply.Header("ETag");
+        if (view == "?format=summary") {
+          EXPECT_NE(reply.body.find("method " + method), std::string::npos) << reply.body;
+          EXPECT_NE(reply.body.find(std::to_string(pose_count) + " stops"), std::string::npos)
+              << reply.body;
+          continue;
+        }
+        EXPECT_EQ(reply.doc["method"], method) << view << " asked " << ask + 1 << " times";
+        EXPECT_EQ(reply.doc["pose_count"], pose_count) << view;
+      }
+      if (view.empty()) {
+        EXPECT_TRUE(etags.insert(etag).second) << "ETag " << etag << " again";
+      }
+    }
+  };
+  ASSERT_EQ(daemon_->Post(Path(id, "/solve"), {{"method", "cdq"}}).status, 200);
+  expect_views_show("cdq", 6);
+  ASSERT_EQ(daemon_->Post(Path(id, "/solve"), {{"method", "park"}}).status, 200);
+  expect_views_show("park", 6);
+  ASSERT_EQ(daemon_->Post(Path(id, "/poses"), second_last).status, 201);
+  ASSERT_EQ(daemon_->Post(Path(id, "/solve"), {{"method", "tsai"}}).status, 200);
+  expect_views_show("tsai", 7);
+  // A background solve (its settings: IDQ) of a session with auto-solve on.
+  const std::string auto_id = NewSession(Configuration::kEyeInHand);
+  ASSERT_EQ(daemon_->Post(Path(auto_id, "/poses"), batch).status, 201);
+  ASSERT_EQ(daemon_->WaitForCalibration(auto_id, 6).status, 200);
+  for (const std::string& view : views) daemon_->Get(Path(auto_id, "/calibration" + view));
+  ASSERT_EQ(daemon_->Post(Path(auto_id, "/poses"), last).status, 201);
+  EXPECT_EQ(daemon_->WaitForCalibration(auto_id, 7).status, 200);
+  EXPECT_EQ(daemon_->Get(Path(auto_id, "/calibration?include=motions")).doc["pose_count"], 7);
+  ASSERT_EQ(daemon_->Delete(Path(id)).status, 204);
+  for (const std::string& view : views) {
+    EXPECT_TRUE(daemon_->Get(Path(id, "/calibration" + view)).IsProblem(404)) << view;
+  }
 }
 
 TEST_F(DaemonFlowTest, SessionsListAndDelete) {

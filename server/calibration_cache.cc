@@ -1,0 +1,66 @@
+#include "server/calibration_cache.h"
+
+namespace handeye::server {
+
+std::string CalibrationBodyCache::Key(const std::string& session_id, const std::string& view) {
+  // Session ids are base32 (storage/records.h): '/' never occurs in one, and sorts the session's
+  // keys together (Invalidate).
+  return session_id + "/" + view;
+}
+
+std::size_t CalibrationBodyCache::SizeOf(const Body& body) {
+  return body.text.size() + body.content_type.size() + body.etag.size();
+}
+
+CalibrationBodyCache::Ticket CalibrationBodyCache::Start() {
+  const std::lock_guard lock(mutex_);
+  return invalidations_;
+}
+
+std::optional<CalibrationBodyCache::Body> CalibrationBodyCache::Find(
+    const std::string& session_id, const std::string& view, std::optional<std::int64_t> revision) {
+  const std::lock_guard lock(mutex_);
+  const auto it = entries_.find(Key(session_id, view));
+  if (it == entries_.end() || (revision && it->second.revision != *revision)) return std::nullopt;
+  recency_.splice(recency_.begin(), recency_, it->second.recency);
+  return it->second.body;
+}
+
+void CalibrationBodyCache::Keep(const std::string& session_id, const std::string& view,
+                                Ticket ticket, std::int64_t revision, Body body) {
+  if (SizeOf(body) > max_bytes_ / 16) return;
+  std::string key = Key(session_id, view);
+  const std::lock_guard lock(mutex_);
+  // Any invalidation since: perhaps of this session, after its store was read (the body may be
+  // older than the solve just stored).
+  if (ticket != invalidations_) return;
+  if (const auto it = entries_.find(key); it != entries_.end()) {
+    if (it->second.revision > revision) return;  // a slower request rendered an older revision
+    Drop(it);
+  }
+  recency_.push_front(key);
+  bytes_ += SizeOf(body);
+  entries_[std::move(key)] = {revision, std::move(body), recency_.begin()};
+  while (bytes_ > max_bytes_) Drop(entries_.find(recency_.back()));
+}
+
+void CalibrationBodyCache::Invalidate(const std::string& session_id) {
+  const std::lock_guard lock(mutex_);
+  ++invalidations_;
+  const std::string prefix = Key(session_id, "");
+  auto it = entries_.lower_bound(prefix);
+  while (it != entries_.end() && it->first.starts_with(prefix)) Drop(it++);
+}
+
+std::size_t CalibrationBodyCache::bytes() {
+  const std::lock_guard lock(mutex_);
+  return bytes_;
+}
+
+void CalibrationBodyCache::Drop(Entries::iterator it) {
+  bytes_ -= SizeOf(it->second.body);
+  recency_.erase(it->second.recency);
+  entries_.erase(it);
+}
+
+}  // namespace handeye::server

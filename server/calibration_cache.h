@@ -1,0 +1,71 @@
+// Rendered bodies of GET .../calibration (issue 18): reading, parsing and writing a stored document
+// again costs several times the HTTP exchange, and a controller or dashboard asks for the same
+// calibration again and again. A body is kept per session and view (`?include`, `?format`) with
+// the ETag it was answered with, until the session's latest calibration may have changed:
+//   - whoever stores a solve or deletes a session calls Invalidate afterwards (server/daemon.cc,
+//     server/handlers_*.cc); a render that started (Start) before an Invalidate is not kept, so a
+//     body read before a new solve is never served after it;
+//   - on a store other processes write (PostgreSQL), whose solves this daemon does not see, a body
+//     is served only at the session revision it was rendered at (the caller reads the session).
+// Bounded by the bytes it holds, the least recently used body dropped first. Thread-safe.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <list>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace handeye::server {
+
+class CalibrationBodyCache {
+ public:
+  static constexpr std::size_t kDefaultMaxBytes = 64u << 20;
+
+  struct Body {
+    std::string text;
+    std::string content_type;
+    std::string etag;
+  };
+  // Taken before reading what a body is rendered from (Keep refuses it after an Invalidate).
+  using Ticket = std::uint64_t;
+
+  // Holds at most `max_bytes` of bodies; a body over a sixteenth of it is not kept.
+  explicit CalibrationBodyCache(std::size_t max_bytes = kDefaultMaxBytes) : max_bytes_(max_bytes) {}
+
+  Ticket Start();
+  // The body kept for `session_id`'s `view`; with `revision`, only one rendered at that revision.
+  std::optional<Body> Find(const std::string& session_id, const std::string& view,
+                           std::optional<std::int64_t> revision = std::nullopt);
+  // Keeps `body`, rendered at session `revision` from what was read after `ticket` was taken,
+  // unless any session was invalidated since (the next request renders again) or a body of a
+  // later revision is kept already.
+  void Keep(const std::string& session_id, const std::string& view, Ticket ticket,
+            std::int64_t revision, Body body);
+  // A solve of the session was stored, or the session deleted: drops its bodies.
+  void Invalidate(const std::string& session_id);
+  std::size_t bytes();
+
+ private:
+  struct Entry {
+    std::int64_t revision = 0;
+    Body body;
+    std::list<std::string>::iterator recency;  // its place in recency_
+  };
+  using Entries = std::map<std::string, Entry>;  // by Key(session id, view)
+  static std::string Key(const std::string& session_id, const std::string& view);
+  static std::size_t SizeOf(const Body& body);
+  // Drops `it`. Under mutex_.
+  void Drop(Entries::iterator it);
+
+  const std::size_t max_bytes_;
+  std::mutex mutex_;
+  Entries entries_;
+  std::list<std::string> recency_;  // keys, most recently used first
+  std::size_t bytes_ = 0;
+  Ticket invalidations_ = 0;  // how many Invalidate calls so far
+};
+
+}  // namespace handeye::server
