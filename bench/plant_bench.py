@@ -117,13 +117,21 @@ def create_session(client, name):
 
 
 def unsolved_count(client):
-    """Sessions not yet solved, from /metrics (handeye_sessions{state=...})."""
-    status, data = client.call("GET", "/metrics")
-    waiting = 0
-    for line in data.decode().splitlines():
-        if line.startswith("handeye_sessions{") and 'state="solved"' not in line:
-            waiting += int(float(line.split()[-1]))
-    return waiting
+    """Sessions still waiting for their solve (collecting, ready or solving), from the session list.
+
+    (/metrics has no per-state session gauge: the daemon never sets one, so counting it found 0 at
+    once and the database was measured with most sessions not solved yet.)"""
+    waiting, cursor = 0, None
+    while True:
+        path = "/v1/sessions?limit=1000" + (f"&cursor={cursor}" if cursor else "")
+        status, data = client.call("GET", path)
+        if status != 200:
+            sys.exit(f"plant_bench: the session list answered {status}: {data[:200]!r}")
+        page = json.loads(data)
+        waiting += sum(1 for s in page["sessions"] if s["state"] in ("collecting", "ready", "solving"))
+        cursor = page.get("next_cursor")
+        if not cursor:
+            return waiting
 
 
 def many_sessions(daemon, db):
