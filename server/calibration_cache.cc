@@ -4,7 +4,7 @@ namespace handeye::server {
 
 std::string CalibrationBodyCache::Key(const std::string& session_id, const std::string& view) {
   // Session ids are base32 (storage/records.h): '/' never occurs in one, and sorts the session's
-  // keys together (Invalidate).
+  // keys together (a Change drops them).
   return session_id + "/" + view;
 }
 
@@ -20,6 +20,7 @@ CalibrationBodyCache::Ticket CalibrationBodyCache::Start() {
 std::optional<CalibrationBodyCache::Body> CalibrationBodyCache::Find(
     const std::string& session_id, const std::string& view, std::optional<std::int64_t> revision) {
   const std::lock_guard lock(mutex_);
+  if (changing_.contains(session_id)) return std::nullopt;
   const auto it = entries_.find(Key(session_id, view));
   if (it == entries_.end() || (revision && it->second.revision != *revision)) return std::nullopt;
   recency_.splice(recency_.begin(), recency_, it->second.recency);
@@ -31,9 +32,9 @@ void CalibrationBodyCache::Keep(const std::string& session_id, const std::string
   if (SizeOf(body) > max_bytes_ / 16) return;
   std::string key = Key(session_id, view);
   const std::lock_guard lock(mutex_);
-  // Any invalidation since: perhaps of this session, after its store was read (the body may be
-  // older than the solve just stored).
-  if (ticket != invalidations_) return;
+  // A Change since (perhaps of this session, after its store was read: the body may be older than
+  // the solve just stored), or one under way.
+  if (ticket != invalidations_ || changing_.contains(session_id)) return;
   if (const auto it = entries_.find(key); it != entries_.end()) {
     if (it->second.revision > revision) return;  // a slower request rendered an older revision
     Drop(it);
@@ -44,13 +45,21 @@ void CalibrationBodyCache::Keep(const std::string& session_id, const std::string
   while (bytes_ > max_bytes_) Drop(entries_.find(recency_.back()));
 }
 
-void CalibrationBodyCache::Invalidate(const std::string& session_id) {
+void CalibrationBodyCache::Invalidate(const std::string& session_id, int changing) {
   const std::lock_guard lock(mutex_);
   ++invalidations_;
+  if ((changing_[session_id] += changing) == 0) changing_.erase(session_id);
   const std::string prefix = Key(session_id, "");
   auto it = entries_.lower_bound(prefix);
   while (it != entries_.end() && it->first.starts_with(prefix)) Drop(it++);
 }
+
+CalibrationBodyCache::Change::Change(CalibrationBodyCache& cache, std::string session_id)
+    : cache_(cache), session_id_(std::move(session_id)) {
+  cache_.Invalidate(session_id_, +1);
+}
+
+CalibrationBodyCache::Change::~Change() { cache_.Invalidate(session_id_, -1); }
 
 std::size_t CalibrationBodyCache::bytes() {
   const std::lock_guard lock(mutex_);

@@ -2,9 +2,10 @@
 // again costs several times the HTTP exchange, and a controller or dashboard asks for the same
 // calibration again and again. A body is kept per session and view (`?include`, `?format`) with
 // the ETag it was answered with, until the session's latest calibration may have changed:
-//   - whoever stores a solve or deletes a session calls Invalidate afterwards (server/daemon.cc,
-//     server/handlers_*.cc); a render that started (Start) before an Invalidate is not kept, so a
-//     body read before a new solve is never served after it;
+//   - whoever stores a solve or deletes a session holds a Change of it around the store call
+//     (server/daemon.cc, server/handlers_*.cc): meanwhile its bodies are neither served nor kept,
+//     its end drops them, and a render that started (Start) before it is not kept. So a body read
+//     before a new solve is never served once the solve is stored;
 //   - on a store other processes write (PostgreSQL), whose solves this daemon does not see, a body
 //     is served only at the session revision it was rendered at (the caller reads the session).
 // Bounded by the bytes it holds, the least recently used body dropped first. Thread-safe.
@@ -29,7 +30,7 @@ class CalibrationBodyCache {
     std::string content_type;
     std::string etag;
   };
-  // Taken before reading what a body is rendered from (Keep refuses it after an Invalidate).
+  // Taken before reading what a body is rendered from (Keep refuses it once a Change began).
   using Ticket = std::uint64_t;
 
   // Holds at most `max_bytes` of bodies; a body over a sixteenth of it is not kept.
@@ -44,9 +45,20 @@ class CalibrationBodyCache {
   // later revision is kept already.
   void Keep(const std::string& session_id, const std::string& view, Ticket ticket,
             std::int64_t revision, Body body);
-  // A solve of the session was stored, or the session deleted: drops its bodies.
-  void Invalidate(const std::string& session_id);
   std::size_t bytes();
+
+  // Held while a solve of the session is run and stored, or the session deleted.
+  class Change {
+   public:
+    Change(CalibrationBodyCache& cache, std::string session_id);
+    ~Change();
+    Change(const Change&) = delete;
+    Change& operator=(const Change&) = delete;
+
+   private:
+    CalibrationBodyCache& cache_;
+    const std::string session_id_;
+  };
 
  private:
   struct Entry {
@@ -59,13 +71,16 @@ class CalibrationBodyCache {
   static std::size_t SizeOf(const Body& body);
   // Drops `it`. Under mutex_.
   void Drop(Entries::iterator it);
+  // A Change begins or ends: drops the session's bodies, and no render started before is kept.
+  void Invalidate(const std::string& session_id, int changing);
 
   const std::size_t max_bytes_;
   std::mutex mutex_;
   Entries entries_;
   std::list<std::string> recency_;  // keys, most recently used first
   std::size_t bytes_ = 0;
-  Ticket invalidations_ = 0;  // how many Invalidate calls so far
+  Ticket invalidations_ = 0;             // how many Changes began or ended so far
+  std::map<std::string, int> changing_;  // sessions with a Change alive, and how many
 };
 
 }  // namespace handeye::server

@@ -107,8 +107,10 @@ void DaemonContext::EvaluateAndSolve(const std::string& session_id) {
     }
     return;
   }
-  auto outcome = SolveAndRecord(*store, session_id, storage::SolveTrigger::kAuto, std::nullopt);
-  calibration_cache.Invalidate(session_id);
+  auto outcome = [&] {
+    const CalibrationBodyCache::Change change(calibration_cache, session_id);
+    return SolveAndRecord(*store, session_id, storage::SolveTrigger::kAuto, std::nullopt);
+  }();
   if (!outcome) {
     spdlog::error("session {}: background solve not recorded: {}", session_id,
                   outcome.status().ToString());

@@ -94,10 +94,12 @@ void GetSession(DaemonContext& ctx, const Request& req, Response& res) {
 }
 
 void DeleteSession(DaemonContext& ctx, const Request& req, Response& res) {
-  const storage::Status status = ctx.store->DeleteSession(req.matches[1]);
+  const storage::Status status = [&] {
+    const CalibrationBodyCache::Change change(ctx.calibration_cache, req.matches[1]);
+    return ctx.store->DeleteSession(req.matches[1]);
+  }();
   if (!status.ok()) return WriteStorageError(res, status);
   ctx.status_cache.Forget(req.matches[1]);
-  ctx.calibration_cache.Invalidate(req.matches[1]);
   res.status = 204;
 }
 

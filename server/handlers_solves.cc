@@ -58,8 +58,10 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
       ParseSolveRequest(body, session->spec.solver, session->spec.length_unit);
   if (!settings) return WriteError(res, settings.error());
   if (!ClaimForManualSolve(ctx, session->id, res)) return;
-  auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
-  ctx.calibration_cache.Invalidate(session->id);
+  auto outcome = [&] {
+    const CalibrationBodyCache::Change change(ctx.calibration_cache, session->id);
+    return SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
+  }();
   if (auto released = ctx.store->ReleaseSolve(session->id); !released.ok()) {
     spdlog::warn("session {}: claim not released (it expires with its lease): {}", session->id,
                  released.ToString());
@@ -118,10 +120,10 @@ void RenderCalibration(DaemonContext& ctx, const storage::Session& session,
   WriteCalibration(res, std::move(document), view);
 }
 
-void WriteKept(Response& res, CalibrationBodyCache::Body body) {
+void WriteKept(Response& res, const CalibrationBodyCache::Body& body) {
   res.status = 200;
   res.set_header("ETag", body.etag);
-  res.set_content(std::move(body.text), body.content_type);
+  res.set_content(body.text, body.content_type);
 }
 
 }  // namespace
@@ -134,14 +136,14 @@ void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
   const std::string id = req.matches[1], key = ViewKey(*view);
   const bool shared = ctx.store->SharedByProcesses();
   if (!shared) {
-    if (auto kept = ctx.calibration_cache.Find(id, key)) return WriteKept(res, std::move(*kept));
+    if (auto kept = ctx.calibration_cache.Find(id, key)) return WriteKept(res, *kept);
   }
   const CalibrationBodyCache::Ticket ticket = ctx.calibration_cache.Start();
   const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
   if (!session) return;
   if (shared) {
     auto kept = ctx.calibration_cache.Find(id, key, session->revision);
-    if (kept) return WriteKept(res, std::move(*kept));
+    if (kept) return WriteKept(res, *kept);
   }
   RenderCalibration(ctx, *session, *view, res);
   if (res.status != 200) return;

@@ -1,8 +1,8 @@
-// The rendered-calibration cache (server/calibration_cache.h, issue 18): a body is dropped when its
-// session is invalidated (a new solve, a deletion), a render that started before an invalidation
-// is not kept, a body can be asked for at the revision it was rendered at only (a store other
-// processes write), Invalidate drops exactly one session's bodies, and the bytes held stay within
-// the bound.
+// The rendered-calibration cache (server/calibration_cache.h, issue 18): a session's bodies are
+// neither served nor kept while a Change of it lives (a solve being stored, a deletion) and are
+// dropped by it, a render that started before a Change is not kept, a body can be asked for at the
+// revision it was rendered at only (a store other processes write), a Change drops exactly one
+// session's bodies, and the bytes held stay within the bound.
 #include "server/calibration_cache.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@ namespace handeye::server {
 namespace {
 
 using Body = CalibrationBodyCache::Body;
+using Change = CalibrationBodyCache::Change;
 
 Body JsonBody(std::string text) { return {std::move(text), "application/json", "\"1\""}; }
 
@@ -18,7 +19,7 @@ std::size_t SizeOf(const Body& body) {
   return body.text.size() + body.content_type.size() + body.etag.size();
 }
 
-TEST(CalibrationBodyCache, ABodyIsServedUntilItsSessionIsInvalidated) {
+TEST(CalibrationBodyCache, ABodyIsServedUntilAChangeOfItsSession) {
   CalibrationBodyCache cache;
   cache.Keep("s1", "json", cache.Start(), 7, {"solve 1", "application/json", "\"7\""});
   ASSERT_TRUE(cache.Find("s1", "json").has_value());
@@ -26,16 +27,34 @@ TEST(CalibrationBodyCache, ABodyIsServedUntilItsSessionIsInvalidated) {
   EXPECT_EQ(cache.Find("s1", "json")->content_type, "application/json");
   EXPECT_EQ(cache.Find("s1", "json")->etag, "\"7\"");
   EXPECT_FALSE(cache.Find("s1", "motions/json").has_value());  // another view
-  cache.Invalidate("s1");                                      // a new solve was stored
+  { const Change solve_stored(cache, "s1"); }
   EXPECT_FALSE(cache.Find("s1", "json").has_value());
 }
 
-// A GET read the store, then a solve was stored and the session invalidated, then the GET's
-// render finished: that body may be of the solve before, and is not kept.
-TEST(CalibrationBodyCache, ARenderStartedBeforeAnInvalidationIsNotKept) {
+// While a solve is being stored nothing of the session is served or kept: a reader that saw the
+// solve stored (the session's latest_solve) must not get the body from before it.
+TEST(CalibrationBodyCache, NothingIsServedOrKeptDuringAChange) {
+  CalibrationBodyCache cache;
+  cache.Keep("s1", "json", cache.Start(), 7, JsonBody("solve 1"));
+  cache.Keep("s2", "json", cache.Start(), 3, JsonBody("other"));
+  {
+    const Change solving(cache, "s1");
+    EXPECT_FALSE(cache.Find("s1", "json").has_value());
+    cache.Keep("s1", "json", cache.Start(), 8, JsonBody("read meanwhile"));
+    EXPECT_FALSE(cache.Find("s1", "json").has_value());
+    EXPECT_EQ(cache.Find("s2", "json")->text, "other");
+  }
+  EXPECT_FALSE(cache.Find("s1", "json").has_value());
+  cache.Keep("s1", "json", cache.Start(), 9, JsonBody("solve 2"));
+  EXPECT_EQ(cache.Find("s1", "json")->text, "solve 2");
+}
+
+// A GET read the store, then a solve was stored, then the GET's render finished: that body may be
+// of the solve before, and is not kept.
+TEST(CalibrationBodyCache, ARenderStartedBeforeAChangeIsNotKept) {
   CalibrationBodyCache cache;
   const CalibrationBodyCache::Ticket before = cache.Start();
-  cache.Invalidate("s1");
+  { const Change solve_stored(cache, "s1"); }
   cache.Keep("s1", "json", before, 7, JsonBody("solve 1"));
   EXPECT_FALSE(cache.Find("s1", "json").has_value());
   cache.Keep("s1", "json", cache.Start(), 8, JsonBody("solve 2"));
@@ -52,12 +71,12 @@ TEST(CalibrationBodyCache, AskedAtARevisionItServesOnlyABodyRenderedAtIt) {
   EXPECT_FALSE(cache.Find("s1", "json", 8).has_value());
 }
 
-TEST(CalibrationBodyCache, InvalidateDropsOneSessionsBodies) {
+TEST(CalibrationBodyCache, AChangeDropsOneSessionsBodies) {
   CalibrationBodyCache cache;
   cache.Keep("abc", "json", cache.Start(), 1, JsonBody("a"));
   cache.Keep("abc", "opencv", cache.Start(), 1, {"b", "application/yaml", "\"1\""});
   cache.Keep("abcd", "json", cache.Start(), 1, JsonBody("c"));  // an id with the same beginning
-  cache.Invalidate("abc");
+  { const Change deleted(cache, "abc"); }
   EXPECT_FALSE(cache.Find("abc", "json").has_value());
   EXPECT_FALSE(cache.Find("abc", "opencv").has_value());
   EXPECT_EQ(cache.Find("abcd", "json")->text, "c");
