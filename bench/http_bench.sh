@@ -18,6 +18,8 @@
 #   get304       GET /v1/sessions/{id} with If-None-Match = current ETag -> 304 (bare: GET -> 200)
 #   getcal       GET /v1/sessions/{id}/calibration of a solved 20-stop session -> 200 with the
 #                whole document every time (bare: GET -> 200)
+#   healthz      GET /healthz -> 200 (no store, no document: the daemon's own per-request cost,
+#                the ceiling of every other GET; bare: GET -> 200)
 #   post1        single-pair POST /v1/sessions/{id}/poses, auto_solve off (bare: same POST)
 #   post100      {"pairs": [100 pairs]} POST, auto_solve off (bare: same POST)
 #   post1-auto   single-pair POST into a session with auto_solve on (background solves compete)
@@ -128,7 +130,7 @@ cpu_ticks() {  # PID -> utime + stime in clock ticks
   awk '{print $14 + $15}' "/proc/$1/stat"
 }
 
-ONLY=${ONLY:-get304 getcal post1 post100 post1-auto}
+ONLY=${ONLY:-get304 getcal healthz post1 post100 post1-auto}
 wanted() { [[ " $ONLY " == *" $1 "* ]]; }
 RESULTS="$TMP/results"
 : >"$RESULTS"
@@ -174,6 +176,12 @@ CAL_BYTES=$(curl -sf "$DAEMON/v1/sessions/$CAL/calibration" | wc -c)
 log "GET .../calibration answers $CAL_BYTES bytes"
 run getcal bare 0 "$BARE_URL/v1/sessions/$CAL/calibration" wrk_get.lua
 run getcal daemon 0 "$DAEMON/v1/sessions/$CAL/calibration" wrk_get.lua
+fi
+
+# (1c) GET /healthz: what every request costs the daemon before any handler work
+if wanted healthz; then
+run healthz bare 0 "$BARE_URL/healthz" wrk_get.lua
+run healthz daemon 0 "$DAEMON/healthz" wrk_get.lua
 fi
 
 # (2) single-pair POST, auto_solve off
@@ -225,6 +233,7 @@ def ms(us):
 labels = {
     "get304": "GET /v1/sessions/{id} If-None-Match -> 304",
     "getcal": "GET /v1/sessions/{id}/calibration (20 stops)",
+    "healthz": "GET /healthz",
     "post1": "POST /poses, 1 pair, auto_solve off",
     "post100": 'POST /poses {"pairs": [100]}, auto_solve off',
     "post1-auto": "POST /poses, 1 pair, auto_solve ON",
@@ -236,7 +245,7 @@ header = (f"{'measurement':<45} {'server':<7} {'req/s':>9} {'pairs/s':>9} {'avg 
           f"{'p99 ms':>7} {'max ms':>8} {'srv CPU':>7} {'us/req':>6} {'errors':>6} {'vs bare':>7}")
 print(header)
 print("-" * len(header))
-for name in ["get304", "getcal", "post1", "post100", "post1-auto"]:
+for name in ["get304", "getcal", "healthz", "post1", "post100", "post1-auto"]:
     for server in ["bare", "daemon"]:
         r = rows.get((name, server))
         if r is None:
