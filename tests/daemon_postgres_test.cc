@@ -1,5 +1,6 @@
 // Two handeyed on one PostgreSQL database (issue 17): a session created through one is read
-// through the other at once, and its ETag changes there with a pair stored here; clients stream
+// through the other at once, and its ETag changes there with a pair stored here (its calibration
+// too, with a solve stored here); clients stream
 // pairs spread over both daemons while one of them is SIGKILLed and restarted again and again
 // (a client whose daemon died sends its pair again to the other). Afterwards every acknowledged
 // pair is readable once through either daemon, every session ends `solved` on all its pairs, and
@@ -89,6 +90,30 @@ TEST_F(DaemonPostgresTest, ASessionCreatedThroughOneIsReadThroughTheOtherAtOnce)
   EXPECT_EQ(after.status, 200);
   EXPECT_EQ(after.doc.value("pose_count", -1), 1) << after.body;
   EXPECT_EQ(a.AllPairs(id).size(), 1u);
+}
+
+// A calibration body kept by one daemon (server/calibration_cache.h) is not answered after the
+// other stored a new solve: on a shared database a kept body is served only at the session
+// revision it was rendered at.
+TEST_F(DaemonPostgresTest, ACalibrationKeptByOneIsNotServedAfterASolveThroughTheOther) {
+  Daemon& a = daemons_[0];
+  Daemon& b = daemons_[1];
+  const std::string id =
+      a.CreateSession({{"configuration", "eye_in_hand"}, {"auto_solve", {{"enabled", false}}}});
+  Rng rng(9);
+  const SimulatedRun run = SimulateRun(RunScenario{}, rng);
+  json pairs = json::array();
+  for (const PosePair& pair : run.pairs) pairs.push_back(PairJson(pair));
+  ASSERT_EQ(a.Post(Path(id, "/poses"), {{"pairs", pairs}}).status, 201);
+  ASSERT_EQ(a.Post(Path(id, "/solve"), {{"method", "cdq"}}).status, 200);
+  for (int ask = 0; ask < 2; ++ask) {
+    EXPECT_EQ(a.Get(Path(id, "/calibration")).doc.value("method", ""), "cdq");
+  }
+  ASSERT_EQ(b.Post(Path(id, "/solve"), {{"method", "park"}}).status, 200);
+  const HttpReply after = a.Get(Path(id, "/calibration"));
+  ASSERT_EQ(after.status, 200) << after.body;
+  EXPECT_EQ(after.doc.value("method", ""), "park");
+  EXPECT_EQ(after.Header("ETag"), a.Get(Path(id)).Header("ETag"));
 }
 
 // PostgreSQL down: requests that need it answer 503 storage-unavailable with the reason, /readyz
