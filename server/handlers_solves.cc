@@ -6,6 +6,7 @@
 #include "server/calibration_views.h"
 #include "server/handlers.h"
 #include "server/http_util.h"
+#include "server/motion_residuals.h"
 #include "server/session_json.h"
 #include "server/session_solver.h"
 #include "server/solve_pruning.h"
@@ -57,7 +58,10 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
       ParseSolveRequest(body, session->spec.solver, session->spec.length_unit);
   if (!settings) return WriteError(res, settings.error());
   if (!ClaimForManualSolve(ctx, session->id, res)) return;
-  auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
+  auto outcome = [&] {
+    const CalibrationBodyCache::Change change(ctx.calibration_cache, session->id);
+    return SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
+  }();
   if (auto released = ctx.store->ReleaseSolve(session->id); !released.ok()) {
     spdlog::warn("session {}: claim not released (it expires with its lease): {}", session->id,
                  released.ToString());
@@ -75,23 +79,78 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   WriteCalibration(res, outcome->calibration, *view);
 }
 
-void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
-  const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
-  if (!session) return;
-  const std::optional<CalibrationView> view = ReadCalibrationView(req, res, true);
-  if (!view) return;
-  auto latest = ctx.store->LatestSolve(session->id);
+namespace {
+
+// Adds the per-motion rows to a document stored without them, formed again from the session's
+// pairs (server/motion_residuals.h); false with the problem written when they cannot be.
+bool AddMotionResiduals(DaemonContext& ctx, const storage::Session& session, json& document,
+                        Response& res) {
+  if (!NeedsMotionResiduals(document)) return true;
+  auto pairs = ctx.store->GetPairs(session.id);
+  if (!pairs) {
+    WriteStorageError(res, pairs.status());
+    return false;
+  }
+  std::string why;
+  std::optional<json> rows = RebuildMotionResiduals(session, *pairs, document, &why);
+  if (!rows) {
+    WriteProblem(res, Problem::kMotionsUnavailable,
+                 "the per-motion residuals of this solve cannot be formed again: " + why);
+    return false;
+  }
+  document["residuals"]["per_motion"] = std::move(*rows);
+  return true;
+}
+
+// The latest calibration of `session` in the view, or the problem (409 while there is none).
+void RenderCalibration(DaemonContext& ctx, const storage::Session& session,
+                       const CalibrationView& view, Response& res) {
+  auto latest = ctx.store->LatestSolve(session.id);
   if (!latest) return WriteStorageError(res, latest.status());
   if (!*latest) {
-    auto status = ctx.status_cache.Get(*ctx.store, *session);
+    auto status = ctx.status_cache.Get(*ctx.store, session);
     if (!status) return WriteStorageError(res, status.status());
-    const std::string reason = !session->state_reason.empty() ? session->state_reason
+    const std::string reason = !session.state_reason.empty() ? session.state_reason
                                : status->diagnostics.ready ? "ready: the solve is queued or running"
                                                            : status->diagnostics.reason;
     return WriteProblem(res, Problem::kNotReady, reason);
   }
-  res.set_header("ETag", "\"" + std::to_string(session->revision) + "\"");
-  WriteCalibration(res, CalibrationJsonForView((*latest)->calibration_json, *view), *view);
+  json document = CalibrationJsonForView((*latest)->calibration_json, view);
+  if (view.include_motions && !AddMotionResiduals(ctx, session, document, res)) return;
+  WriteCalibration(res, std::move(document), view);
+}
+
+void WriteKept(Response& res, const CalibrationBodyCache::Body& body) {
+  res.status = 200;
+  res.set_header("ETag", body.etag);
+  res.set_content(body.text, body.content_type);
+}
+
+}  // namespace
+
+// A kept body is served without reading the store, unless other processes write it (their solves
+// are not seen here: the body must then be of the session's current revision).
+void GetCalibration(DaemonContext& ctx, const Request& req, Response& res) {
+  const std::optional<CalibrationView> view = ReadCalibrationView(req, res, true);
+  if (!view) return;
+  const std::string id = req.matches[1], key = ViewKey(*view);
+  const bool shared = ctx.store->SharedByProcesses();
+  if (!shared) {
+    if (auto kept = ctx.calibration_cache.Find(id, key)) return WriteKept(res, *kept);
+  }
+  const CalibrationBodyCache::Ticket ticket = ctx.calibration_cache.Start();
+  const std::optional<storage::Session> session = SessionOr404(ctx, req, res);
+  if (!session) return;
+  if (shared) {
+    auto kept = ctx.calibration_cache.Find(id, key, session->revision);
+    if (kept) return WriteKept(res, *kept);
+  }
+  RenderCalibration(ctx, *session, *view, res);
+  if (res.status != 200) return;
+  const std::string etag = "\"" + std::to_string(session->revision) + "\"";
+  res.set_header("ETag", etag);
+  ctx.calibration_cache.Keep(id, key, ticket, session->revision,
+                             {res.body, res.get_header_value("Content-Type"), etag});
 }
 
 void ListSolves(DaemonContext& ctx, const Request& req, Response& res) {
@@ -114,6 +173,9 @@ void GetSolve(DaemonContext& ctx, const Request& req, Response& res) {
   }
   const std::optional<CalibrationView> view = ReadCalibrationView(req, res, false);
   if (!view) return;
+  // The session only to form per-motion rows again (its settings and pairs).
+  std::optional<storage::Session> session;
+  if (view->include_motions && !(session = SessionOr404(ctx, req, res))) return;
   auto solve = ctx.store->GetSolve(req.matches[1], number);
   if (!solve) return WriteStorageError(res, solve.status());
   json doc = SolveSummaryJson(*solve);
@@ -122,6 +184,9 @@ void GetSolve(DaemonContext& ctx, const Request& req, Response& res) {
     doc["pruned"] = true;  // only its summary is kept (--keep-solve-documents)
   } else {
     doc["calibration"] = CalibrationJsonForView(solve->calibration_json, *view);
+    if (view->include_motions && !AddMotionResiduals(ctx, *session, doc["calibration"], res)) {
+      return;
+    }
   }
   WriteJson(res, 200, doc);
 }
