@@ -114,11 +114,15 @@ json ObservabilityJson(const Calibration& c, LengthUnit unit) {
   return j;
 }
 
-json DiagnosticsJson(const Diagnostics& d) {
+// The motions' diagnostics, and whether the refinement began at a warm start (the previous
+// solve's estimate): only a start, the document describes the pairs it was solved on.
+json DiagnosticsJson(const Calibration& c) {
+  const Diagnostics& d = c.diagnostics;
   return {{"conditioning", d.conditioning},
           {"max_axis_angle_deg", d.max_axis_angle_deg},
           {"translation_rank_sv", d.translation_rank_sv},
           {"usable_motion_count", d.usable_motion_count},
+          {"warm_start", c.refinement && c.refinement->warm_started},
           {"warnings", d.warnings}};
 }
 
@@ -151,6 +155,55 @@ void AddPoseRepairs(json& document, const PoseRepairs& repairs) {
   if (repairs.count > 0) diagnostics["warnings"].push_back(PoseRepairWarning(repairs));
 }
 
+namespace {
+
+// X or Y of a calibration document: its matrix in its own length unit.
+Result<Pose> DocumentPose(const json& document, const std::string& key) {
+  const std::string path = "/" + key;
+  if (!document.contains(key) || !document[key].is_object()) {
+    return Error::InvalidInput(path, "missing: not a calibration document");
+  }
+  const json& pose = document[key];
+  if (!pose.contains("matrix")) return Error::InvalidInput(path + "/matrix", "missing");
+  json matrix = {{"matrix", pose["matrix"]}};
+  if (pose.contains("length_unit")) matrix["length_unit"] = pose["length_unit"];
+  return ParsePose(matrix, Units{}, path);
+}
+
+// The σ's of a document's "noise_model" (each side in its own "unit"), std::nullopt when null.
+Result<std::optional<NoiseModel>> DocumentNoise(const json& document) {
+  const json model = document.value("noise_model", json());
+  if (model.is_null()) return std::optional<NoiseModel>();
+  if (!model.is_object()) return TypeError("/noise_model", "object or null", model);
+  json sides = json::object();
+  std::string unit = "m";
+  for (const char* side : {"camera", "robot"}) {
+    sides[side] = model.value(side, json::object());
+    if (sides[side].is_object() && sides[side].contains("unit")) {
+      unit = sides[side]["unit"].is_string() ? sides[side]["unit"].get<std::string>() : "";
+      sides[side].erase("unit");
+    }
+  }
+  const Result<LengthUnit> length = ParseLengthUnit(unit);
+  if (!length) return Error::InvalidInput("/noise_model/camera/unit", length.error().message);
+  const Result<NoiseSpec> spec = ParseNoiseJson(sides, "/noise_model", *length);
+  if (!spec) return spec.error();
+  return std::optional<NoiseModel>(spec->values);
+}
+
+}  // namespace
+
+Result<WarmStart> WarmStartFromJson(const json& document) {
+  if (!document.is_object()) return TypeError("", "calibration document (object)", document);
+  const Result<Pose> X = DocumentPose(document, "X");
+  if (!X) return X.error();
+  const Result<Pose> Y = DocumentPose(document, "Y");
+  if (!Y) return Y.error();
+  const Result<std::optional<NoiseModel>> noise = DocumentNoise(document);
+  if (!noise) return noise.error();
+  return WarmStart{*X, *Y, *noise};
+}
+
 json ResidualSummaryToJson(const ResidualSummary& summary, LengthUnit unit) {
   return {{"rotation_deg", SummaryJson(summary.motion_rotation_deg, 1.0)},
           {"translation", LengthSummaryJson(summary.motion_translation_m, unit)},
@@ -176,7 +229,7 @@ json CalibrationToJson(const Calibration& c, LengthUnit unit, const std::vector<
           {"X", PoseToJson(c.estimate.X, unit)},
           {"Y", PoseToJson(c.Y, unit)},
           {"residuals", ResidualsJson(c, unit, ids)},
-          {"diagnostics", DiagnosticsJson(c.diagnostics)},
+          {"diagnostics", DiagnosticsJson(c)},
           {"estimates", std::move(estimates)},
           {"observability", ObservabilityJson(c, unit)},
           {"uncertainty", UncertaintyJson(c, unit)},

@@ -32,6 +32,11 @@ nlohmann::json LeanCalibrationJson(std::string_view document_text);
 // max_deviation} and, when any pose was repaired, a line in "diagnostics.warnings".
 void AddPoseRepairs(nlohmann::json& document, const PoseRepairs& repairs);
 
+// The start a calibration document leaves for the next solve of the same cell (solver/refine.h
+// WarmStart): its X and Y (from "matrix" in each pose's "length_unit") and, when it was refined,
+// the σ's of its "noise_model". Errors name the field (`handeye solve --warm-start`).
+Result<WarmStart> WarmStartFromJson(const nlohmann::json& document);
+
 // {"rotation_deg": {"rms","mean","max"}, "translation": {"rms","mean","max","unit"}, ...}: the
 // summary of one estimate's residuals (motion and pose figures).
 nlohmann::json ResidualSummaryToJson(const ResidualSummary& summary, LengthUnit unit);

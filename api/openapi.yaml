@@ -2620,6 +2620,15 @@ components:
         usable_motion_count:
           type: integer
           minimum: 0
+        warm_start:
+          type: boolean
+          description: >-
+            The refinement began at the session's previous solve under the same settings (its X, Y
+            and noise model) rather than at the closed form, because that fit the current pairs
+            better. Only a start: the document describes the pairs it was solved on, and a cold
+            solve reaches the same X within the refinement's tolerances. False when no refinement
+            ran, none was kept (the first solve, a restart, other settings) or the closed form
+            fitted better (a camera moved since).
         repaired_poses: {$ref: '#/components/schemas/PoseRepairs'}
         warnings:
           type: array

@@ -74,6 +74,43 @@ bool RansacStart(const Context& ctx, State& state) {
   return improved;
 }
 
+// How well a start (x, y) fits the pairs: the sum of the stops' marginal χ² at the prior noise
+// model, the weighted-poses form's cost. (A median, as RansacStart takes, does not tell two good
+// starts apart: the closed form beat the previous solve's X by chance on one stop in ten.)
+double StartCost(const Context& ctx, const PoseBlock& x, const PoseBlock& y) {
+  const std::vector<double> chi2 = MarginalChi2(ctx.data, ctx.w, x, y);
+  return std::accumulate(chi2.begin(), chi2.end(), 0.0);
+}
+
+// Moves `state` to the warm start when that fits the pairs better than the given start: a warm
+// start from a camera that has moved since must not hold the solve in the old camera's basin.
+bool TakeWarmStart(const Context& ctx, State& state) {
+  const std::optional<WarmStart>& warm = ctx.options.warm_start;
+  if (!warm || ctx.options.fixed_axis_translation) return false;
+  const PoseBlock x = ToBlock(warm->X), y = ToBlock(warm->Y);
+  // A NaN cost (a broken warm start) compares false: the given start stays.
+  if (!(StartCost(ctx, x, y) < StartCost(ctx, state.x, state.y))) return false;
+  state.x = x;
+  state.y = y;
+  return true;
+}
+
+// Where the variance-component iteration starts: the prior, or with a warm start taken its noise
+// estimate for every component the user did not fix (the fixed ones are the user's values).
+NoiseModel NoiseStart(const RefineOptions& options, bool warm_started) {
+  NoiseModel start = options.noise;
+  if (!warm_started || !options.warm_start->noise || !NoiseModelValid(*options.warm_start->noise)) {
+    return start;
+  }
+  for (int k = 0; k < kNoiseComponentCount; ++k) {
+    const auto c = static_cast<NoiseComponent>(k);
+    if (!options.noise_fixed[static_cast<std::size_t>(k)]) {
+      SetNoiseSigma(start, c, NoiseSigma(*options.warm_start->noise, c));
+    }
+  }
+  return start;
+}
+
 Context MakeContext(std::span<const PosePair> pairs, Configuration configuration,
                     const RefineOptions& options) {
   Context ctx;
@@ -245,7 +282,10 @@ FinalFit SolveFinal(const Context& ctx, State& state, const std::vector<bool>& k
       const Linearisation lin = stage.Linearise();
       const NoiseModel before = noise.model;
       if (!ConvergeNoise(lin, ctx.options, plan, noise.model, &noise.iterations).ok) return out;
-      if (outer == 1) ChooseTies(lin, ctx.options, plan, noise.model, &noise.iterations);
+      if (outer == 1) {
+        noise.free_model = noise.model;  // what the ties are tested against
+        ChooseTies(lin, ctx.options, plan, noise.model, &noise.iterations);
+      }
       stage.SetWeights(WeightsFor(noise.model));
       double change = 0.0;
       for (int k = 0; k < kNoiseComponentCount; ++k) {
@@ -391,6 +431,7 @@ Result<FitStatistics> FinalRounds(const Context& ctx, State& state, Flags& flags
     if (next == flags.use) break;
     flags.use = next;
   }
+  if (!noise.estimated) noise.free_model = noise.model;
   if (noise.estimated) {
     noise.estimated_components = plan.estimate;
     noise.robot_translation_held = plan.robot_translation_held;
@@ -451,10 +492,12 @@ Result<Refinement> Refine(std::span<const PosePair> pairs, Configuration configu
   state.e.assign(n, ErrorBlock{0, 0, 0, 0, 0, 0});
 
   Refinement out;
+  out.warm_started = TakeWarmStart(ctx, state);
   if (options.ransac_trials > 0) out.used_ransac_start = RansacStart(ctx, state);
+  if (out.used_ransac_start) out.warm_started = false;  // a random subset's fit beat both
   Result<Flags> flags = RobustStage(ctx, state, &out.iterations);
   if (!flags) return flags.error();
-  out.noise.model = options.noise;
+  out.noise.model = NoiseStart(options, out.warm_started);
   out.noise.fixed_components = options.noise_fixed;
   NoiseEstimationPlan plan = PlanNoiseEstimation(options.noise_fixed);
   const Result<FitStatistics> statistics = FinalRounds(ctx, state, *flags, plan, out);

@@ -49,6 +49,23 @@ struct FixedAxisTranslation {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit, in the block's parent frame
 };
 
+// A start from an earlier solve of the same cell (the daemon's previous calibration of a session,
+// issue 18): X and Y in the frames of Refine's X0 and Y0 (X = T_flange_cam eye-in-hand,
+// T_base_cam eye-to-hand; Y = T_base_target, T_flange_target), translations in metres, and the
+// noise model that solve estimated (NoiseModel's units), the start of the variance-component
+// iteration. It is only a start: Refine begins at whichever of it and (X0, Y0) fits the current
+// pairs better (the median of the stops' marginal χ² at the prior noise model), so a camera that
+// has moved since falls back to the closed form, and the optimum reached is the same either way up
+// to the refinement's tolerances. The noise model is used only with the warm X and Y, and only for
+// the components the user did not fix.
+struct WarmStart {
+  Pose X = Pose::Identity();
+  Pose Y = Pose::Identity();
+  // The previous solve's free estimate (Refinement::noise.free_model): the estimation starts free
+  // and chooses the ties again, so that is the start nearest its first fixed point.
+  std::optional<NoiseModel> noise;
+};
+
 struct RefineOptions {
   RefineForm form = RefineForm::kErrorsInVariables;
   // The start of the estimation, and the value of the components in `noise_fixed`.
@@ -83,6 +100,9 @@ struct RefineOptions {
   bool compute_covariance = true;
   int max_iterations = 100;
   std::optional<FixedAxisTranslation> fixed_axis_translation;  // four-axis data only
+  // Not used with fixed_axis_translation: the held translation must stay the closed form's (or
+  // the constraint's).
+  std::optional<WarmStart> warm_start;
 };
 
 // Covariance of X's error coordinates (see above), order (ω_x, ω_y, ω_z, t_x, t_y, t_z).
@@ -106,7 +126,10 @@ struct StopFit {
 
 // The noise model the final fit used.
 struct NoiseFit {
-  NoiseModel model;        // σ's of the final fit, before any variance factor
+  NoiseModel model;  // σ's of the final fit, before any variance factor
+  // Estimated: the free estimate (no ties) the ties were tested against; otherwise `model`. The
+  // start of the next warm-started estimation (WarmStart::noise).
+  NoiseModel free_model;
   bool estimated = false;  // some components were estimated from the data
   NoiseFlags estimated_components{};
   NoiseFlags fixed_components{};  // the user's
@@ -137,8 +160,9 @@ struct Refinement {
   double noise_scale = 1.0;  // factor applied to noise.model's σ (√variance_factor when scaled)
   NoiseFit noise;
   std::optional<PoseUncertainty> uncertainty;
-  int iterations = 0;  // all stages together
+  int iterations = 0;  // Ceres iterations of all stages together (noise.iterations: the σ steps)
   bool used_ransac_start = false;
+  bool warm_started = false;  // began at options.warm_start (it fit the pairs better than X0, Y0)
   double duration_ms = 0.0;
 };
 

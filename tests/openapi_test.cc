@@ -1,6 +1,7 @@
 // The embedded OpenAPI document (api/openapi_document.h): it is api/openapi.yaml byte for byte,
-// an OpenAPI 3.1 document, and it describes every route of the HTTP contract (the README's API
-// overview) and method.
+// an OpenAPI 3.1 document, it describes every route of the HTTP contract (the README's API
+// overview) and method, and its Diagnostics schema every key a calibration document's diagnostics
+// carry.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -9,7 +10,10 @@
 #include <string_view>
 #include <vector>
 
+#include "api/calibration_json.h"
 #include "api/openapi_document.h"
+#include "solver/calibrate.h"
+#include "solver/simulation.h"
 
 namespace handeye {
 namespace {
@@ -56,6 +60,21 @@ std::string_view PathItem(std::string_view doc, std::string_view path) {
   return doc.substr(begin, end - begin);
 }
 
+// The block of one schema under `components: schemas:` (its key line and the lines indented by at
+// least six spaces after it), or "" when there is none.
+std::string_view Schema(std::string_view doc, std::string_view name) {
+  const std::string key = "\n    " + std::string(name) + ":\n";
+  const std::size_t begin = doc.find(key);
+  if (begin == std::string_view::npos) return {};
+  std::size_t end = begin + key.size();
+  while (end < doc.size()) {
+    const std::string_view line = doc.substr(end, doc.find('\n', end) - end);
+    if (!line.empty() && !line.starts_with("      ")) break;
+    end += line.size() + 1;
+  }
+  return doc.substr(begin, end - begin);
+}
+
 TEST(OpenApiTest, IsAnOpenApi31Document) {
   const std::string_view doc = OpenApiYaml();
   EXPECT_TRUE(doc.starts_with("openapi: 3.1")) << doc.substr(0, 40);
@@ -94,6 +113,22 @@ TEST(OpenApiTest, DescribesTheSharedShapes) {
   EXPECT_NE(doc.find("scheme: bearer"), std::string_view::npos);
   EXPECT_NE(doc.find("application/problem+json"), std::string_view::npos);
   EXPECT_NE(doc.find("application/x-ndjson"), std::string_view::npos);
+}
+
+// A refined solve's diagnostics, as the daemon serves them (pose repairs added).
+TEST(OpenApiTest, DiagnosticsSchemaNamesEveryKeyOfTheDocument) {
+  Rng rng(5);
+  const SimulatedRun run = SimulateRun(RealisticCellScenario(Configuration::kEyeInHand, 12), rng);
+  const Result<Calibration> solved = Calibrate(run.pairs, CalibrationOptions{});
+  ASSERT_TRUE(solved.ok()) << solved.error().ToString();
+  nlohmann::json document = CalibrationToJson(*solved, LengthUnit::kMetre);
+  AddPoseRepairs(document, PoseRepairs{});
+  const std::string_view schema = Schema(OpenApiYaml(), "Diagnostics");
+  ASSERT_FALSE(schema.empty());
+  for (const auto& [key, value] : document["diagnostics"].items()) {
+    EXPECT_NE(schema.find("\n        " + key + ":"), std::string_view::npos)
+        << "diagnostics." << key << " is not in the Diagnostics schema";
+  }
 }
 
 }  // namespace
