@@ -38,6 +38,7 @@ add_library(handeye_server
   solve_pruning.cc
   solve_scheduler.cc
   status_cache.cc
+  warm_starts.cc
   tls_session.cc
   stored_repairs.cc
   calibration_views.cc

@@ -107,7 +107,8 @@ void DaemonContext::EvaluateAndSolve(const std::string& session_id) {
     }
     return;
   }
-  auto outcome = SolveAndRecord(*store, session_id, storage::SolveTrigger::kAuto, std::nullopt);
+  auto outcome =
+      SolveAndRecord(*store, session_id, storage::SolveTrigger::kAuto, std::nullopt, &warm_starts);
   if (!outcome) {
     spdlog::error("session {}: background solve not recorded: {}", session_id,
                   outcome.status().ToString());

@@ -13,6 +13,7 @@
 #include "server/metrics.h"
 #include "server/solve_scheduler.h"
 #include "server/status_cache.h"
+#include "server/warm_starts.h"
 #include "storage/store.h"
 
 namespace handeye::server {
@@ -27,6 +28,7 @@ struct DaemonContext {
   std::unique_ptr<storage::Store> store;
   Metrics metrics;
   SessionStatusCache status_cache;
+  WarmStarts warm_starts;    // each session's previous solve, the start of its next one
   SolveScheduler scheduler;  // after the members its workers use
 
   // After pairs were stored: moves a collecting session to ready when it becomes so, and schedules

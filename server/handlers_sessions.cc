@@ -97,6 +97,7 @@ void DeleteSession(DaemonContext& ctx, const Request& req, Response& res) {
   const storage::Status status = ctx.store->DeleteSession(req.matches[1]);
   if (!status.ok()) return WriteStorageError(res, status);
   ctx.status_cache.Forget(req.matches[1]);
+  ctx.warm_starts.Forget(req.matches[1]);
   res.status = 204;
 }
 

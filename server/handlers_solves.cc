@@ -57,7 +57,8 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
       ParseSolveRequest(body, session->spec.solver, session->spec.length_unit);
   if (!settings) return WriteError(res, settings.error());
   if (!ClaimForManualSolve(ctx, session->id, res)) return;
-  auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
+  auto outcome = SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings,
+                                &ctx.warm_starts);
   if (auto released = ctx.store->ReleaseSolve(session->id); !released.ok()) {
     spdlog::warn("session {}: claim not released (it expires with its lease): {}", session->id,
                  released.ToString());

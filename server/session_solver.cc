@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "api/calibration_json.h"
+#include "api/dataset_json.h"
 #include "api/units.h"
 #include "server/session_json.h"
 #include "server/solved_model.h"
@@ -57,13 +58,22 @@ Diagnostics Readiness(const storage::Session& session, const SolverInput& input)
                        options.thresholds);
 }
 
+std::optional<WarmStart> NextStart(const Calibration& calibration) {
+  if (!calibration.refinement) return std::nullopt;
+  return WarmStart{calibration.estimate.X, calibration.Y, calibration.refinement->noise.free_model};
+}
+
 SolveOutcome SolveSession(const storage::Session& session, const SolverInput& input,
-                          const storage::SolverSettings& settings) {
+                          const storage::SolverSettings& settings,
+                          const std::optional<WarmStart>& warm) {
   const auto start = std::chrono::steady_clock::now();
   SolveOutcome outcome;
-  const Result<Calibration> calibration = Calibrate(input.pairs, OptionsFor(session, settings));
+  CalibrationOptions options = OptionsFor(session, settings);
+  options.refinement.warm_start = warm;
+  const Result<Calibration> calibration = Calibrate(input.pairs, options);
   if (calibration) {
     outcome.state = SessionState::kSolved;
+    outcome.next_start = NextStart(*calibration);
     outcome.calibration = CalibrationToJson(*calibration, session.spec.length_unit, input.ids);
     AddPoseRepairs(outcome.calibration, input.repairs);
     outcome.calibration["frames"] = FramesToJson(SessionFrames(session));
@@ -122,11 +132,31 @@ std::string OptionsJson(const storage::SolverSettings& chosen) {
       .dump();
 }
 
+// The session's previous solve under the same settings, if `warm_starts` keeps one.
+std::optional<WarmStart> WarmStartFor(WarmStarts* warm_starts, const storage::Session& session,
+                                      const storage::SolverSettings& chosen) {
+  if (warm_starts == nullptr) return std::nullopt;
+  return warm_starts->Get(session.id, WarmStartKey(session, chosen));
+}
+
 }  // namespace
+
+std::string WarmStartKey(const storage::Session& session, const storage::SolverSettings& settings) {
+  const storage::SessionSpec& spec = session.spec;
+  return json{
+      {"options", OptionsJson(settings)},
+      {"configuration", ConfigurationName(spec.configuration)},
+      {"pairing", PairingName(spec.pairing)},
+      {"intake", spec.intake == storage::Intake::kStream ? "stream" : "pairs"},
+      {"thresholds_deg",
+       json::array({spec.auto_solve.min_rotation_deg, spec.auto_solve.min_axis_angle_deg})},
+      {"units", json::array({LengthUnitName(spec.length_unit), AngleUnitName(spec.angle_unit)})}}
+      .dump();
+}
 
 storage::StoreResult<SolveOutcome> SolveAndRecord(
     storage::Store& store, const std::string& id, storage::SolveTrigger trigger,
-    const std::optional<storage::SolverSettings>& settings) {
+    const std::optional<storage::SolverSettings>& settings, WarmStarts* warm_starts) {
   auto marked = store.UpdateSessionState(id, SessionState::kSolving, "", std::nullopt);
   if (!marked) return marked.status();
   // From here on, every path takes the session out of `solving`.
@@ -150,7 +180,8 @@ storage::StoreResult<SolveOutcome> SolveAndRecord(
     session = read->session;
     TestPauseAfterRead(trigger, session);
     chosen = settings.value_or(session.spec.solver);
-    solve_guarded([&] { return SolveStreamSession(*read, chosen); });
+    const std::optional<WarmStart> warm = WarmStartFor(warm_starts, session, chosen);
+    solve_guarded([&] { return SolveStreamSession(*read, chosen, warm); });
   } else {
     auto read = store.GetSessionPairs(id);  // the pairs and the revision they are at, one snapshot
     if (!read) {
@@ -162,7 +193,8 @@ storage::StoreResult<SolveOutcome> SolveAndRecord(
     chosen = settings.value_or(session.spec.solver);
     SolverInput input = ToSolverInput(read->pairs);
     input.repairs = StoredPoseRepairs(read->pairs, SessionUnits(session));
-    solve_guarded([&] { return SolveSession(session, input, chosen); });
+    const std::optional<WarmStart> warm = WarmStartFor(warm_starts, session, chosen);
+    solve_guarded([&] { return SolveSession(session, input, chosen, warm); });
   }
   if (outcome.state == SessionState::kSolved) {
     storage::NewSolve solve;
@@ -178,6 +210,10 @@ storage::StoreResult<SolveOutcome> SolveAndRecord(
       return RecordFailure(store, id,
                            "the solve could not be stored: " + stored.status().ToString(),
                            stored.status());
+    }
+    // Stale or not, its estimate is a fair start for the next solve of the same cell.
+    if (warm_starts != nullptr && outcome.next_start) {
+      warm_starts->Put(id, WarmStartKey(session, chosen), *outcome.next_start);
     }
     outcome.calibration["solve_number"] = stored->number;
     outcome.stale = stored->stale;

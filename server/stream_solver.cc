@@ -66,7 +66,8 @@ Diagnostics StreamReadiness(const storage::SessionStreams& streams) {
 }
 
 SolveOutcome SolveStreamSession(const storage::SessionStreams& streams,
-                                const storage::SolverSettings& settings) {
+                                const storage::SolverSettings& settings,
+                                const std::optional<WarmStart>& warm) {
   const auto start = std::chrono::steady_clock::now();
   const storage::Session& session = streams.session;
   SolveOutcome outcome;
@@ -74,10 +75,12 @@ SolveOutcome SolveStreamSession(const storage::SessionStreams& streams,
   const std::vector<TimedPose> camera = ToTimedPoses(streams.camera);
   CalibrationOptions options = OptionsFor(session, settings);
   options.pairing = Pairing::kAll;
+  options.refinement.warm_start = warm;
   const Result<StreamCalibration> solved =
       CalibrateStream(robot, camera, StreamOptionsOf(session), options);
   if (solved) {
     outcome.state = SessionState::kSolved;
+    outcome.next_start = NextStart(solved->calibration);
     outcome.calibration = CalibrationToJson(solved->calibration, session.spec.length_unit,
                                             StreamSampleIds(*solved, camera.size()));
     outcome.calibration["frames"] = FramesToJson(SessionFrames(session));

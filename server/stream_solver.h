@@ -18,8 +18,10 @@ Diagnostics StreamReadiness(const storage::SessionStreams& streams);
 // The calibration of the streams, as SolveSession does for pairs. The document adds
 // "time_offset": {"seconds", "sd", "estimated"} (robot time = camera time + δ) and "stream":
 // {"robot_samples", "camera_samples", "used"}; its per-pose rows are the camera samples used (the
-// index is the sample's position in time order, the id "t=<its time>").
+// index is the sample's position in time order, the id "t=<its time>"). `warm`: the start of the
+// final refinement beside the closed form (solver/refine.h WarmStart).
 SolveOutcome SolveStreamSession(const storage::SessionStreams& streams,
-                                const storage::SolverSettings& settings);
+                                const storage::SolverSettings& settings,
+                                const std::optional<WarmStart>& warm = std::nullopt);
 
 }  // namespace handeye::server

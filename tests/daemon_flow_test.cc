@@ -399,6 +399,32 @@ TEST_F(DaemonFlowTest, SolvesOlderThanTheKeptOnesKeepTheirSummary) {
   EXPECT_EQ(latest.Header("ETag"), own.Get("/v1/sessions/" + id).Header("ETag"));
 }
 
+// Issue 18: the background solve after one more stop starts from the previous calibration (the
+// first solve and a manual solve under another method start cold), and its document covers all
+// the pairs.
+TEST_F(DaemonFlowTest, BackgroundSolvesAreWarmStartedFromThePreviousCalibration) {
+  Rng rng(83);
+  const SimulatedRun run = SimulateRun(RealisticCellScenario(Configuration::kEyeToHand, 13), rng);
+  SimulatedRun first = run;
+  first.pairs.pop_back();
+  const std::string id = NewSession(Configuration::kEyeToHand);
+  ASSERT_EQ(daemon_->Post(Path(id, "/poses"), Batch(first)).status, 201);
+  const HttpReply cold = daemon_->WaitForCalibration(id, 12);
+  ASSERT_EQ(cold.status, 200) << cold.body;
+  EXPECT_EQ(cold.doc["diagnostics"]["warm_start"], false);
+
+  ASSERT_EQ(daemon_->Post(Path(id, "/poses"), PairJson(run.pairs.back())).status, 201);
+  const HttpReply warm = daemon_->WaitForCalibration(id, 13);
+  ASSERT_EQ(warm.status, 200) << warm.body;
+  EXPECT_EQ(warm.doc["diagnostics"]["warm_start"], true);
+  EXPECT_EQ(warm.doc["residuals"]["per_pose"].size(), 13u);
+  EXPECT_TRUE(PosesNear(PoseFromMatrixJson(warm.doc["X"]["matrix"]), run.X, DegToRad(0.5), 5e-3));
+
+  const HttpReply tsai = daemon_->Post(Path(id, "/solve"), {{"method", "tsai"}});
+  ASSERT_EQ(tsai.status, 200) << tsai.body;
+  EXPECT_EQ(tsai.doc["diagnostics"]["warm_start"], false);
+}
+
 TEST_F(DaemonFlowTest, SessionsListAndDelete) {
   const std::string a = NewSession(Configuration::kEyeInHand);
   const std::string b = NewSession(Configuration::kEyeToHand);

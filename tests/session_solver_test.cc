@@ -1,6 +1,7 @@
 // SolveAndRecord's failure paths (issue 11 item 5): once a session is marked `solving`, no failure
 // leaves it so. A solve that cannot be stored (the database full: HTTP 507) leaves the session
-// `failed` with the reason, and the storage failure is returned.
+// `failed` with the reason, and the storage failure is returned. Warm starts (issue 18): a solve
+// starts from the session's previous one under the same settings, and says so in its diagnostics.
 #include "server/session_solver.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 
 #include "solver/simulation.h"
 #include "storage_test_support.h"
+#include "test_support.h"
 
 namespace handeye::server {
 namespace {
@@ -16,6 +18,14 @@ namespace {
 using storage::SessionState;
 using storage::testing::MustOpen;
 using storage::testing::TempDir;
+
+std::vector<storage::NewPair> NewPairs(std::span<const PosePair> pairs) {
+  std::vector<storage::NewPair> out;
+  for (const PosePair& pair : pairs) {
+    out.push_back({std::nullopt, "{}", pair.T_base_flange, pair.T_cam_target});
+  }
+  return out;
+}
 
 // A session of `stops` simulated stops in a database at `path` (closed again).
 std::string FillSession(const std::string& path, int stops) {
@@ -25,12 +35,9 @@ std::string FillSession(const std::string& path, int stops) {
   spec.solver.refine = false;
   std::string id = store->CreateSession(spec).value().id;
   Rng rng(3);
-  std::vector<storage::NewPair> pairs;
-  for (const PosePair& pair :
-       SimulateRun(RealisticCellScenario(Configuration::kEyeInHand, stops), rng).pairs) {
-    pairs.push_back({std::nullopt, "{}", pair.T_base_flange, pair.T_cam_target});
-  }
-  EXPECT_TRUE(store->AppendPairs(id, pairs).ok());
+  const SimulatedRun run =
+      SimulateRun(RealisticCellScenario(Configuration::kEyeInHand, stops), rng);
+  EXPECT_TRUE(store->AppendPairs(id, NewPairs(run.pairs)).ok());
   return id;
 }
 
@@ -86,6 +93,95 @@ TEST(SolveAndRecord, ASolveOnCurrentPairsIsStoredAsTheLatest) {
   const storage::SolveRecord latest = store->LatestSolve(id).value().value();
   EXPECT_EQ(latest.read_revision, store->GetSession(id)->revision - 1);  // the solve's own bump
   EXPECT_EQ(store->GetSession(id)->state, SessionState::kSolved);
+}
+
+// ---------------------------------------------------------------- warm starts
+
+// X of a stored document (metres: the sessions below are in metres).
+Pose DocumentX(const nlohmann::json& document) {
+  Pose X = Pose::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) X.matrix()(r, c) = document["X"]["matrix"][r][c].get<double>();
+  }
+  return X;
+}
+
+// A refined eye-to-hand session fed 24 stops, then one more.
+struct WarmSession {
+  TempDir dir;
+  std::unique_ptr<storage::Store> store = MustOpen(dir.File("warm.db"));
+  std::string id;
+  SimulatedRun run;
+  WarmSession() {
+    storage::SessionSpec spec;
+    spec.name = "warm";
+    spec.configuration = Configuration::kEyeToHand;
+    id = store->CreateSession(spec).value().id;
+    Rng rng(19);
+    run = SimulateRun(RealisticCellScenario(Configuration::kEyeToHand, 25), rng);
+  }
+  void Append(std::size_t from, std::size_t to) {
+    const std::span<const PosePair> all(run.pairs);
+    ASSERT_TRUE(store->AppendPairs(id, NewPairs(all.subspan(from, to - from))).ok());
+  }
+  SolveOutcome Solve(WarmStarts* warm_starts,
+                     const std::optional<storage::SolverSettings>& settings = std::nullopt) {
+    auto outcome = SolveAndRecord(*store, id, storage::SolveTrigger::kAuto, settings, warm_starts);
+    EXPECT_TRUE(outcome.ok() && outcome->state == SessionState::kSolved);
+    return outcome.ok() ? *outcome : SolveOutcome{};
+  }
+};
+
+TEST(SolveAndRecord, TheNextSolveStartsFromThePreviousAndDescribesTheCurrentPairs) {
+  WarmSession session;
+  WarmStarts warm_starts;
+  session.Append(0, 24);
+  const SolveOutcome first = session.Solve(&warm_starts);
+  EXPECT_EQ(first.calibration["diagnostics"]["warm_start"], false);  // nothing kept yet
+  EXPECT_EQ(warm_starts.size(), 1u);
+
+  session.Append(24, 25);
+  const SolveOutcome warm = session.Solve(&warm_starts);
+  const SolveOutcome cold = session.Solve(nullptr);
+  EXPECT_EQ(warm.calibration["diagnostics"]["warm_start"], true);
+  EXPECT_EQ(cold.calibration["diagnostics"]["warm_start"], false);
+  EXPECT_EQ(warm.calibration["pose_count"], 25);
+  // The same optimum (warm_start_test gives the tolerance), not the previous solve's X.
+  EXPECT_TRUE(
+      testing::PosesNear(DocumentX(warm.calibration), DocumentX(cold.calibration), 1e-5, 1e-6));
+  EXPECT_FALSE(
+      testing::PosesNear(DocumentX(warm.calibration), DocumentX(first.calibration), 1e-7, 1e-8));
+}
+
+TEST(SolveAndRecord, ASolveUnderOtherSettingsStartsCold) {
+  WarmSession session;
+  WarmStarts warm_starts;
+  session.Append(0, 25);
+  session.Solve(&warm_starts);
+  storage::SolverSettings other = session.store->GetSession(session.id)->spec.solver;
+  other.method = Method::kTsaiLenz;
+  EXPECT_EQ(session.Solve(&warm_starts, other).calibration["diagnostics"]["warm_start"], false);
+  // ... and leaves its own start, under its own settings: the session's settings start cold too.
+  EXPECT_EQ(session.Solve(&warm_starts).calibration["diagnostics"]["warm_start"], false);
+  EXPECT_EQ(session.Solve(&warm_starts).calibration["diagnostics"]["warm_start"], true);
+}
+
+// Bounded as the status cache: the least recently solved session is dropped first.
+TEST(WarmStarts, KeepsAtMostItsCapacityAndOnlyUnderTheSameKey) {
+  WarmStarts warm_starts(2);
+  const WarmStart start{};
+  warm_starts.Put("a", "k", start);
+  warm_starts.Put("b", "k", start);
+  warm_starts.Put("a", "k", start);  // "a" solved again: "b" is now the oldest
+  warm_starts.Put("c", "k", start);
+  EXPECT_EQ(warm_starts.size(), 2u);
+  EXPECT_TRUE(warm_starts.Get("a", "k").has_value());
+  EXPECT_FALSE(warm_starts.Get("b", "k").has_value());
+  EXPECT_TRUE(warm_starts.Get("c", "k").has_value());
+  EXPECT_FALSE(warm_starts.Get("c", "other settings").has_value());
+  warm_starts.Forget("c");
+  EXPECT_FALSE(warm_starts.Get("c", "k").has_value());
+  EXPECT_EQ(warm_starts.size(), 1u);
 }
 
 }  // namespace
