@@ -184,6 +184,47 @@ TEST(SolveCommand, OutputLengthsFollowTheDocumentUnit) {
               1e-6);
 }
 
+// `--warm-start`: the document of the solve before the last stop (in mm, read back in its own
+// unit) starts the refinement; the X is the cold solve's. A file that is no calibration document
+// exits 2 naming the field.
+TEST(SolveCommand, WarmStartFromAnEarlierDocument) {
+  Rng rng(12);
+  const SimulatedRun run = SimulateRun(RealisticCellScenario(Configuration::kEyeToHand, 20), rng);
+  const json dataset = DatasetDocument(run, Configuration::kEyeToHand, Matrix);
+  json earlier_dataset = dataset;
+  earlier_dataset["pairs"].erase(earlier_dataset["pairs"].size() - 1);
+  // Solved in mm: the warm start reads each pose's and the noise model's own unit.
+  const CommandRun earlier_mm = [&] {
+    json mm = earlier_dataset;
+    mm["units"] = {{"length", "mm"}};
+    for (json& pair : mm["pairs"])
+      for (const char* side : {"robot", "camera"})
+        for (int r = 0; r < 3; ++r)
+          pair[side]["matrix"][r][3] = pair[side]["matrix"][r][3].get<double>() * 1e3;
+    return RunSolve(mm.dump());
+  }();
+  ASSERT_EQ(earlier_mm.status, 0) << earlier_mm.err;
+  const std::string path = ::testing::TempDir() + "/warm_start_earlier.json";
+  std::ofstream(path) << earlier_mm.document.dump();
+
+  const CommandRun cold = RunSolve(dataset.dump());
+  SolveCommandOptions options;
+  options.warm_start = path;
+  const CommandRun warm = RunSolve(dataset.dump(), options);
+  ASSERT_EQ(warm.status, 0) << warm.err;
+  EXPECT_EQ(cold.document["diagnostics"]["warm_start"], false);
+  EXPECT_EQ(warm.document["diagnostics"]["warm_start"], true);
+  EXPECT_TRUE(testing::PosesNear(PoseFromDocument(warm.document["X"]),
+                                 PoseFromDocument(cold.document["X"]), 1e-6, 1e-6));
+
+  std::ofstream(path) << dataset.dump();  // a dataset, not a calibration
+  const CommandRun wrong = RunSolve(dataset.dump(), options);
+  EXPECT_EQ(wrong.status, kExitBadInput);
+  EXPECT_NE(wrong.err.find("--warm-start"), std::string::npos) << wrong.err;
+  EXPECT_NE(wrong.err.find("/X: missing"), std::string::npos) << wrong.err;
+  std::remove(path.c_str());
+}
+
 struct BadInput {
   const char* name;
   std::string document;

@@ -100,6 +100,10 @@ void AddSolveCommand(CLI::App& app, handeye::SolveCommandOptions& options, Solve
                    "line), urdf (a fixed joint)")
       ->check(CLI::IsMember({"json", "summary", "opencv", "ros", "urdf"}))
       ->capture_default_str();
+  solve->add_option("--warm-start", options.warm_start,
+                    "An earlier calibration document of the same cell: the refinement starts at "
+                    "its X, Y and noise model when they fit these pairs better than the closed "
+                    "form (diagnostics.warm_start says which)");
   solve->add_option("-o,--output", options.output, "Write to this file instead of stdout");
   solve->callback([&] {
     options.method = *handeye::ParseMethod(flags.method);

@@ -93,6 +93,25 @@ int ReportError(const Error& e, std::ostream& err) {
   }
 }
 
+// The warm start in options.warm_start (none when ""), or false with the reason written.
+bool ReadWarmStart(const SolveCommandOptions& options, std::istream& in,
+                   std::optional<WarmStart>* warm, std::ostream& err) {
+  if (options.warm_start.empty()) return true;
+  std::string text;
+  if (!ReadAll(options.warm_start, in, &text, err)) return false;
+  const nlohmann::json document = nlohmann::json::parse(text, nullptr, false);
+  Result<WarmStart> start = WarmStartFromJson(document);
+  if (!start) {
+    err << "handeye solve: invalid input: --warm-start '" << options.warm_start << "': "
+        << (document.is_discarded() ? "not JSON"
+                                    : start.error().path + ": " + start.error().message)
+        << "\n";
+    return false;
+  }
+  *warm = *start;
+  return true;
+}
+
 }  // namespace
 
 int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::ostream& out,
@@ -148,6 +167,9 @@ int RunSolveCommand(const SolveCommandOptions& options, std::istream& in, std::o
     return kExitBadInput;
   }
   ApplyNoiseSpec(noise, calibration_options.refinement);
+  if (!ReadWarmStart(options, in, &calibration_options.refinement.warm_start, err)) {
+    return kExitBadInput;
+  }
 
   nlohmann::json document;
   std::string summary_addition;  // what the summary export adds for a stream solve

@@ -40,6 +40,8 @@ struct SolveCommandOptions {
   int indent = 2;                // -1: one line
   ExportFormat format = ExportFormat::kJson;
   std::string output;  // a file to write instead of `out` ("" = `out`)
+  // An earlier calibration document of the same cell, the refinement's warm start ("" = none).
+  std::string warm_start;
 };
 
 // Reads, solves and writes the calibration document to `out`; messages go to `err`.
