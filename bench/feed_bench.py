@@ -5,8 +5,9 @@ Starts handeyed on a free loopback port with a temporary database, creates a ses
 auto-solve on and one with it off, posts the same N simulated stops (bench/scale_dataset, the
 realistic cell) into each, one durable single-pair POST after another on one keep-alive
 connection, and prints for each: the ingest time (first POST to last 201) and, with auto-solve on,
-the lag from the last 201 until the served calibration covers all N pairs. The ratio of the two
-ingest times is the cost of background solving to the feeding controller.
+the lag from the last 201 until the served calibration covers all N pairs, the number of
+background solves and whether the last was warm-started (diagnostics.warm_start). The ratio of
+the two ingest times is the cost of background solving to the feeding controller.
 
     bench/feed_bench.py                       # 2000 stops, build/ (Release)
     STOPS=500 BUILD_DIR=build bench/feed_bench.py
@@ -80,17 +81,22 @@ def feed(port, pairs, auto_solve):
         if status != 201:
             sys.exit(f"feed_bench: pair {i} answered {status}: {data[:200]!r}")
     ingest = time.monotonic() - start
-    lag = None
+    lag, solves = None, None
     if auto_solve:
         last = time.monotonic()
         while time.monotonic() - last < COVERAGE_DEADLINE_S:
             status, data = request(conn, "GET", f"/v1/sessions/{sid}/calibration")
-            if status == 200 and json.loads(data).get("pose_count") == len(pairs):
+            document = json.loads(data) if status == 200 else {}
+            if document.get("pose_count") == len(pairs):
                 lag = time.monotonic() - last
+                # How many background solves ran, and whether the last started from the one before.
+                _, session_data = request(conn, "GET", f"/v1/sessions/{sid}")
+                solves = (json.loads(session_data).get("solve_count"),
+                          document.get("diagnostics", {}).get("warm_start"))
                 break
             time.sleep(0.02)
     conn.close()
-    return ingest, lag
+    return ingest, lag, solves
 
 
 def main():
@@ -115,8 +121,8 @@ def main():
         finally:
             daemon.terminate()
             daemon.wait(timeout=30)
-    off, _ = results["off"]
-    on, lag = results["on"]
+    off, _, _ = results["off"]
+    on, lag, solves = results["on"]
     print(f"stops: {STOPS} ({CONFIGURATION}), one durable single-pair POST at a time")
     print(f"ingest, auto-solve off: {off:.2f} s ({STOPS / off:.0f} pairs/s)")
     print(f"ingest, auto-solve on:  {on:.2f} s ({STOPS / on:.0f} pairs/s)")
@@ -125,6 +131,7 @@ def main():
         print(f"calibration of all {STOPS} pairs: not within {COVERAGE_DEADLINE_S:.0f} s (target 5 s)")
     else:
         print(f"calibration of all {STOPS} pairs: {lag:.2f} s after the last 201 (target <= 5 s)")
+        print(f"background solves: {solves[0]}; the last one warm-started: {solves[1]}")
 
 
 if __name__ == "__main__":
