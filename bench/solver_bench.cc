@@ -6,7 +6,8 @@
 // pairing, cached) outside the timed loop. The "motions" counter is the number of motions solved
 // and SetComplexityN(motions) lets Google Benchmark fit the growth per method and pairing.
 // Baselines in the same run (forming the motions, one 4x4 symmetric eigen-decomposition, the IDQ
-// stages alone) let ratios be quoted independently of the machine.
+// stages alone) let ratios be quoted independently of the machine. Calibrate/served/{cold,warm}
+// time the whole served solve after one more stop, from the closed form or warm-started.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Eigenvalues>
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <map>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -150,6 +152,39 @@ void BM_Calibrate(benchmark::State& state, Method method, TranslationNorm norm) 
   SetMotionCounters(state, MotionCount(pairs.size(), Pairing::kAll));
 }
 
+// The daemon's solve after one more stop (issue 18): the served pipeline (IDQ-L∞, refinement,
+// noise estimated) on a run of state.range(0) stops, cold or warm-started from the solve of all
+// but the last stop (computed once, outside the timed loop). Same data, same run: the ratio of
+// the two is the warm start's saving. Counters: the refinement's Ceres iterations and σ steps.
+void BM_CalibrateStart(benchmark::State& state, bool warm) {
+  const int stops = static_cast<int>(state.range(0));
+  const std::vector<PosePair>& pairs = RunFor(stops);
+  CalibrationOptions options;
+  if (warm) {
+    const Result<Calibration> previous =
+        Calibrate(std::span<const PosePair>(pairs).first(pairs.size() - 1), options);
+    if (!previous || !previous->refinement) {
+      state.SkipWithError("the previous solve failed");
+      return;
+    }
+    options.refinement.warm_start =
+        WarmStart{previous->estimate.X, previous->Y, previous->refinement->noise.free_model};
+  }
+  Refinement last;
+  for (auto _ : state) {
+    Result<Calibration> calibration = Calibrate(pairs, options);
+    if (!calibration || !calibration->refinement) {
+      state.SkipWithError("the solve failed or was not refined");
+      break;
+    }
+    last = *calibration->refinement;
+    benchmark::DoNotOptimize(calibration);
+  }
+  state.counters["iterations"] = last.iterations;
+  state.counters["noise_steps"] = last.noise.iterations;
+  state.counters["warm_started"] = last.warm_started ? 1 : 0;
+}
+
 struct MethodCase {
   const char* name;
   Method method;
@@ -204,6 +239,15 @@ void RegisterAll() {
       ->Arg(30)
       ->ArgName("stops")
       ->Unit(benchmark::kMicrosecond);
+  for (const auto& [name, warm] :
+       {std::pair{"Calibrate/served/cold", false}, std::pair{"Calibrate/served/warm", true}}) {
+    benchmark::RegisterBenchmark(name, BM_CalibrateStart, warm)
+        ->Arg(30)
+        ->Arg(300)
+        ->Arg(5000)
+        ->ArgName("stops")
+        ->Unit(benchmark::kMillisecond);
+  }
 }
 
 }  // namespace
