@@ -76,7 +76,8 @@ bool RansacStart(const Context& ctx, State& state) {
 
 // How well a start (x, y) fits the pairs: the sum of the stops' marginal χ² at the prior noise
 // model, the weighted-poses form's cost. (A median, as RansacStart takes, does not tell two good
-// starts apart: the closed form beat the previous solve's X by chance on one stop in ten.)
+// starts apart: the closed form beat the previous solve's X by chance in one of warm_start_test's
+// six runs.)
 double StartCost(const Context& ctx, const PoseBlock& x, const PoseBlock& y) {
   const std::vector<double> chi2 = MarginalChi2(ctx.data, ctx.w, x, y);
   return std::accumulate(chi2.begin(), chi2.end(), 0.0);
