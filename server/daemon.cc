@@ -109,7 +109,8 @@ void DaemonContext::EvaluateAndSolve(const std::string& session_id) {
   }
   auto outcome = [&] {
     const CalibrationBodyCache::Change change(calibration_cache, session_id);
-    return SolveAndRecord(*store, session_id, storage::SolveTrigger::kAuto, std::nullopt);
+    return SolveAndRecord(*store, session_id, storage::SolveTrigger::kAuto, std::nullopt,
+                          &warm_starts);
   }();
   if (!outcome) {
     spdlog::error("session {}: background solve not recorded: {}", session_id,

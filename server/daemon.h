@@ -14,6 +14,7 @@
 #include "server/metrics.h"
 #include "server/solve_scheduler.h"
 #include "server/status_cache.h"
+#include "server/warm_starts.h"
 #include "storage/store.h"
 
 namespace handeye::server {
@@ -29,7 +30,8 @@ struct DaemonContext {
   Metrics metrics;
   SessionStatusCache status_cache;
   CalibrationBodyCache calibration_cache;  // rendered GET .../calibration bodies
-  SolveScheduler scheduler;                // after the members its workers use
+  WarmStarts warm_starts;    // each session's previous solve, the start of its next one
+  SolveScheduler scheduler;  // after the members its workers use
 
   // After pairs were stored: moves a collecting session to ready when it becomes so, and schedules
   // a background solve when auto-solve is on and the session is ready.

@@ -60,7 +60,8 @@ void PostSolve(DaemonContext& ctx, const Request& req, Response& res) {
   if (!ClaimForManualSolve(ctx, session->id, res)) return;
   auto outcome = [&] {
     const CalibrationBodyCache::Change change(ctx.calibration_cache, session->id);
-    return SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings);
+    return SolveAndRecord(*ctx.store, session->id, storage::SolveTrigger::kManual, *settings,
+                          &ctx.warm_starts);
   }();
   if (auto released = ctx.store->ReleaseSolve(session->id); !released.ok()) {
     spdlog::warn("session {}: claim not released (it expires with its lease): {}", session->id,
