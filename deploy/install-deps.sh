@@ -9,7 +9,7 @@ PACKAGES=(
   libcpp-httplib-dev libssl-dev
   nlohmann-json3-dev
   libsqlite3-dev libsqlitecpp-dev
-  libpqxx-dev postgresql
+  libpqxx-dev postgresql zlib1g-dev
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev

@@ -91,6 +91,7 @@ if(HANDEYE_OPENCV_CORE_INCLUDE AND HANDEYE_OPENCV_CORE_LIBRARY)
                              ${HANDEYE_OPENCV_CORE_INCLUDE})
 endif()
 handeye_add_test(storage_test storage_test.cc LIBS handeye_storage SQLite::SQLite3)
+handeye_add_test(storage_received_codec_test storage_received_codec_test.cc LIBS handeye_storage)
 handeye_add_test(storage_streams_test storage_streams_test.cc LIBS handeye_storage)
 # The PostgreSQL store alone (tests/postgres_fixture.h starts a server per binary; skipped where
 # PostgreSQL is not installed). storage_test and storage_streams_test run on both engines.

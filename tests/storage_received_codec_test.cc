@@ -1,0 +1,122 @@
+// The stored form of received texts (storage/received_codec.h): byte-exact round trips, the
+// preset dictionary's worth, and damage that is always found, never read as other text.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "storage/received_codec.h"
+#include "storage/sqlite_error.h"  // CorruptRow
+
+namespace handeye::storage {
+namespace {
+
+// A pair as the daemon keeps it (nlohmann's compact dump): full-precision matrices, 548 bytes.
+constexpr std::string_view kMatrixPair =
+    R"({"camera":{"matrix":[[0.46828292602852584,0.8648895430980369,0.18076830316687376,)"
+    R"(0.16648953366626834],[0.8572373895986174,-0.49429511936237647,0.1442788718027794,)"
+    R"(-1.0594981632050506],[0.2141381775030106,0.08739801607704227,-0.9728856190331352,)"
+    R"(0.3366747802433235],[0,0,0,1]]},"robot":{"matrix":[[0.769591178006788,)"
+    R"(-0.6349953082739723,0.06715934189796288,0.352478045986821],[0.1095063019244399,)"
+    R"(0.027630799956580503,-0.9936019870816447,-0.020373770603637414],[0.6290769337473422,)"
+    R"(0.7720216948789733,0.09080040783630698,0.49814410364061823],[0,0,0,1]]}})";
+
+std::string Encoded(std::string_view text) {
+  StoreResult<std::string> stored = EncodeReceived(text, "test");
+  EXPECT_TRUE(stored.ok()) << stored.status().ToString();
+  return stored.ok() ? std::move(stored).value() : std::string();
+}
+
+std::string Decoded(const std::string& stored) {
+  return DecodeReceived(stored.data(), stored.size(), "pairs.received");
+}
+
+std::vector<std::string> Texts() {
+  std::string long_text = R"({"note": ")";  // past deflate's 32 KiB window
+  for (int i = 0; i < 20000; ++i) long_text += std::to_string(i * 7919 % 10007) + " ";
+  long_text += R"("})";
+  return {std::string(kMatrixPair), "{}",
+          " \t{ \"id\" : \"caf\xc3\xa9 \\u00e9\\n\\\"\",\n\"t\": -1.5e-300 }\r\n",
+          R"({"robot":{"format":"ur","values":[0.512,-0.133,0.402,2.21,-2.19,0.03]}})", long_text};
+}
+
+TEST(ReceivedCodec, EveryTextReadsBackByteForByte) {
+  for (const std::string& text : Texts()) {
+    SCOPED_TRACE(text.substr(0, 60));
+    EXPECT_EQ(Decoded(Encoded(text)), text);
+  }
+}
+
+// What the dictionary is for: the keys and the number patterns of the intake cost next to nothing;
+// only the digits are left (about 3.4 bits each).
+TEST(ReceivedCodec, AFullPrecisionPairTakesUnderHalfItsText) {
+  EXPECT_LE(Encoded(kMatrixPair).size(), 275u) << "of " << kMatrixPair.size();
+  const std::string ur =
+      R"({"robot":{"format":"ur","values":[0.512,-0.133,0.402,2.21,-2.19,0.03]}})";
+  EXPECT_LE(Encoded(ur).size(), 50u) << "of " << ur.size();
+}
+
+// Deflate cannot shorten "{}": the text is kept as it is, behind the same header.
+TEST(ReceivedCodec, ATextDeflateCannotShortenIsStoredAsItIs) {
+  const std::string stored = Encoded("{}");
+  EXPECT_EQ(stored.size(), 5u + 2u);
+  EXPECT_EQ(stored[0], '\0');
+  EXPECT_EQ(stored.substr(5), "{}");
+}
+
+TEST(ReceivedCodec, ATextThatIsNotAJsonObjectIsInvalid) {
+  for (const char* text : {"", "[1, 2]", "\"a\"", R"({"robot": )", "{} {}", "{\"a\": 1,}"}) {
+    SCOPED_TRACE(text);
+    const Status status = EncodeReceived(text, "pair 3 of the batch").status();
+    EXPECT_TRUE(status.IsInvalid()) << status.ToString();
+    EXPECT_NE(status.message().find("pair 3 of the batch"), std::string::npos) << status.message();
+  }
+}
+
+// Decoding either fails with CorruptRow naming the column or gives exactly the text (a change in
+// the padding bits after deflate's last block changes nothing): never other text.
+void ExpectCorruptOrExact(const std::string& stored, const std::string& text) {
+  try {
+    EXPECT_EQ(Decoded(stored), text);
+  } catch (const CorruptRow& e) {
+    EXPECT_NE(std::string(e.what()).find("pairs.received"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ReceivedCodec, EveryFlippedBitIsFoundOrHarmless) {
+  for (const std::string& text : {std::string(kMatrixPair), std::string("{}")}) {
+    const std::string stored = Encoded(text);
+    for (std::size_t i = 0; i < stored.size(); ++i) {
+      for (int bit = 0; bit < 8; ++bit) {
+        std::string damaged = stored;
+        damaged[i] = static_cast<char>(damaged[i] ^ (1 << bit));
+        SCOPED_TRACE("byte " + std::to_string(i) + " bit " + std::to_string(bit));
+        ExpectCorruptOrExact(damaged, text);
+      }
+    }
+  }
+}
+
+TEST(ReceivedCodec, TruncatedOrExtendedValuesAreCorrupt) {
+  const std::string stored = Encoded(kMatrixPair);
+  for (std::size_t size = 0; size < stored.size(); ++size) {
+    SCOPED_TRACE(size);
+    EXPECT_THROW(Decoded(stored.substr(0, size)), CorruptRow);
+  }
+  EXPECT_THROW(Decoded(stored + '\0'), CorruptRow);
+  EXPECT_THROW(Decoded(stored + "garbage"), CorruptRow);
+}
+
+TEST(ReceivedCodec, AnUnknownFormIsCorrupt) {
+  std::string stored = Encoded(kMatrixPair);
+  stored[0] = 7;
+  try {
+    Decoded(stored);
+    ADD_FAILURE() << "decoded a value of form 7";
+  } catch (const CorruptRow& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown form 7"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace handeye::storage
