@@ -11,6 +11,7 @@
 #include "storage/pg_statements.h"
 #include "storage/pg_store.h"
 #include "storage/pg_store_access.h"
+#include "storage/received_codec.h"
 #include "storage/rows.h"
 #include "storage/session_rows.h"
 
@@ -63,10 +64,11 @@ std::vector<PairRecord> ReadAllPairs(pqxx::transaction_base& tx, std::int64_t se
 // one per pair); smaller ones row by row, which costs no savepoint.
 constexpr std::size_t kBulkInsertRows = 8;
 
-// Stores pairs[fresh[k]] at index outcome.items[fresh[k]].index. A failure (a received_json that is
-// not a JSON object) names its pair: a failed bulk statement is rolled back to its savepoint and
-// the pairs are stored one by one to find it.
+// Stores pairs[fresh[k]] at index outcome.items[fresh[k]].index, its received_json as
+// received[fresh[k]] (the stored form). A failure names its pair: a failed bulk statement is rolled
+// back to its savepoint and the pairs are stored one by one to find it.
 Status InsertPairs(pqxx::transaction_base& tx, std::int64_t seq, const std::vector<NewPair>& pairs,
+                   const std::vector<std::string>& received_forms,
                    const std::vector<std::size_t>& fresh, const AppendOutcome& outcome,
                    std::int64_t now) {
   if (fresh.size() >= kBulkInsertRows) {
@@ -76,7 +78,7 @@ Status InsertPairs(pqxx::transaction_base& tx, std::int64_t seq, const std::vect
       indices.push_back(std::to_string(outcome.items[i].index));
       has_id.push_back(pairs[i].client_id.has_value());
       client_ids.push_back(pairs[i].client_id.value_or(""));
-      received.push_back(pairs[i].received_json);
+      received.push_back(PgByteaText(received_forms[i]));
       robots.push_back(PgByteaText(pairs[i].T_base_flange));
       cameras.push_back(PgByteaText(pairs[i].T_cam_target));
     }
@@ -95,9 +97,10 @@ Status InsertPairs(pqxx::transaction_base& tx, std::int64_t seq, const std::vect
     const NewPair& pair = pairs[i];
     try {
       tx.exec_prepared(kInsertPair, seq, outcome.items[i].index,
-                       pair.client_id ? pair.client_id->c_str() : nullptr, pair.received_json,
-                       PgPose(pair.T_base_flange), PgPose(pair.T_cam_target), now);
-    } catch (const pqxx::sql_error& e) {  // e.g. received_json is not a JSON object
+                       pair.client_id ? pair.client_id->c_str() : nullptr,
+                       PgBytes(received_forms[i]), PgPose(pair.T_base_flange),
+                       PgPose(pair.T_cam_target), now);
+    } catch (const pqxx::sql_error& e) {  // e.g. a constraint of the schema
       return StatusFromPgException(e, "pair " + std::to_string(i) + " of the batch");
     }
   }
@@ -158,7 +161,14 @@ StoreResult<AppendOutcome> PgStore::AppendPairs(const std::string& session_id,
       ++next_index;
       ++outcome.accepted;
     }
-    if (Status inserted = InsertPairs(tx, session->seq, pairs, fresh_positions, outcome, now);
+    std::vector<std::string> received(pairs.size());  // stored forms, of the pairs to store
+    for (const std::size_t i : fresh_positions) {
+      StoreResult<std::string> stored = EncodeReceived(pairs[i].received_json, where(i));
+      if (!stored.ok()) return stored.status();
+      received[i] = std::move(stored).value();
+    }
+    if (Status inserted =
+            InsertPairs(tx, session->seq, pairs, received, fresh_positions, outcome, now);
         !inserted.ok()) {
       return inserted;  // rolls the batch back
     }
@@ -339,13 +349,15 @@ StoreResult<VerificationRecord> PgStore::AddVerification(const std::string& sess
     // Dense under the session's lock.
     const pqxx::row next = tx.exec_params1(
         "SELECT COALESCE(MAX(idx) + 1, 0) FROM verifications WHERE session_seq = $1", session->seq);
+    StoreResult<std::string> received = EncodeReceived(verification.received_json, "verification");
+    if (!received.ok()) return received.status();
     VerificationRecord record{next[0].as<std::int64_t>(), verification.solve_number,
                               verification.received_json, verification.result_json,
                               verification.drifted,       NowMs()};
     tx.exec_params(R"sql(
         INSERT INTO verifications (session_seq, idx, solve_number, received, result, drifted,
           created_at_ms) VALUES ($1, $2, $3, $4, $5, $6, $7))sql",
-                   session->seq, record.index, record.solve_number, record.received_json,
+                   session->seq, record.index, record.solve_number, PgBytes(*received),
                    record.result_json, record.drifted, record.created_at_ms);
     TouchSession(tx, session->seq, /*pairs_changed=*/false);
     return record;

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <pqxx/field>
 
+#include "storage/received_codec.h"
 #include "storage/rows.h"
 #include "storage/sqlite_error.h"  // CorruptRow
 
@@ -21,9 +22,15 @@ Pose ReadPgPose(const pqxx::field& field) {
   return DecodePose(blob.data(), static_cast<int>(blob.size()));
 }
 
-pqxx::binarystring PgPose(const Pose& T) {
-  const std::string blob = EncodePose(T);
-  return pqxx::binarystring(blob.data(), blob.size());
+pqxx::binarystring PgPose(const Pose& T) { return PgBytes(EncodePose(T)); }
+
+pqxx::binarystring PgBytes(const std::string& bytes) {
+  return pqxx::binarystring(bytes.data(), bytes.size());
+}
+
+std::string ReadPgReceived(const pqxx::field& field, const char* name) {
+  const pqxx::binarystring blob(field);
+  return DecodeReceived(blob.data(), blob.size(), name);
 }
 
 Session ReadPgSession(const pqxx::row& row) {
@@ -59,7 +66,7 @@ PairRecord ReadPgPair(const pqxx::row& row) {
   PairRecord p;
   p.index = row[0].as<std::int64_t>();
   if (!row[1].is_null()) p.client_id = row[1].as<std::string>();
-  p.received_json = row[2].as<std::string>();
+  p.received_json = ReadPgReceived(row[2], "pairs.received");
   p.T_base_flange = ReadPgPose(row[3]);
   p.T_cam_target = ReadPgPose(row[4]);
   p.excluded = row[5].as<bool>();
@@ -71,7 +78,7 @@ StreamSampleRecord ReadPgStreamSample(const pqxx::row& row) {
   StreamSampleRecord sample;
   sample.index = row[0].as<std::int64_t>();
   sample.t_s = row[1].as<double>();
-  sample.received_json = row[2].as<std::string>();
+  sample.received_json = ReadPgReceived(row[2], "stream_samples.received");
   sample.pose = ReadPgPose(row[3]);
   sample.received_at_ms = row[4].as<std::int64_t>();
   return sample;
@@ -94,7 +101,7 @@ VerificationRecord ReadPgVerification(const pqxx::row& row) {
   VerificationRecord v;
   v.index = row[0].as<std::int64_t>();
   v.solve_number = row[1].as<std::int64_t>();
-  v.received_json = row[2].as<std::string>();
+  v.received_json = ReadPgReceived(row[2], "verifications.received");
   v.result_json = row[3].as<std::string>();
   v.drifted = row[4].as<bool>();
   v.created_at_ms = row[5].as<std::int64_t>();
@@ -120,9 +127,10 @@ std::string PgTextArray(const std::vector<std::string>& items, const std::vector
   return literal;
 }
 
-std::string PgByteaText(const Pose& T) {
+std::string PgByteaText(const Pose& T) { return PgByteaText(EncodePose(T)); }
+
+std::string PgByteaText(const std::string& blob) {
   static constexpr char kHex[] = "0123456789abcdef";
-  const std::string blob = EncodePose(T);
   std::string text = "\\x";
   text.reserve(2 + 2 * blob.size());
   for (const char c : blob) {

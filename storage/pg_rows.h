@@ -20,16 +20,22 @@ SolveRecord ReadPgSolve(const pqxx::row& row);                // kSolveColumns
 VerificationRecord ReadPgVerification(const pqxx::row& row);  // kPgVerificationColumns
 extern const char* const kPgVerificationColumns;
 
-// A bytea column as a pose (16 little-endian doubles, storage/rows.h DecodePose).
+// A bytea column as a pose (12 little-endian doubles, storage/rows.h DecodePose).
 Pose ReadPgPose(const pqxx::field& field);
 // A pose as a bytea parameter, sent in binary.
 pqxx::binarystring PgPose(const Pose& T);
+// The text of a bytea `received` column (storage/received_codec.h), damage reported at `name`.
+std::string ReadPgReceived(const pqxx::field& field, const char* name);
+// Bytes as a bytea parameter, sent in binary.
+pqxx::binarystring PgBytes(const std::string& bytes);
 
 // An array literal ("{...}") of texts, each quoted and escaped, for a `$n::text[]` parameter; with
 // `present`, the items it marks false are NULL.
 std::string PgTextArray(const std::vector<std::string>& items,
                         const std::vector<bool>& present = {});
-// A pose as bytea's text form ("\\x" and 256 hex digits), for the items of a `$n::bytea[]`.
+// Bytes, or a pose's blob, as bytea's text form ("\\x" and two hex digits a byte), for the items
+// of a `$n::bytea[]`.
+std::string PgByteaText(const std::string& bytes);
 std::string PgByteaText(const Pose& T);
 // The items joined by commas.
 std::string Join(const std::vector<std::string>& items);

@@ -2,8 +2,14 @@
 
 #include <array>
 #include <pqxx/connection>
+#include <pqxx/result>
 #include <pqxx/transaction>
 #include <string>
+#include <vector>
+
+#include "storage/pg_rows.h"
+#include "storage/received_codec.h"
+#include "storage/sqlite_error.h"  // CorruptRow
 
 namespace handeye::storage {
 namespace {
@@ -104,7 +110,84 @@ CREATE TABLE solve_claims (
 );
 )sql";
 
-constexpr std::array<std::string_view, kPgSchemaVersion> kMigrations = {kV1, kV2};
+// Version 3: compact rows, as SQLite's version 6 (storage/schema.cc): `received` in the stored form
+// of storage/received_codec.h (bytea), poses as 12 doubles (96 bytes: the top three rows of the
+// 4x4 matrix row by row; the last row, 0 0 0 1, is implied). The SQL opens each table to the
+// rewrite (RecodeReceived, in C++: the codec) and kV3Finish closes it.
+constexpr std::string_view kV3 = R"sql(
+ALTER TABLE pairs DROP CONSTRAINT pairs_received_check,
+  DROP CONSTRAINT pairs_t_base_flange_check, DROP CONSTRAINT pairs_t_cam_target_check,
+  ADD COLUMN received_stored BYTEA;
+ALTER TABLE stream_samples DROP CONSTRAINT stream_samples_received_check,
+  DROP CONSTRAINT stream_samples_pose_check, ADD COLUMN received_stored BYTEA;
+ALTER TABLE verifications DROP CONSTRAINT verifications_received_check,
+  ADD COLUMN received_stored BYTEA;
+)sql";
+
+// The checks of the stored forms: a known form tag, and the blob lengths.
+constexpr std::string_view kV3Finish = R"sql(
+ALTER TABLE pairs DROP COLUMN received;
+ALTER TABLE pairs RENAME COLUMN received_stored TO received;
+ALTER TABLE pairs ALTER COLUMN received SET NOT NULL,
+  ADD CONSTRAINT pairs_received_check
+    CHECK (length(received) > 5 AND get_byte(received, 0) IN (0, 1)),
+  ADD CONSTRAINT pairs_t_base_flange_check CHECK (length(t_base_flange) = 96),
+  ADD CONSTRAINT pairs_t_cam_target_check CHECK (length(t_cam_target) = 96);
+ALTER TABLE stream_samples DROP COLUMN received;
+ALTER TABLE stream_samples RENAME COLUMN received_stored TO received;
+ALTER TABLE stream_samples ALTER COLUMN received SET NOT NULL,
+  ADD CONSTRAINT stream_samples_received_check
+    CHECK (length(received) > 5 AND get_byte(received, 0) IN (0, 1)),
+  ADD CONSTRAINT stream_samples_pose_check CHECK (length(pose) = 96);
+ALTER TABLE verifications DROP COLUMN received;
+ALTER TABLE verifications RENAME COLUMN received_stored TO received;
+ALTER TABLE verifications ALTER COLUMN received SET NOT NULL,
+  ADD CONSTRAINT verifications_received_check
+    CHECK (length(received) > 5 AND get_byte(received, 0) IN (0, 1));
+)sql";
+
+constexpr std::array<std::string_view, kPgSchemaVersion> kMigrations = {kV1, kV2, kV3};
+
+// A table migration 3 rewrites: its `received` text into `received_stored`, and `poses` (SET
+// clauses) cut to their top three rows.
+struct RecodedTable {
+  const char* name;
+  const char* poses;
+};
+constexpr std::array<RecodedTable, 3> kRecodedTables = {{
+    {"pairs",
+     ", t_base_flange = substring(t_base_flange FROM 1 FOR 96), "
+     "t_cam_target = substring(t_cam_target FROM 1 FOR 96)"},
+    {"stream_samples", ", pose = substring(pose FROM 1 FOR 96)"},
+    {"verifications", ""},
+}};
+
+// Migration 3's rewrite, one session's rows of one table at a time (one read and one write each:
+// memory stays bounded by the largest session).
+void RecodeReceived(pqxx::transaction_base& tx) {
+  const pqxx::result sessions = tx.exec("SELECT seq FROM sessions ORDER BY seq");
+  for (const RecodedTable& table : kRecodedTables) {
+    const std::string name(table.name);
+    for (const pqxx::row& session : sessions) {
+      const auto seq = session[0].as<std::int64_t>();
+      const pqxx::result rows = tx.exec_params(
+          "SELECT ctid::text, received FROM " + name + " WHERE session_seq = $1", seq);
+      if (rows.empty()) continue;
+      std::vector<std::string> ids, stored;
+      for (const pqxx::row& row : rows) {
+        StoreResult<std::string> encoded =
+            EncodeReceived(row[1].as<std::string>(), name + " row " + row[0].as<std::string>());
+        if (!encoded.ok()) throw CorruptRow(encoded.status().message());  // broke version 2's check
+        ids.push_back(row[0].as<std::string>());
+        stored.push_back(PgByteaText(*encoded));
+      }
+      tx.exec_params("UPDATE " + name + " AS r SET received_stored = u.stored" + table.poses +
+                         " FROM unnest($1::tid[], $2::bytea[]) AS u (id, stored) "
+                         "WHERE r.session_seq = $3 AND r.ctid = u.id",
+                     PgTextArray(ids), PgTextArray(stored), seq);
+    }
+  }
+}
 
 constexpr std::string_view kVersionTable = R"sql(
 CREATE TABLE IF NOT EXISTS schema_version (
@@ -157,6 +240,10 @@ Status MigratePg(pqxx::connection& connection, bool read_only) {
       return Status::Ok();
     }
     tx.exec(std::string(PgMigrationSql(version + 1)));
+    if (version + 1 == 3) {
+      RecodeReceived(tx);
+      tx.exec(std::string(kV3Finish));
+    }
     tx.exec_params("INSERT INTO schema_version (version) VALUES ($1)", version + 1);
     tx.commit();
   }

@@ -1,6 +1,6 @@
 // The PostgreSQL schema and its forward migrations. Internal to storage/ (tests include it).
 //
-// Same tables and columns as the SQLite schema (storage/schema.cc) at its version 5, in PostgreSQL
+// Same tables and columns as the SQLite schema (storage/schema.cc) at its version 6, in PostgreSQL
 // types, numbered on their own: the version lives in table `schema_version` (one row per applied
 // migration). Migration k takes the database from version k - 1 to k in its own transaction,
 // together with its row; each transaction first takes an advisory lock, so two daemons starting
@@ -15,9 +15,10 @@
 
 namespace handeye::storage {
 
-inline constexpr int kPgSchemaVersion = 2;
+inline constexpr int kPgSchemaVersion = 3;
 
-// The SQL of migration `to` (1 <= to <= kPgSchemaVersion).
+// The SQL of migration `to` (1 <= to <= kPgSchemaVersion). Migration 3 also rewrites every
+// `received` value in C++ (MigratePg): its SQL alone leaves the tables half migrated.
 std::string_view PgMigrationSql(int to);
 
 // Applies every migration the database still needs. kInvalid when it is newer than this program;

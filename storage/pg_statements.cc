@@ -11,7 +11,7 @@ std::vector<std::pair<std::string, std::string>> PgPreparedStatements() {
           INSERT INTO pairs (session_seq, idx, client_id, received, t_base_flange, t_cam_target,
             received_at_ms)
           SELECT $1, u.idx, u.client_id, u.received, u.robot, u.camera, $7
-          FROM unnest($2::bigint[], $3::text[], $4::text[], $5::bytea[], $6::bytea[])
+          FROM unnest($2::bigint[], $3::text[], $4::bytea[], $5::bytea[], $6::bytea[])
             AS u (idx, client_id, received, robot, camera))sql"},
       {kInsertStreamSample, R"sql(
           INSERT INTO stream_samples (session_seq, stream, idx, t, received, pose, received_at_ms)

@@ -9,6 +9,7 @@
 #include "storage/pg_statements.h"
 #include "storage/pg_store.h"
 #include "storage/pg_store_access.h"
+#include "storage/received_codec.h"
 #include "storage/rows.h"
 #include "storage/session_rows.h"
 
@@ -116,10 +117,12 @@ StoreResult<AppendOutcome> PgStore::AppendStreamSamples(
     }
     const std::int64_t now = NowMs();
     for (const std::size_t i : fresh) {
+      StoreResult<std::string> received = EncodeReceived(samples[i].received_json, where(i));
+      if (!received.ok()) return received.status();  // rolls the batch back
       try {
         tx.exec_prepared(kInsertStreamSample, session->seq, name, outcome.items[i].index,
-                         samples[i].t_s, samples[i].received_json, PgPose(samples[i].pose), now);
-      } catch (const pqxx::sql_error& e) {          // e.g. received_json is not a JSON object
+                         samples[i].t_s, PgBytes(*received), PgPose(samples[i].pose), now);
+      } catch (const pqxx::sql_error& e) {          // e.g. a constraint of the schema
         return StatusFromPgException(e, where(i));  // rolls the batch back
       }
     }

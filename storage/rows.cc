@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "storage/connection.h"
+#include "storage/received_codec.h"
 #include "storage/sqlite_error.h"
 
 namespace handeye::storage {
@@ -17,7 +18,8 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little,
               "pose blobs are little-endian doubles; add byte swapping for this platform");
-constexpr int kPoseBytes = 16 * static_cast<int>(sizeof(double));
+constexpr int kPoseDoubles = 12;  // the 4x4 matrix without its last row
+constexpr int kPoseBytes = kPoseDoubles * static_cast<int>(sizeof(double));
 
 std::optional<std::string> OptionalText(const SQLite::Column& column) {
   if (column.isNull()) return std::nullopt;
@@ -31,9 +33,9 @@ void ThrowUnknownName(const char* column, const std::string& text) {
 }
 
 std::string EncodePose(const Pose& T) {
-  std::array<double, 16> rows;
-  std::size_t i = 0;  // row-major: rows[4 * r + c]
-  for (int r = 0; r < 4; ++r) {
+  std::array<double, kPoseDoubles> rows;
+  std::size_t i = 0;  // row-major: rows[4 * r + c], the top three rows
+  for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 4; ++c) rows[i++] = T.matrix()(r, c);
   }
   std::string blob(kPoseBytes, '\0');
@@ -43,13 +45,14 @@ std::string EncodePose(const Pose& T) {
 
 Pose DecodePose(const void* data, int size) {
   if (size != kPoseBytes || data == nullptr) {
-    throw CorruptRow("pose blob of " + std::to_string(size) + " bytes, expected 128");
+    throw CorruptRow("pose blob of " + std::to_string(size) + " bytes, expected " +
+                     std::to_string(kPoseBytes));
   }
-  std::array<double, 16> rows;
+  std::array<double, kPoseDoubles> rows;
   std::memcpy(rows.data(), data, kPoseBytes);
-  Pose T;
-  std::size_t i = 0;  // row-major: rows[4 * r + c]
-  for (int r = 0; r < 4; ++r) {
+  Pose T = Pose::Identity();  // the last row, 0 0 0 1, is implied
+  std::size_t i = 0;          // row-major: rows[4 * r + c]
+  for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 4; ++c) T.matrix()(r, c) = rows[i++];
   }
   return T;
@@ -67,6 +70,10 @@ const char* const kPairColumns =
 const char* const kStreamSampleColumns = "idx, t, received, pose, received_at_ms";
 const char* const kSolveColumns =
     "number, solve_trigger, method, options, calibration, created_at_ms, read_revision, stale";
+
+std::string ReadReceived(const SQLite::Column& column, const char* name) {
+  return DecodeReceived(column.getBlob(), static_cast<std::size_t>(column.getBytes()), name);
+}
 
 Session ReadSession(const SQLite::Statement& row) {
   Session s;
@@ -102,7 +109,7 @@ PairRecord ReadPair(const SQLite::Statement& row) {
   PairRecord p;
   p.index = row.getColumn(0).getInt64();
   p.client_id = OptionalText(row.getColumn(1));
-  p.received_json = row.getColumn(2).getString();
+  p.received_json = ReadReceived(row.getColumn(2), "pairs.received");
   const SQLite::Column robot = row.getColumn(3);
   p.T_base_flange = DecodePose(robot.getBlob(), robot.getBytes());
   const SQLite::Column camera = row.getColumn(4);
@@ -116,7 +123,7 @@ StreamSampleRecord ReadStreamSample(const SQLite::Statement& row) {
   StreamSampleRecord sample;
   sample.index = row.getColumn(0).getInt64();
   sample.t_s = row.getColumn(1).getDouble();
-  sample.received_json = row.getColumn(2).getString();
+  sample.received_json = ReadReceived(row.getColumn(2), "stream_samples.received");
   const SQLite::Column pose = row.getColumn(3);
   sample.pose = DecodePose(pose.getBlob(), pose.getBytes());
   sample.received_at_ms = row.getColumn(4).getInt64();

@@ -10,6 +10,7 @@
 #include "storage/records.h"
 
 namespace SQLite {
+class Column;
 class Statement;
 }  // namespace SQLite
 
@@ -17,7 +18,8 @@ namespace handeye::storage {
 
 class Connection;
 
-// A pose as 16 little-endian doubles, the 4x4 matrix row by row (128 bytes).
+// A pose as 12 little-endian doubles: the top three rows of the 4x4 matrix, row by row (96 bytes;
+// schema version 6). The last row, 0 0 0 1, is implied.
 std::string EncodePose(const Pose& T);
 Pose DecodePose(const void* data, int size);
 
@@ -48,6 +50,10 @@ extern const int kSessionColumnCount;
 extern const char* const kPairColumns;          // from `pairs`
 extern const char* const kStreamSampleColumns;  // from `stream_samples`
 extern const char* const kSolveColumns;         // from `solves`
+
+// The text of a `received` column (storage/received_codec.h); `name` ("pairs.received") is the
+// column a damaged value is reported at.
+std::string ReadReceived(const SQLite::Column& column, const char* name);
 
 Session ReadSession(const SQLite::Statement& row);
 PairRecord ReadPair(const SQLite::Statement& row);

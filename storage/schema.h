@@ -16,9 +16,10 @@ class Database;
 
 namespace handeye::storage {
 
-inline constexpr int kSchemaVersion = 5;
+inline constexpr int kSchemaVersion = 6;
 
 // The SQL of migration `to` (1 <= to <= kSchemaVersion): from version to - 1 to version to.
+// Migration 6 calls handeye_encode_received, which Migrate registers on its connection.
 std::string_view MigrationSql(int to);
 
 // Applies every migration the database at `db` still needs. Fails with kInvalid when the database

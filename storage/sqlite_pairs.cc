@@ -7,6 +7,7 @@
 
 #include "storage/connection.h"
 #include "storage/content_compare.h"
+#include "storage/received_codec.h"
 #include "storage/rows.h"
 #include "storage/session_rows.h"
 #include "storage/sqlite_store.h"
@@ -86,6 +87,13 @@ StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_i
           " pairs: " + std::to_string(fresh) + " more would pass the limit of " +
           std::to_string(limit) + " (max_pairs_per_session)");
     }
+    std::vector<std::string> received(pairs.size());  // stored forms, of the pairs to store
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      if (repeats[i].earlier_position || repeats[i].stored_index >= 0) continue;
+      StoreResult<std::string> stored = EncodeReceived(pairs[i].received_json, where(i));
+      if (!stored.ok()) return stored.status();
+      received[i] = std::move(stored).value();
+    }
     CachedStatement insert = db.Prepare(R"sql(
         INSERT INTO pairs (session_seq, idx, client_id, received, t_base_flange, t_cam_target,
           received_at_ms) VALUES (?, ?, ?, ?, ?, ?, ?))sql");
@@ -112,13 +120,13 @@ StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_i
       } else {
         insert->bind(3);  // NULL
       }
-      insert->bindNoCopy(4, pair.received_json);
+      insert->bindNoCopy(4, received[i].data(), static_cast<int>(received[i].size()));
       insert->bindNoCopy(5, robot.data(), static_cast<int>(robot.size()));
       insert->bindNoCopy(6, camera.data(), static_cast<int>(camera.size()));
       insert->bind(7, now);
       try {
         insert->exec();
-      } catch (const std::exception& e) {         // e.g. received_json is not a JSON object
+      } catch (const std::exception& e) {         // e.g. a constraint of the schema
         return StatusFromException(e, where(i));  // rolls the batch back
       }
       outcome.items.push_back({next_index, false});
@@ -344,7 +352,7 @@ VerificationRecord ReadVerification(const SQLite::Statement& row) {
   VerificationRecord v;
   v.index = row.getColumn(0).getInt64();
   v.solve_number = row.getColumn(1).getInt64();
-  v.received_json = row.getColumn(2).getString();
+  v.received_json = ReadReceived(row.getColumn(2), "verifications.received");
   v.result_json = row.getColumn(3).getString();
   v.drifted = row.getColumn(4).getInt() != 0;
   v.created_at_ms = row.getColumn(5).getInt64();
@@ -365,6 +373,8 @@ StoreResult<VerificationRecord> SqliteStore::AddVerification(const std::string& 
         db.Prepare("SELECT COALESCE(MAX(idx) + 1, 0) FROM verifications WHERE session_seq = ?");
     next->bind(1, *seq);
     next->executeStep();
+    StoreResult<std::string> received = EncodeReceived(verification.received_json, "verification");
+    if (!received.ok()) return received.status();
     VerificationRecord record{next->getColumn(0).getInt64(), verification.solve_number,
                               verification.received_json,    verification.result_json,
                               verification.drifted,          NowMs()};
@@ -374,7 +384,7 @@ StoreResult<VerificationRecord> SqliteStore::AddVerification(const std::string& 
     insert->bind(1, *seq);
     insert->bind(2, record.index);
     insert->bind(3, record.solve_number);
-    insert->bindNoCopy(4, record.received_json);
+    insert->bindNoCopy(4, received->data(), static_cast<int>(received->size()));
     insert->bindNoCopy(5, record.result_json);
     insert->bind(6, record.drifted ? 1 : 0);
     insert->bind(7, record.created_at_ms);

@@ -6,6 +6,7 @@
 
 #include "storage/connection.h"
 #include "storage/content_compare.h"
+#include "storage/received_codec.h"
 #include "storage/rows.h"
 #include "storage/session_rows.h"
 #include "storage/sqlite_store.h"
@@ -110,18 +111,20 @@ StoreResult<AppendOutcome> SqliteStore::AppendStreamSamples(
         VALUES (?, ?, ?, ?, ?, ?, ?))sql");
     const std::int64_t now = NowMs();
     for (const std::size_t i : fresh) {
+      StoreResult<std::string> received = EncodeReceived(samples[i].received_json, where(i));
+      if (!received.ok()) return received.status();  // rolls the batch back
       const std::string pose = EncodePose(samples[i].pose);
       insert->reset();
       insert->bind(1, session->seq);
       insert->bind(2, name);
       insert->bind(3, outcome.items[i].index);
       insert->bind(4, samples[i].t_s);
-      insert->bindNoCopy(5, samples[i].received_json);
+      insert->bindNoCopy(5, received->data(), static_cast<int>(received->size()));
       insert->bindNoCopy(6, pose.data(), static_cast<int>(pose.size()));
       insert->bind(7, now);
       try {
         insert->exec();
-      } catch (const std::exception& e) {         // e.g. received_json is not a JSON object
+      } catch (const std::exception& e) {         // e.g. a constraint of the schema
         return StatusFromException(e, where(i));  // rolls the batch back
       }
     }

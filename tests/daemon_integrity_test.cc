@@ -203,7 +203,10 @@ TEST_F(DaemonIntegrityTest, ADamagedPageTurnsReadyzTo503OrRefusesAStartupCheck) 
   ASSERT_EQ(daemon_.Stop(SIGTERM), 0);  // checkpoints the log into the main file
   {
     std::fstream file(daemon_.db_path(), std::ios::in | std::ios::out | std::ios::binary);
-    file.seekp(3 * 4096 + 16);  // inside a b-tree page, past page 1's header
+    // Page 4 of a new database is the root of pairs_by_client_id (storage/schema.cc: version 1
+    // creates it fourth, version 6 keeps its page), an interior page once 500 pairs have ids ("0"
+    // to "99").
+    file.seekp(3 * 4096 + 16);  // past the page's header
     file << std::string(2000, '\xA5');
   }
   ASSERT_TRUE(daemon_.Start());

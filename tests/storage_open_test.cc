@@ -12,6 +12,7 @@
 #include <set>
 #include <thread>
 
+#include "old_database_rows.h"
 #include "storage/schema.h"
 #include "storage/sqlite_store.h"
 #include "storage_test_support.h"
@@ -59,6 +60,53 @@ TEST(Migrations, FromVersion1KeepsTheDataAndAddsSolverOptions) {
   EXPECT_EQ(store->GetSession("oldsession000001")->pair_count, 2);
 }
 
+// Version 6 rewrote the rows of version 5 (compressed texts, 96-byte poses): a version-5 database
+// written by hand opens, and every pair, stream sample and verification reads back identical.
+TEST(Migrations, FromVersion5EveryRowReadsBackIdentical) {
+  TempDir dir;
+  const std::string path = dir.File("v5.db");
+  std::string sql;
+  for (int v = 1; v <= 5; ++v) sql += std::string(MigrationSql(v));
+  RawSqliteExec(path, sql + "PRAGMA user_version = 5;" + OldRowsSql(/*postgres=*/false));
+  ASSERT_EQ(RawUserVersion(path), 5);
+
+  std::unique_ptr<Store> store = MustOpen(path);
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(RawUserVersion(path), 6);
+  ExpectOldRowsReadBack(*store);
+  EXPECT_EQ(RawSqliteQuery(path,
+                           "SELECT DISTINCT typeof(received), length(t_base_flange), "
+                           "length(t_cam_target) FROM pairs"),
+            "blob|96|96\n");
+  EXPECT_EQ(RawSqliteQuery(path,
+                           "SELECT DISTINCT typeof(received), length(pose) FROM "
+                           "stream_samples"),
+            "blob|96\n");
+  EXPECT_EQ(RawSqliteQuery(path, "SELECT DISTINCT typeof(received) FROM verifications"), "blob\n");
+  EXPECT_TRUE(store->CheckIntegrity().ok());
+}
+
+// The checks that still hold on the stored forms: a blob, with a known form tag; poses of 96 bytes.
+TEST(Migrations, TheSchemaRefusesTextOrPosesOfTheOldForm) {
+  TempDir dir;
+  const std::string path = dir.File("checks.db");
+  {
+    std::unique_ptr<Store> store = MustOpen(path);
+    const std::string id = store->CreateSession(SampleSpec()).value().id;
+    ASSERT_OK(store->AppendPairs(id, SampleBatch(0, 1, "")));
+  }
+  for (const char* update : {"UPDATE pairs SET received = '{\"robot\": 1}'",
+                             "UPDATE pairs SET received = x'02000000000000'",
+                             "UPDATE pairs SET t_base_flange = zeroblob(128)",
+                             "UPDATE pairs SET t_cam_target = zeroblob(95)"}) {
+    SCOPED_TRACE(update);
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    EXPECT_EQ(sqlite3_exec(db, update, nullptr, nullptr, nullptr), SQLITE_CONSTRAINT);
+    sqlite3_close(db);
+  }
+}
+
 TEST(Migrations, ANewerSchemaIsRefused) {
   TempDir dir;
   const std::string path = dir.File("future.db");
@@ -76,8 +124,23 @@ TEST(OpenErrors, AFileThatIsNotADatabaseIsCorrupt) {
   EXPECT_TRUE(status.IsCorrupt()) << status.ToString();
 }
 
-// A database of 5 sessions of 100 pairs whose fourth page is then overwritten: its schema reads,
-// a b-tree page past page 1 does not.
+// The root page of table `name` (1-based), from the schema.
+int RawRootPage(const std::string& path, const std::string& name) {
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_stmt* query = nullptr;
+  sqlite3_prepare_v2(db, "SELECT rootpage FROM sqlite_master WHERE name = ?", -1, &query, nullptr);
+  sqlite3_bind_text(query, 1, name.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_step(query);
+  const int page = sqlite3_column_int(query, 0);
+  sqlite3_finalize(query);
+  sqlite3_close(db);
+  return page;
+}
+
+// A database of 5 sessions of 100 pairs whose pairs b-tree's root page (an interior page: found by
+// name, the layout changes with the migrations) is then overwritten: its schema reads, the pairs
+// do not.
 void WriteDamagedDatabase(const std::string& path) {
   {
     std::unique_ptr<Store> store = MustOpen(path);
@@ -87,8 +150,10 @@ void WriteDamagedDatabase(const std::string& path) {
     }
     EXPECT_TRUE(store->CheckIntegrity().ok());
   }  // closing checkpoints the WAL into the main file
+  const int root = RawRootPage(path, "pairs");
+  ASSERT_GT(root, 1);
   std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
-  file.seekp(3 * 4096 + 16);  // inside a b-tree page, past page 1's header
+  file.seekp((root - 1) * 4096 + 16);  // past the page's header
   file << std::string(2000, '\xA5');
 }
 

@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "old_database_rows.h"
 #include "storage/pg_schema.h"
 #include "storage_test_support.h"
 #include "test_support.h"
@@ -55,11 +56,34 @@ TEST_F(PostgresStoreTest, TwoStoresOpeningANewDatabaseTogetherMigrateItOnce) {
   EXPECT_EQ(server_->Psql(DatabaseName(),
                           "SELECT string_agg(version::text, ',' ORDER BY version) "
                           "FROM schema_version"),
-            "1,2\n");
+            "1,2,3\n");
   // A database newer than this program is refused, not touched.
   server_->Psql(DatabaseName(), "INSERT INTO schema_version (version) VALUES (99)");
   const Status newer = OpenStore(uri_).status();
   EXPECT_TRUE(newer.IsInvalid()) << newer.ToString();
+}
+
+// Version 3 rewrote the rows of version 2 (compressed texts, 96-byte poses; the texts in C++): a
+// version-2 database written by hand opens, and every pair, stream sample and verification reads
+// back identical.
+TEST_F(PostgresStoreTest, FromVersion2EveryRowReadsBackIdentical) {
+  server_->Psql(DatabaseName(), std::string(PgMigrationSql(1)) + std::string(PgMigrationSql(2)) +
+                                    R"sql(
+                CREATE TABLE schema_version (version INTEGER PRIMARY KEY,
+                  applied_at TIMESTAMPTZ NOT NULL DEFAULT now());
+                INSERT INTO schema_version (version) VALUES (1), (2);)sql" +
+                                    OldRowsSql(/*postgres=*/true));
+  std::unique_ptr<Store> store = MustOpen(uri_);
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(server_->Psql(DatabaseName(), "SELECT max(version) FROM schema_version"), "3\n");
+  ExpectOldRowsReadBack(*store);
+  EXPECT_EQ(server_->Psql(DatabaseName(),
+                          "SELECT DISTINCT pg_typeof(received), length(t_base_flange), "
+                          "length(t_cam_target) FROM pairs"),
+            "bytea|96|96\n");
+  EXPECT_EQ(server_->Psql(DatabaseName(),
+                          "SELECT DISTINCT pg_typeof(received), length(pose) FROM stream_samples"),
+            "bytea|96\n");
 }
 
 TEST_F(PostgresStoreTest, ConcurrentBatchesFromSeveralStoresKeepIndicesDenseAndTheLimitExact) {

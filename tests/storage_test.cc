@@ -2,6 +2,7 @@
 // exactly as written; batches all-or-nothing; duplicate client ids acknowledged, not stored twice.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <limits>
 #include <set>
 
@@ -195,6 +196,79 @@ TEST_P(Pairs, AppendAssignsDenseIndicesAndKeepsEverythingExactly) {
   EXPECT_EQ(pairs[1].client_id, "a1");
   EXPECT_EQ(pairs[4].client_id, std::nullopt);
   EXPECT_EQ(Get(id).pair_count, 5);
+}
+
+// A pair as the daemon keeps it (nlohmann's compact dump of what the client sent): full-precision
+// matrices, 548 bytes.
+constexpr const char* kFullPrecisionPair =
+    R"({"camera":{"matrix":[[0.46828292602852584,0.8648895430980369,0.18076830316687376,)"
+    R"(0.16648953366626834],[0.8572373895986174,-0.49429511936237647,0.1442788718027794,)"
+    R"(-1.0594981632050506],[0.2141381775030106,0.08739801607704227,-0.9728856190331352,)"
+    R"(0.3366747802433235],[0,0,0,1]]},"robot":{"matrix":[[0.769591178006788,)"
+    R"(-0.6349953082739723,0.06715934189796288,0.352478045986821],[0.1095063019244399,)"
+    R"(0.027630799956580503,-0.9936019870816447,-0.020373770603637414],[0.6290769337473422,)"
+    R"(0.7720216948789733,0.09080040783630698,0.49814410364061823],[0,0,0,1]]}})";
+
+// Schema version 6 (issue 18: the database within 0.5 KB a pair): the received text deflated,
+// each pose 12 doubles (the last row of the 4x4 matrix implied), read back exactly all the same.
+TEST_P(Pairs, AreStoredCompactlyAndReadBackExactly) {
+  const std::string id = NewSessionId();
+  NewPair pair = SamplePair(7, "compact");
+  pair.received_json = kFullPrecisionPair;
+  ASSERT_OK(store_->AppendPairs(id, {pair}));
+  const std::string sizes = database_.RawQuery(
+      "SELECT length(received), length(t_base_flange), length(t_cam_target) FROM pairs");
+  int received = 0, robot = 0, camera = 0;
+  ASSERT_EQ(std::sscanf(sizes.c_str(), "%d|%d|%d", &received, &robot, &camera), 3) << sizes;
+  EXPECT_LE(received, 275) << "of " << std::string(kFullPrecisionPair).size() << " bytes of text";
+  EXPECT_EQ(robot, 96);
+  EXPECT_EQ(camera, 96);
+  const PairRecord stored = store_->GetPairs(id).value().at(0);
+  EXPECT_EQ(stored.received_json, kFullPrecisionPair);
+  EXPECT_EQ(stored.T_base_flange.matrix(), pair.T_base_flange.matrix());  // bit for bit
+  EXPECT_EQ(stored.T_cam_target.matrix(), pair.T_cam_target.matrix());
+}
+
+// A stored text damaged on disk (or by hand) is never read as other text: the read fails with
+// kCorrupt naming the column.
+TEST_P(Pairs, ADamagedStoredTextReadsAsCorruptNamingTheColumn) {
+  const bool sqlite = GetParam() == Engine::kSqlite;
+  const std::string id = NewSessionId();
+  NewPair pair = SamplePair(7);
+  pair.received_json = kFullPrecisionPair;
+  ASSERT_OK(store_->AppendPairs(id, {pair}));
+  const std::string hex_of = sqlite ? "hex(received)" : "encode(received, 'hex')";
+  std::string original = database_.RawQuery("SELECT " + hex_of + " FROM pairs");
+  ASSERT_GT(original.size(), 20u);
+  original.pop_back();  // the newline
+  const auto write = [&](const std::string& hex) {
+    database_.RawSql("UPDATE pairs SET received = " +
+                     (sqlite ? "x'" + hex + "'" : "'\\x" + hex + "'::bytea") + ";");
+  };
+  struct Case {
+    const char* what;
+    std::string hex;
+  };
+  std::string flipped = original;
+  flipped[40] = flipped[40] == '0' ? '1' : '0';  // a bit of the deflate stream
+  std::string crc = original;
+  crc[3] = crc[3] == '0' ? '1' : '0';  // a bit of the CRC-32
+  const Case cases[] = {
+      {"a flipped bit", flipped},
+      {"a wrong CRC-32", crc},
+      {"truncated", original.substr(0, original.size() - 8)},
+      {"bytes appended", original + "00"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    write(c.hex);
+    const Status status = store_->GetPairs(id).status();
+    EXPECT_TRUE(status.IsCorrupt()) << status.ToString();
+    EXPECT_NE(status.message().find("pairs.received"), std::string::npos) << status.message();
+    EXPECT_TRUE(store_->ListPairs(id, 10, "").status().IsCorrupt());
+  }
+  write(original);
+  EXPECT_EQ(store_->GetPairs(id).value().at(0).received_json, kFullPrecisionPair);
 }
 
 // A batch with one bad pair in the middle stores nothing at all.

@@ -53,6 +53,29 @@ inline void RawSqliteExec(const std::string& path, const std::string& sql) {
   sqlite3_close(db);
 }
 
+// The rows `sql` answers on the SQLite file at `path`, as psql -A -t prints them: a line per row,
+// its columns joined by '|'.
+inline std::string RawSqliteQuery(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  std::string rows;
+  char* error = nullptr;
+  const auto add_row = [](void* out, int columns, char** values, char**) {
+    auto& text = *static_cast<std::string*>(out);
+    for (int i = 0; i < columns; ++i) {
+      if (i > 0) text += '|';
+      if (values[i] != nullptr) text += values[i];
+    }
+    text += '\n';
+    return 0;
+  };
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), add_row, &rows, &error), SQLITE_OK)
+      << (error ? error : "");
+  sqlite3_free(error);
+  sqlite3_close(db);
+  return rows;
+}
+
 // The engines a contract suite runs on (INSTANTIATE_TEST_SUITE_P(..., kEngines, EngineName())).
 enum class Engine { kSqlite, kPostgres };
 inline const auto kEngines = ::testing::Values(Engine::kSqlite, Engine::kPostgres);
@@ -83,6 +106,12 @@ struct TestDatabase {
     } else {
       handeye::testing::PostgresServer::Shared()->Psql(db, sql);
     }
+  }
+
+  // The rows `sql` answers, as psql -A -t prints them (RawSqliteQuery).
+  std::string RawQuery(const std::string& sql) const {
+    return engine == Engine::kSqlite ? RawSqliteQuery(db, sql)
+                                     : handeye::testing::PostgresServer::Shared()->Psql(db, sql);
   }
 
   Engine engine;
