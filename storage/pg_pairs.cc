@@ -112,6 +112,9 @@ Status InsertPairs(pqxx::transaction_base& tx, std::int64_t seq, const std::vect
 
 StoreResult<AppendOutcome> PgStore::AppendPairs(const std::string& session_id,
                                                 const std::vector<NewPair>& pairs) {
+  StoreResult<std::vector<std::string>> encoded = EncodeBatch(pairs, "pair");
+  if (!encoded.ok()) return encoded.status();
+  const std::vector<std::string>& received = *encoded;  // the stored forms
   return Write("append pairs", [&](pqxx::dbtransaction& tx) -> StoreResult<AppendOutcome> {
     const std::optional<LockedSession> session = LockSession(tx, session_id);
     if (!session) return NoSession(session_id);
@@ -160,12 +163,6 @@ StoreResult<AppendOutcome> PgStore::AppendPairs(const std::string& session_id,
       outcome.items.push_back({next_index, false});
       ++next_index;
       ++outcome.accepted;
-    }
-    std::vector<std::string> received(pairs.size());  // stored forms, of the pairs to store
-    for (const std::size_t i : fresh_positions) {
-      StoreResult<std::string> stored = EncodeReceived(pairs[i].received_json, where(i));
-      if (!stored.ok()) return stored.status();
-      received[i] = std::move(stored).value();
     }
     if (Status inserted =
             InsertPairs(tx, session->seq, pairs, received, fresh_positions, outcome, now);
@@ -343,14 +340,14 @@ StoreResult<std::optional<SolveRecord>> PgStore::LatestSolve(const std::string& 
 
 StoreResult<VerificationRecord> PgStore::AddVerification(const std::string& session_id,
                                                          const NewVerification& verification) {
+  StoreResult<std::string> received = EncodeReceived(verification.received_json, "verification");
+  if (!received.ok()) return received.status();
   return Write("add verification", [&](pqxx::dbtransaction& tx) -> StoreResult<VerificationRecord> {
     const std::optional<LockedSession> session = LockSession(tx, session_id);
     if (!session) return NoSession(session_id);
     // Dense under the session's lock.
     const pqxx::row next = tx.exec_params1(
         "SELECT COALESCE(MAX(idx) + 1, 0) FROM verifications WHERE session_seq = $1", session->seq);
-    StoreResult<std::string> received = EncodeReceived(verification.received_json, "verification");
-    if (!received.ok()) return received.status();
     VerificationRecord record{next[0].as<std::int64_t>(), verification.solve_number,
                               verification.received_json, verification.result_json,
                               verification.drifted,       NowMs()};

@@ -57,6 +57,9 @@ std::vector<StreamSampleRecord> ReadStream(pqxx::transaction_base& tx, std::int6
 
 StoreResult<AppendOutcome> PgStore::AppendStreamSamples(
     const std::string& session_id, StreamKind stream, const std::vector<NewStreamSample>& samples) {
+  StoreResult<std::vector<std::string>> encoded = EncodeBatch(samples, "sample");
+  if (!encoded.ok()) return encoded.status();
+  const std::vector<std::string>& received = *encoded;  // the stored forms
   return Write("append stream samples", [&](pqxx::dbtransaction& tx) -> StoreResult<AppendOutcome> {
     const std::optional<LockedSession> session = LockSession(tx, session_id);
     if (!session) return NoSession(session_id);
@@ -117,11 +120,9 @@ StoreResult<AppendOutcome> PgStore::AppendStreamSamples(
     }
     const std::int64_t now = NowMs();
     for (const std::size_t i : fresh) {
-      StoreResult<std::string> received = EncodeReceived(samples[i].received_json, where(i));
-      if (!received.ok()) return received.status();  // rolls the batch back
       try {
         tx.exec_prepared(kInsertStreamSample, session->seq, name, outcome.items[i].index,
-                         samples[i].t_s, PgBytes(*received), PgPose(samples[i].pose), now);
+                         samples[i].t_s, PgBytes(received[i]), PgPose(samples[i].pose), now);
       } catch (const pqxx::sql_error& e) {          // e.g. a constraint of the schema
         return StatusFromPgException(e, where(i));  // rolls the batch back
       }

@@ -50,12 +50,14 @@ std::uint32_t GetLittleEndian32(const unsigned char* in) {
 }
 
 // One deflate and one inflate state per thread, reset for each value: initialising one costs more
-// than compressing a pair.
+// than compressing a pair. A reset clears the match hash table: memLevel 3 (1,024 entries, not
+// 65,536) makes that cheap and compresses a pair as well as 9 does (texts and dictionary are
+// short).
 class Deflater {
  public:
   Deflater() {
-    ok_ =
-        deflateInit2(&stream_, Z_BEST_COMPRESSION, Z_DEFLATED, -15, 9, Z_DEFAULT_STRATEGY) == Z_OK;
+    ok_ = deflateInit2(&stream_, Z_BEST_COMPRESSION, Z_DEFLATED, -15, /*memLevel=*/3,
+                       Z_DEFAULT_STRATEGY) == Z_OK;
   }
   ~Deflater() { deflateEnd(&stream_); }
   Deflater(const Deflater&) = delete;

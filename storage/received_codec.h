@@ -14,6 +14,8 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "storage/status.h"
 
@@ -22,6 +24,24 @@ namespace handeye::storage {
 // The stored form of `text`; kInvalid (naming `what`, e.g. "pair 3 of the batch") when the text is
 // not a well-formed JSON object: the check the schema made while the column held text.
 StoreResult<std::string> EncodeReceived(std::string_view text, const std::string& what);
+
+// The stored forms of a batch's texts (items with a `received_json`: NewPair, NewStreamSample), in
+// order. Callers encode before their write transaction: writers on several threads then encode in
+// parallel instead of one after another under the store's write lock. kInvalid names the first
+// text that is not a JSON object as "<noun> <position> of the batch".
+template <typename Item>
+StoreResult<std::vector<std::string>> EncodeBatch(const std::vector<Item>& items,
+                                                  const std::string& noun) {
+  std::vector<std::string> stored;
+  stored.reserve(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    StoreResult<std::string> one =
+        EncodeReceived(items[i].received_json, noun + " " + std::to_string(i) + " of the batch");
+    if (!one.ok()) return one.status();
+    stored.push_back(std::move(one).value());
+  }
+  return stored;
+}
 
 // The text of a stored value read from `column` ("pairs.received"). A value that is not of the
 // form above (damaged, truncated, an unknown tag, a CRC that does not match) throws CorruptRow

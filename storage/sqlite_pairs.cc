@@ -56,6 +56,9 @@ std::vector<Repeat> FindRepeats(Connection& db, std::int64_t session_seq,
 
 StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_id,
                                                     const std::vector<NewPair>& pairs) {
+  StoreResult<std::vector<std::string>> encoded = EncodeBatch(pairs, "pair");
+  if (!encoded.ok()) return encoded.status();
+  const std::vector<std::string>& received = *encoded;  // the stored forms
   return Write("append pairs", [&](Connection& db) -> StoreResult<AppendOutcome> {
     const std::optional<SessionCounters> session = FindCounters(db, session_id);
     if (!session) return NoSession(session_id);
@@ -86,13 +89,6 @@ StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_i
           "session '" + session_id + "' holds " + std::to_string(session->pair_count) +
           " pairs: " + std::to_string(fresh) + " more would pass the limit of " +
           std::to_string(limit) + " (max_pairs_per_session)");
-    }
-    std::vector<std::string> received(pairs.size());  // stored forms, of the pairs to store
-    for (std::size_t i = 0; i < pairs.size(); ++i) {
-      if (repeats[i].earlier_position || repeats[i].stored_index >= 0) continue;
-      StoreResult<std::string> stored = EncodeReceived(pairs[i].received_json, where(i));
-      if (!stored.ok()) return stored.status();
-      received[i] = std::move(stored).value();
     }
     CachedStatement insert = db.Prepare(R"sql(
         INSERT INTO pairs (session_seq, idx, client_id, received, t_base_flange, t_cam_target,
@@ -366,6 +362,8 @@ constexpr const char* kVerificationColumns =
 
 StoreResult<VerificationRecord> SqliteStore::AddVerification(const std::string& session_id,
                                                              const NewVerification& verification) {
+  StoreResult<std::string> received = EncodeReceived(verification.received_json, "verification");
+  if (!received.ok()) return received.status();
   return Write("add verification", [&](Connection& db) -> StoreResult<VerificationRecord> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
@@ -373,8 +371,6 @@ StoreResult<VerificationRecord> SqliteStore::AddVerification(const std::string& 
         db.Prepare("SELECT COALESCE(MAX(idx) + 1, 0) FROM verifications WHERE session_seq = ?");
     next->bind(1, *seq);
     next->executeStep();
-    StoreResult<std::string> received = EncodeReceived(verification.received_json, "verification");
-    if (!received.ok()) return received.status();
     VerificationRecord record{next->getColumn(0).getInt64(), verification.solve_number,
                               verification.received_json,    verification.result_json,
                               verification.drifted,          NowMs()};

@@ -40,6 +40,9 @@ const char* CountColumn(StreamKind stream) {
 
 StoreResult<AppendOutcome> SqliteStore::AppendStreamSamples(
     const std::string& session_id, StreamKind stream, const std::vector<NewStreamSample>& samples) {
+  StoreResult<std::vector<std::string>> encoded = EncodeBatch(samples, "sample");
+  if (!encoded.ok()) return encoded.status();
+  const std::vector<std::string>& received = *encoded;  // the stored forms
   return Write("append stream samples", [&](Connection& db) -> StoreResult<AppendOutcome> {
     const std::optional<StreamSession> session = FindStreamSession(db, session_id);
     if (!session) return NoSession(session_id);
@@ -111,15 +114,13 @@ StoreResult<AppendOutcome> SqliteStore::AppendStreamSamples(
         VALUES (?, ?, ?, ?, ?, ?, ?))sql");
     const std::int64_t now = NowMs();
     for (const std::size_t i : fresh) {
-      StoreResult<std::string> received = EncodeReceived(samples[i].received_json, where(i));
-      if (!received.ok()) return received.status();  // rolls the batch back
       const std::string pose = EncodePose(samples[i].pose);
       insert->reset();
       insert->bind(1, session->seq);
       insert->bind(2, name);
       insert->bind(3, outcome.items[i].index);
       insert->bind(4, samples[i].t_s);
-      insert->bindNoCopy(5, received->data(), static_cast<int>(received->size()));
+      insert->bindNoCopy(5, received[i].data(), static_cast<int>(received[i].size()));
       insert->bindNoCopy(6, pose.data(), static_cast<int>(pose.size()));
       insert->bind(7, now);
       try {

@@ -409,7 +409,9 @@ TEST(Concurrency, GroupedSinglePairAppendsStayAtomicAndExactlyOnce) {
   EXPECT_EQ(store->AppendPairs(id, {SamplePair(900, "bad-0")})->accepted, 1);
 
   const SqliteStore::GroupCommitStats stats = sqlite->group_commit_stats();
-  EXPECT_EQ(stats.writes, 1 + kThreads * kCalls + 2 + 1);
+  // The NaN pair's write failed in its group; the malformed JSON was refused before it joined one
+  // (texts are encoded before the write: storage/received_codec.h EncodeBatch).
+  EXPECT_EQ(stats.writes, 1 + kThreads * kCalls + 1 + 1);
   EXPECT_LT(stats.groups, stats.writes) << "no two writes ever shared a transaction";
   std::printf("%lld writes in %lld groups\n", static_cast<long long>(stats.writes),
               static_cast<long long>(stats.groups));
