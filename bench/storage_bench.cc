@@ -2,7 +2,8 @@
 // durability modes, from 1 and from 16 writer threads at once (the daemon's HTTP threads: the store
 // commits concurrent writes as one group), beside a raw sqlite3 insert loop (same columns, same
 // pragmas, one prepared statement, one thread) measured in the same run; and GetSession calls per
-// second from 1 and 8 threads (the 304 path of GET /sessions/{id}). Files live in $TMPDIR; run on
+// second from 1 and 8 threads (the 304 path of GET /sessions/{id}); and the received-text codec
+// alone. Every pair is a full-precision one as the plant sends it. Files live in $TMPDIR; run on
 // the disk the daemon will use.
 //
 //   storage_bench --benchmark_counters_tabular=true
@@ -15,6 +16,7 @@
 #include <memory>
 #include <string>
 
+#include "storage/received_codec.h"
 #include "storage/store.h"
 
 namespace handeye::storage {
@@ -30,6 +32,17 @@ std::string FreshPath(const std::string& name) {
 void RemoveDatabase(const std::string& path) {
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
 }
+
+// A pair as the daemon keeps it (nlohmann's compact dump of a full-precision matrix pair, 548
+// bytes, bench/scale_dataset's first stop): what the plant stores.
+constexpr std::string_view kReceivedPair =
+    R"({"camera":{"matrix":[[0.46828292602852584,0.8648895430980369,0.18076830316687376,)"
+    R"(0.16648953366626834],[0.8572373895986174,-0.49429511936237647,0.1442788718027794,)"
+    R"(-1.0594981632050506],[0.2141381775030106,0.08739801607704227,-0.9728856190331352,)"
+    R"(0.3366747802433235],[0,0,0,1]]},"robot":{"matrix":[[0.769591178006788,)"
+    R"(-0.6349953082739723,0.06715934189796288,0.352478045986821],[0.1095063019244399,)"
+    R"(0.027630799956580503,-0.9936019870816447,-0.020373770603637414],[0.6290769337473422,)"
+    R"(0.7720216948789733,0.09080040783630698,0.49814410364061823],[0,0,0,1]]}})";
 
 Pose StopPose(int stop) {
   return MakePose(Eigen::AngleAxisd(0.01 * stop, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
@@ -75,8 +88,7 @@ void BM_StoreAppend(benchmark::State& state) {
   }
   const int batch_size = static_cast<int>(state.range(0));
   const bool full = state.range(1) == 1;
-  const std::string received = R"({"robot": {"format": "ur", "values": [0.1, 0.2, 0.3, 0, 0, 1]},
-                                   "camera": {"format": "ur", "values": [0, 0, 0.5, 0, 1, 0]}})";
+  const std::string received(kReceivedPair);
   std::int64_t pairs = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -118,6 +130,27 @@ void BM_GetSession(benchmark::State& state) {
   state.SetLabel("store");
 }
 
+// The codec alone (storage/received_codec.h), one full-precision pair a call: what schema version 6
+// adds to every append (encode) and every read (decode) of a pair.
+void BM_EncodeReceived(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(EncodeReceived(kReceivedPair, "bench"));
+  state.counters["pairs/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(std::to_string(kReceivedPair.size()) + " bytes -> " +
+                 std::to_string(EncodeReceived(kReceivedPair, "bench")->size()));
+}
+BENCHMARK(BM_EncodeReceived)->Unit(benchmark::kMicrosecond);
+
+void BM_DecodeReceived(benchmark::State& state) {
+  const std::string stored = EncodeReceived(kReceivedPair, "bench").value();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(DecodeReceived(stored.data(), stored.size(), "bench"));
+  }
+  state.counters["pairs/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DecodeReceived)->Unit(benchmark::kMicrosecond);
+
 void Exec(sqlite3* db, const char* sql) { sqlite3_exec(db, sql, nullptr, nullptr, nullptr); }
 
 // The floor: sqlite3 alone, inserting the same rows into a table of the same shape.
@@ -135,7 +168,7 @@ void BM_RawSqliteInsert(benchmark::State& state) {
       received_at_ms INTEGER NOT NULL, PRIMARY KEY (session_seq, idx)) WITHOUT ROWID)sql");
   sqlite3_stmt* insert = nullptr;
   sqlite3_prepare_v2(db, "INSERT INTO pairs VALUES (1, ?, ?, ?, ?, ?, 0, 0)", -1, &insert, nullptr);
-  const std::string received = R"({"robot": {"format": "ur", "values": [0.1, 0.2, 0.3, 0, 0, 1]}})";
+  const std::string received(kReceivedPair);
   const std::string blob(128, '\x01');
   std::int64_t stop = 0;
   for (auto _ : state) {
