@@ -142,6 +142,7 @@ handeye_add_daemon_test(daemon_tls_test CONCURRENCY)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(daemon_tls_test PRIVATE OpenSSL::SSL)
 handeye_add_daemon_test(daemon_integrity_test CONCURRENCY)
+target_link_libraries(daemon_integrity_test PRIVATE SQLite::SQLite3)  # tests/sqlite_pages.h
 handeye_add_daemon_test(daemon_intake_test)
 target_compile_definitions(daemon_intake_test PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
 handeye_add_daemon_test(daemon_streams_test)

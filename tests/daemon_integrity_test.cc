@@ -8,11 +8,11 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 
 #include "daemon_fixture.h"
 #include "solver/simulation.h"
+#include "sqlite_pages.h"
 
 namespace handeye::testing {
 namespace {
@@ -201,14 +201,7 @@ TEST_F(DaemonIntegrityTest, ADamagedPageTurnsReadyzTo503OrRefusesAStartupCheck) 
   }
   EXPECT_EQ(daemon_.Get("/readyz").status, 200);
   ASSERT_EQ(daemon_.Stop(SIGTERM), 0);  // checkpoints the log into the main file
-  {
-    std::fstream file(daemon_.db_path(), std::ios::in | std::ios::out | std::ios::binary);
-    // Page 4 of a new database is the root of pairs_by_client_id (storage/schema.cc: version 1
-    // creates it fourth, version 6 keeps its page), an interior page once 500 pairs have ids ("0"
-    // to "99").
-    file.seekp(3 * 4096 + 16);  // past the page's header
-    file << std::string(2000, '\xA5');
-  }
+  DamageRootPage(daemon_.db_path(), "pairs");
   ASSERT_TRUE(daemon_.Start());
   EXPECT_EQ(daemon_.Get("/healthz").status, 200);
   const auto deadline = std::chrono::steady_clock::now() + 30s;

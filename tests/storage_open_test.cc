@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "old_database_rows.h"
+#include "sqlite_pages.h"
 #include "storage/schema.h"
 #include "storage/sqlite_store.h"
 #include "storage_test_support.h"
@@ -124,20 +125,6 @@ TEST(OpenErrors, AFileThatIsNotADatabaseIsCorrupt) {
   EXPECT_TRUE(status.IsCorrupt()) << status.ToString();
 }
 
-// The root page of table `name` (1-based), from the schema.
-int RawRootPage(const std::string& path, const std::string& name) {
-  sqlite3* db = nullptr;
-  sqlite3_open(path.c_str(), &db);
-  sqlite3_stmt* query = nullptr;
-  sqlite3_prepare_v2(db, "SELECT rootpage FROM sqlite_master WHERE name = ?", -1, &query, nullptr);
-  sqlite3_bind_text(query, 1, name.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_step(query);
-  const int page = sqlite3_column_int(query, 0);
-  sqlite3_finalize(query);
-  sqlite3_close(db);
-  return page;
-}
-
 // A database of 5 sessions of 100 pairs whose pairs b-tree's root page (an interior page: found by
 // name, the layout changes with the migrations) is then overwritten: its schema reads, the pairs
 // do not.
@@ -150,11 +137,7 @@ void WriteDamagedDatabase(const std::string& path) {
     }
     EXPECT_TRUE(store->CheckIntegrity().ok());
   }  // closing checkpoints the WAL into the main file
-  const int root = RawRootPage(path, "pairs");
-  ASSERT_GT(root, 1);
-  std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
-  file.seekp((root - 1) * 4096 + 16);  // past the page's header
-  file << std::string(2000, '\xA5');
+  handeye::testing::DamageRootPage(path, "pairs");
 }
 
 TEST(OpenErrors, ADamagedPageIsFoundByQuickCheck) {
