@@ -6,8 +6,9 @@ Starts handeyed on a free loopback port with a temporary SQLite database and mea
    clients, each session one POST of the session and one POST of its 20 pairs (a simulated
    realistic cell, bench/scale_dataset), auto-solve on. Figures: creation time, the drain (from
    the last 201 until every session is solved: the background solves catching up), the daemon's
-   RSS, the database's size per pair, the first page of the session list (median of 20 GETs),
-   and a restart: time from exec to /readyz 200 on the filled database.
+   RSS, the database's size per pair (and each table's: SQLite's dbstat), the first page of the
+   session list (median of 20 GETs), and a restart: time from exec to /readyz 200 on the filled
+   database.
 2. Streaming: STREAMS sessions (100) fed single pairs at once, one client each, STREAM_PAIRS (50)
    pairs per session back to back. Figures: pairs/s, POST latency p50/p99, and the lag from the
    last 201 until every session's calibration covers all its pairs.
@@ -26,6 +27,7 @@ import json
 import os
 import shlex
 import socket
+import sqlite3
 import statistics
 import subprocess
 import sys
@@ -126,6 +128,17 @@ def unsolved_count(client):
     return waiting
 
 
+def bytes_by_table(db):
+    """Pages in use per table, its indexes counted with it (SQLite's dbstat), largest first."""
+    connection = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    try:
+        return connection.execute(
+            "SELECT COALESCE(m.tbl_name, s.name), SUM(s.pgsize) FROM dbstat AS s"
+            " LEFT JOIN sqlite_master AS m ON m.name = s.name GROUP BY 1 ORDER BY 2 DESC").fetchall()
+    finally:
+        connection.close()
+
+
 def many_sessions(daemon, db):
     body = json.dumps({"pairs": simulated_pairs(PAIRS, 11)})
     ids = []
@@ -160,6 +173,7 @@ def many_sessions(daemon, db):
     client.close()
     daemon.stop()
     size = sum(os.path.getsize(p) for p in (db, db + "-wal") if os.path.exists(p))
+    tables = bytes_by_table(db)
     restart = daemon.start()
     print(f"{SESSIONS} sessions x {PAIRS} pairs, {CLIENTS} clients, auto-solve on:")
     print(f"  created in {created:.1f} s ({SESSIONS / created:.0f} sessions/s)")
@@ -167,6 +181,9 @@ def many_sessions(daemon, db):
     print(f"  daemon RSS after the drain: {rss:.0f} MB")
     print(f"  database: {size / 1e6:.1f} MB, {size / (SESSIONS * PAIRS):.0f} bytes per pair"
           f" (target <= 500 + a small document per solve)")
+    for table, table_bytes in tables:
+        print(f"    {table}: {table_bytes / 1e6:.1f} MB,"
+              f" {table_bytes / (SESSIONS * PAIRS):.0f} bytes per pair")
     print(f"  first page of the session list (50): median {statistics.median(page_ms):.1f} ms")
     print(f"  restart to /readyz on this database: {restart:.2f} s")
 
