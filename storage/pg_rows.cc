@@ -129,11 +129,11 @@ std::string PgTextArray(const std::vector<std::string>& items, const std::vector
 
 std::string PgByteaText(const Pose& T) { return PgByteaText(EncodePose(T)); }
 
-std::string PgByteaText(const std::string& blob) {
+std::string PgByteaText(const std::string& bytes) {
   static constexpr char kHex[] = "0123456789abcdef";
   std::string text = "\\x";
-  text.reserve(2 + 2 * blob.size());
-  for (const char c : blob) {
+  text.reserve(2 + 2 * bytes.size());
+  for (const char c : bytes) {
     const auto byte = static_cast<unsigned char>(c);
     text += kHex[byte >> 4];
     text += kHex[byte & 0xf];
