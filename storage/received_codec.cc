@@ -21,8 +21,8 @@ constexpr std::size_t kHeaderBytes = 5;  // the form and the CRC-32
 // The preset dictionary of form kFormDeflate: what the intake's JSON repeats from one value to the
 // next (nlohmann's compact dump: sorted keys, no spaces; docs/conventions.md "Pose forms"), the
 // most frequent last, where deflate reaches it with the shortest distances. Only the digits of the
-// numbers are left to code: for a full-precision matrix pair (550 bytes) deflate gives 305 bytes
-// alone, 257 with this dictionary. DO NOT CHANGE IT: stored values are decoded with it.
+// numbers are left to code: a full-precision matrix pair (548 bytes) deflates to about 305 bytes
+// alone, 255 with this dictionary. DO NOT CHANGE IT: stored values are decoded with it.
 constexpr std::string_view kDictionary =
     R"({"format":"abb","values":[{"format":"fanuc","values":[{"format":"yaskawa","values":[)"
     R"({"format":"kuka","values":["euler":{"angles":[],"sequence":"ZYX"},"angle_unit":"deg",)"
