@@ -13,6 +13,7 @@ add_library(handeye_storage
   connection.cc
   content_compare.cc
   database_files.cc
+  digit_runs.cc
   open_store.cc
   pg_connections.cc
   pg_error.cc

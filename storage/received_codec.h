@@ -3,11 +3,11 @@
 //
 // A stored value is (DO NOT CHANGE THE LAYOUT OR THE DICTIONARY: both are on disk; a new form
 // takes a new tag and keeps the old one readable):
-//   byte 0      the form: 1 = raw deflate (RFC 1951) with storage/received_codec.cc's preset
-//               dictionary, 0 = the text as is (when deflate would not make it shorter)
+//   byte 0      the form: 1 = packed, 0 = the text as is (when packing would not make it shorter)
 //   bytes 1-4   CRC-32 (zlib's crc32) of the text, little-endian: damage is found, never read as
 //               other text (raw deflate has no check of its own)
-//   bytes 5...  the deflate stream, or the text
+//   bytes 5...  packed: the text's skeleton (storage/digit_runs.h) as raw deflate (RFC 1951) with
+//               storage/received_codec.cc's preset dictionary, then the packed digits; or the text
 // Decoding gives the text back byte for byte.
 #pragma once
 

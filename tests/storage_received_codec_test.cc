@@ -35,9 +35,18 @@ std::vector<std::string> Texts() {
   std::string long_text = R"({"note": ")";  // past deflate's 32 KiB window
   for (int i = 0; i < 20000; ++i) long_text += std::to_string(i * 7919 % 10007) + " ";
   long_text += R"("})";
-  return {std::string(kMatrixPair), "{}",
+  std::string digits;  // runs of 1 to 600 digits, leading zeros kept: the pieces of digit_runs.h
+  for (const int n : {1, 2, 3, 4, 254, 255, 256, 600}) {
+    digits += (digits.empty() ? R"({"d":[")" : R"(",")") + std::string(n > 3 ? 2 : 0, '0') +
+              std::string(static_cast<std::size_t>(n > 3 ? n - 2 : n), '7');
+  }
+  digits += R"("]})";
+  return {std::string(kMatrixPair),
+          digits,
+          "{}",
           " \t{ \"id\" : \"caf\xc3\xa9 \\u00e9\\n\\\"\",\n\"t\": -1.5e-300 }\r\n",
-          R"({"robot":{"format":"ur","values":[0.512,-0.133,0.402,2.21,-2.19,0.03]}})", long_text};
+          R"({"robot":{"format":"ur","values":[0.512,-0.133,0.402,2.21,-2.19,0.03]}})",
+          long_text};
 }
 
 TEST(ReceivedCodec, EveryTextReadsBackByteForByte) {
@@ -47,10 +56,10 @@ TEST(ReceivedCodec, EveryTextReadsBackByteForByte) {
   }
 }
 
-// What the dictionary is for: the keys and the number patterns of the intake cost next to nothing;
-// only the digits are left (about 3.4 bits each).
+// What the dictionary and the packed digits are for: the keys and the number shapes of the intake
+// cost next to nothing; the digits take 3.33 bits each.
 TEST(ReceivedCodec, AFullPrecisionPairTakesUnderHalfItsText) {
-  EXPECT_LE(Encoded(kMatrixPair).size(), 275u) << "of " << kMatrixPair.size();
+  EXPECT_LE(Encoded(kMatrixPair).size(), 245u) << "of " << kMatrixPair.size();
   const std::string ur =
       R"({"robot":{"format":"ur","values":[0.512,-0.133,0.402,2.21,-2.19,0.03]}})";
   EXPECT_LE(Encoded(ur).size(), 50u) << "of " << ur.size();

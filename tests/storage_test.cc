@@ -220,7 +220,7 @@ TEST_P(Pairs, AreStoredCompactlyAndReadBackExactly) {
       "SELECT length(received), length(t_base_flange), length(t_cam_target) FROM pairs");
   int received = 0, robot = 0, camera = 0;
   ASSERT_EQ(std::sscanf(sizes.c_str(), "%d|%d|%d", &received, &robot, &camera), 3) << sizes;
-  EXPECT_LE(received, 275) << "of " << std::string(kFullPrecisionPair).size() << " bytes of text";
+  EXPECT_LE(received, 245) << "of " << std::string(kFullPrecisionPair).size() << " bytes of text";
   EXPECT_EQ(robot, 96);
   EXPECT_EQ(camera, 96);
   const PairRecord stored = store_->GetPairs(id).value().at(0);
