@@ -9,6 +9,7 @@
 #include "storage/pg_statements.h"
 #include "storage/pg_store.h"
 #include "storage/pg_store_access.h"
+#include "storage/received_codec.h"
 #include "storage/rows.h"
 #include "storage/session_rows.h"
 
@@ -56,6 +57,9 @@ std::vector<StreamSampleRecord> ReadStream(pqxx::transaction_base& tx, std::int6
 
 StoreResult<AppendOutcome> PgStore::AppendStreamSamples(
     const std::string& session_id, StreamKind stream, const std::vector<NewStreamSample>& samples) {
+  StoreResult<std::vector<std::string>> encoded = EncodeBatch(samples, "sample");
+  if (!encoded.ok()) return encoded.status();
+  const std::vector<std::string>& received = *encoded;  // the stored forms
   return Write("append stream samples", [&](pqxx::dbtransaction& tx) -> StoreResult<AppendOutcome> {
     const std::optional<LockedSession> session = LockSession(tx, session_id);
     if (!session) return NoSession(session_id);
@@ -118,8 +122,8 @@ StoreResult<AppendOutcome> PgStore::AppendStreamSamples(
     for (const std::size_t i : fresh) {
       try {
         tx.exec_prepared(kInsertStreamSample, session->seq, name, outcome.items[i].index,
-                         samples[i].t_s, samples[i].received_json, PgPose(samples[i].pose), now);
-      } catch (const pqxx::sql_error& e) {          // e.g. received_json is not a JSON object
+                         samples[i].t_s, PgBytes(received[i]), PgPose(samples[i].pose), now);
+      } catch (const pqxx::sql_error& e) {          // e.g. a constraint of the schema
         return StatusFromPgException(e, where(i));  // rolls the batch back
       }
     }

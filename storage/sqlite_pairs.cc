@@ -7,6 +7,7 @@
 
 #include "storage/connection.h"
 #include "storage/content_compare.h"
+#include "storage/received_codec.h"
 #include "storage/rows.h"
 #include "storage/session_rows.h"
 #include "storage/sqlite_store.h"
@@ -55,6 +56,9 @@ std::vector<Repeat> FindRepeats(Connection& db, std::int64_t session_seq,
 
 StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_id,
                                                     const std::vector<NewPair>& pairs) {
+  StoreResult<std::vector<std::string>> encoded = EncodeBatch(pairs, "pair");
+  if (!encoded.ok()) return encoded.status();
+  const std::vector<std::string>& received = *encoded;  // the stored forms
   return Write("append pairs", [&](Connection& db) -> StoreResult<AppendOutcome> {
     const std::optional<SessionCounters> session = FindCounters(db, session_id);
     if (!session) return NoSession(session_id);
@@ -112,13 +116,13 @@ StoreResult<AppendOutcome> SqliteStore::AppendPairs(const std::string& session_i
       } else {
         insert->bind(3);  // NULL
       }
-      insert->bindNoCopy(4, pair.received_json);
+      insert->bindNoCopy(4, received[i].data(), static_cast<int>(received[i].size()));
       insert->bindNoCopy(5, robot.data(), static_cast<int>(robot.size()));
       insert->bindNoCopy(6, camera.data(), static_cast<int>(camera.size()));
       insert->bind(7, now);
       try {
         insert->exec();
-      } catch (const std::exception& e) {         // e.g. received_json is not a JSON object
+      } catch (const std::exception& e) {         // e.g. a constraint of the schema
         return StatusFromException(e, where(i));  // rolls the batch back
       }
       outcome.items.push_back({next_index, false});
@@ -344,7 +348,7 @@ VerificationRecord ReadVerification(const SQLite::Statement& row) {
   VerificationRecord v;
   v.index = row.getColumn(0).getInt64();
   v.solve_number = row.getColumn(1).getInt64();
-  v.received_json = row.getColumn(2).getString();
+  v.received_json = ReadReceived(row.getColumn(2), "verifications.received");
   v.result_json = row.getColumn(3).getString();
   v.drifted = row.getColumn(4).getInt() != 0;
   v.created_at_ms = row.getColumn(5).getInt64();
@@ -358,6 +362,8 @@ constexpr const char* kVerificationColumns =
 
 StoreResult<VerificationRecord> SqliteStore::AddVerification(const std::string& session_id,
                                                              const NewVerification& verification) {
+  StoreResult<std::string> received = EncodeReceived(verification.received_json, "verification");
+  if (!received.ok()) return received.status();
   return Write("add verification", [&](Connection& db) -> StoreResult<VerificationRecord> {
     const std::optional<std::int64_t> seq = FindSessionSeq(db, session_id);
     if (!seq) return NoSession(session_id);
@@ -374,7 +380,7 @@ StoreResult<VerificationRecord> SqliteStore::AddVerification(const std::string& 
     insert->bind(1, *seq);
     insert->bind(2, record.index);
     insert->bind(3, record.solve_number);
-    insert->bindNoCopy(4, record.received_json);
+    insert->bindNoCopy(4, received->data(), static_cast<int>(received->size()));
     insert->bindNoCopy(5, record.result_json);
     insert->bind(6, record.drifted ? 1 : 0);
     insert->bind(7, record.created_at_ms);

@@ -6,6 +6,7 @@
 
 #include "storage/connection.h"
 #include "storage/content_compare.h"
+#include "storage/received_codec.h"
 #include "storage/rows.h"
 #include "storage/session_rows.h"
 #include "storage/sqlite_store.h"
@@ -39,6 +40,9 @@ const char* CountColumn(StreamKind stream) {
 
 StoreResult<AppendOutcome> SqliteStore::AppendStreamSamples(
     const std::string& session_id, StreamKind stream, const std::vector<NewStreamSample>& samples) {
+  StoreResult<std::vector<std::string>> encoded = EncodeBatch(samples, "sample");
+  if (!encoded.ok()) return encoded.status();
+  const std::vector<std::string>& received = *encoded;  // the stored forms
   return Write("append stream samples", [&](Connection& db) -> StoreResult<AppendOutcome> {
     const std::optional<StreamSession> session = FindStreamSession(db, session_id);
     if (!session) return NoSession(session_id);
@@ -116,12 +120,12 @@ StoreResult<AppendOutcome> SqliteStore::AppendStreamSamples(
       insert->bind(2, name);
       insert->bind(3, outcome.items[i].index);
       insert->bind(4, samples[i].t_s);
-      insert->bindNoCopy(5, samples[i].received_json);
+      insert->bindNoCopy(5, received[i].data(), static_cast<int>(received[i].size()));
       insert->bindNoCopy(6, pose.data(), static_cast<int>(pose.size()));
       insert->bind(7, now);
       try {
         insert->exec();
-      } catch (const std::exception& e) {         // e.g. received_json is not a JSON object
+      } catch (const std::exception& e) {         // e.g. a constraint of the schema
         return StatusFromException(e, where(i));  // rolls the batch back
       }
     }

@@ -8,11 +8,11 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 
 #include "daemon_fixture.h"
 #include "solver/simulation.h"
+#include "sqlite_pages.h"
 
 namespace handeye::testing {
 namespace {
@@ -201,11 +201,7 @@ TEST_F(DaemonIntegrityTest, ADamagedPageTurnsReadyzTo503OrRefusesAStartupCheck) 
   }
   EXPECT_EQ(daemon_.Get("/readyz").status, 200);
   ASSERT_EQ(daemon_.Stop(SIGTERM), 0);  // checkpoints the log into the main file
-  {
-    std::fstream file(daemon_.db_path(), std::ios::in | std::ios::out | std::ios::binary);
-    file.seekp(3 * 4096 + 16);  // inside a b-tree page, past page 1's header
-    file << std::string(2000, '\xA5');
-  }
+  DamageRootPage(daemon_.db_path(), "pairs");
   ASSERT_TRUE(daemon_.Start());
   EXPECT_EQ(daemon_.Get("/healthz").status, 200);
   const auto deadline = std::chrono::steady_clock::now() + 30s;
