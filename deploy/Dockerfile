@@ -39,6 +39,7 @@ RUN apt-get update \
       libspqr2 \
       libsqlite3-0 \
       libssl3 \
+      zlib1g \
       curl \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --system --gid 10001 handeye \
