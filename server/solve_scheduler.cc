@@ -1,5 +1,7 @@
 #include "server/solve_scheduler.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 
 namespace handeye::server {
@@ -76,8 +78,24 @@ void SolveScheduler::WorkerLoop() {
       again_.erase(again);
       wake_.notify_all();
     }
-    if (waiting_.empty() && running_.empty()) idle_.notify_all();
+    if (waiting_.empty() && running_.empty()) {
+      idle_.notify_all();
+      lock.unlock();
+      ReleaseFreedMemory();
+      lock.lock();
+    }
   }
+}
+
+void SolveScheduler::ReleaseFreedMemory() {
+  // A burst of solves leaves every thread's malloc arena holding the memory it freed: the daemon
+  // stayed at 465 MB after the solves of 10,000 sessions (bench/plant_bench.py), 115 MB with two
+  // arenas. When the queue empties, glibc returns the free pages of all arenas to the system; at
+  // most once a second, so that a steady stream of small solves does not pay for it each time.
+  const Clock::time_point now = Clock::now();
+  if (now - last_trim_.load() < std::chrono::seconds(1)) return;
+  last_trim_.store(now);
+  malloc_trim(0);
 }
 
 }  // namespace handeye::server

@@ -9,6 +9,7 @@
 // lets running solves finish, then joins the workers.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <functional>
@@ -43,6 +44,7 @@ class SolveScheduler {
   };
   Clock::time_point Due(const Request& request) const;
   void WorkerLoop();
+  void ReleaseFreedMemory();
 
   const Clock::duration settle_;
   const Clock::duration max_delay_;
@@ -55,6 +57,7 @@ class SolveScheduler {
   std::map<std::string, Request> again_;    // scheduled while running: waits once more afterwards
   bool stopping_ = false;
   std::vector<std::thread> workers_;
+  std::atomic<Clock::time_point> last_trim_{};  // of ReleaseFreedMemory
 };
 
 }  // namespace handeye::server
