@@ -64,6 +64,17 @@ std::optional<WarmStart> NextStart(const Calibration& calibration) {
   return WarmStart{calibration.estimate.X, calibration.Y, calibration.refinement->noise.free_model};
 }
 
+SessionState SessionStateOfError(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kDegenerate:
+      return SessionState::kDegenerate;
+    case ErrorCode::kInconsistent:
+      return SessionState::kInconsistent;
+    default:
+      return SessionState::kFailed;
+  }
+}
+
 SolveOutcome SolveSession(const storage::Session& session, const SolverInput& input,
                           const storage::SolverSettings& settings,
                           const std::optional<WarmStart>& warm) {
@@ -79,16 +90,7 @@ SolveOutcome SolveSession(const storage::Session& session, const SolverInput& in
     AddPoseRepairs(outcome.calibration, input.repairs);
     outcome.calibration["frames"] = FramesToJson(SessionFrames(session));
   } else {
-    switch (calibration.error().code) {
-      case ErrorCode::kDegenerate:
-        outcome.state = SessionState::kDegenerate;
-        break;
-      case ErrorCode::kInconsistent:
-        outcome.state = SessionState::kInconsistent;
-        break;
-      default:
-        outcome.state = SessionState::kFailed;
-    }
+    outcome.state = SessionStateOfError(calibration.error().code);
     outcome.reason = calibration.error().message;
   }
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

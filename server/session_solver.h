@@ -33,6 +33,10 @@ CalibrationOptions OptionsFor(const storage::Session& session,
 // session's thresholds.
 Diagnostics Readiness(const storage::Session& session, const SolverInput& input);
 
+// The state a session moves to when its solve fails with `code`: degenerate and inconsistent data
+// say so, anything else is a failed solve.
+storage::SessionState SessionStateOfError(ErrorCode code);
+
 struct SolveOutcome {
   storage::SessionState state = storage::SessionState::kFailed;
   std::string reason;          // for degenerate / failed

@@ -24,17 +24,6 @@ std::string Seconds(double t_s) {
   return text.str();
 }
 
-SessionState StateOfError(ErrorCode code) {
-  switch (code) {
-    case ErrorCode::kDegenerate:
-      return SessionState::kDegenerate;
-    case ErrorCode::kInconsistent:
-      return SessionState::kInconsistent;
-    default:
-      return SessionState::kFailed;
-  }
-}
-
 }  // namespace
 
 Diagnostics StreamReadiness(const storage::SessionStreams& streams) {
@@ -86,7 +75,7 @@ SolveOutcome SolveStreamSession(const storage::SessionStreams& streams,
     outcome.calibration["frames"] = FramesToJson(SessionFrames(session));
     AddStreamResult(outcome.calibration, *solved);
   } else {
-    outcome.state = StateOfError(solved.error().code);
+    outcome.state = SessionStateOfError(solved.error().code);
     outcome.reason = solved.error().message;
   }
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
