@@ -1,6 +1,7 @@
 #include "server/deadline_server.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -123,6 +124,22 @@ void DeadlineServer::RefuseTooManyConnections(socket_t sock, const std::string& 
   idle_->Discard(sock);
 }
 
+namespace {
+
+// A client that sends its next request at once (a script, a controller streaming pairs) finds
+// this worker still there: parking and waking a connection costs two epoll calls and two thread
+// hand-overs per request, which held GET of a calibration to 55 % of a bare server's rate. A
+// connection that stays quiet this long is parked as before, so an idle one holds a worker
+// for at most this long.
+constexpr int kLingerForNextRequestMs = 1;
+
+bool NextRequestArrivesSoon(int sock) {
+  pollfd ready{sock, POLLIN, 0};
+  return poll(&ready, 1, kLingerForNextRequestMs) > 0;
+}
+
+}  // namespace
+
 void DeadlineServer::Serve(Connection connection) {
   const DeadlineStream::Timeouts timeouts{
       deadlines_, std::chrono::seconds(read_timeout_sec_) + microseconds(read_timeout_usec_),
@@ -143,7 +160,9 @@ void DeadlineServer::Serve(Connection connection) {
     bool connection_closed = false;
     const bool ok = process_request(stream, last || Stopping(), connection_closed, nullptr);
     if (!ok || connection_closed || last) break;
-    if (!stream.HasBufferedInput()) return idle_->Park(std::move(connection));
+    if (!stream.HasBufferedInput() && !NextRequestArrivesSoon(connection.sock)) {
+      return idle_->Park(std::move(connection));
+    }
   }
   idle_->Close(connection);
 }
