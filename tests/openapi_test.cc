@@ -45,34 +45,30 @@ const std::vector<Route> kRoutes = {
     {"/ui/{file}", {"get"}},
 };
 
-// The YAML block of one path item under `paths:`: its key line and the lines after it indented by
-// at least four spaces (blank lines included), or "" when the document has no such path.
-std::string_view PathItem(std::string_view doc, std::string_view path) {
-  const std::string key = "\n  " + std::string(path) + ":\n";
-  const std::size_t begin = doc.find(key);
+// The YAML block under `key` at `indent` spaces: its key line and the lines after it indented
+// deeper (blank lines included), or "" when the document has no such key.
+std::string_view YamlBlock(std::string_view doc, std::size_t indent, std::string_view key) {
+  const std::string key_line = "\n" + std::string(indent, ' ') + std::string(key) + ":\n";
+  const std::string inner(indent + 2, ' ');
+  const std::size_t begin = doc.find(key_line);
   if (begin == std::string_view::npos) return {};
-  std::size_t end = begin + key.size();
+  std::size_t end = begin + key_line.size();
   while (end < doc.size()) {
     const std::string_view line = doc.substr(end, doc.find('\n', end) - end);
-    if (!line.empty() && !line.starts_with("    ")) break;
+    if (!line.empty() && !line.starts_with(inner)) break;
     end += line.size() + 1;
   }
   return doc.substr(begin, end - begin);
 }
 
-// The block of one schema under `components: schemas:` (its key line and the lines indented by at
-// least six spaces after it), or "" when there is none.
+// One path item under `paths:`.
+std::string_view PathItem(std::string_view doc, std::string_view path) {
+  return YamlBlock(doc, 2, path);
+}
+
+// One schema under `components: schemas:`.
 std::string_view Schema(std::string_view doc, std::string_view name) {
-  const std::string key = "\n    " + std::string(name) + ":\n";
-  const std::size_t begin = doc.find(key);
-  if (begin == std::string_view::npos) return {};
-  std::size_t end = begin + key.size();
-  while (end < doc.size()) {
-    const std::string_view line = doc.substr(end, doc.find('\n', end) - end);
-    if (!line.empty() && !line.starts_with("      ")) break;
-    end += line.size() + 1;
-  }
-  return doc.substr(begin, end - begin);
+  return YamlBlock(doc, 4, name);
 }
 
 TEST(OpenApiTest, IsAnOpenApi31Document) {
