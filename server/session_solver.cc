@@ -150,7 +150,7 @@ std::string WarmStartKey(const storage::Session& session, const storage::SolverS
       {"options", OptionsJson(settings)},
       {"configuration", ConfigurationName(spec.configuration)},
       {"pairing", PairingName(spec.pairing)},
-      {"intake", spec.intake == storage::Intake::kStream ? "stream" : "pairs"},
+      {"intake", storage::IntakeName(spec.intake)},
       {"thresholds_deg",
        json::array({spec.auto_solve.min_rotation_deg, spec.auto_solve.min_axis_angle_deg})},
       {"units", json::array({LengthUnitName(spec.length_unit), AngleUnitName(spec.angle_unit)})}}
