@@ -127,11 +127,12 @@ std::vector<Route> RouteTable() {
   return table;
 }
 
-// What the pre-routing step learned about a request, for the logger that runs after it (same
-// thread: cpp-httplib handles a request on one worker).
+// What the pre-routing step learned about a request, for the post-routing step and the logger
+// that run after it (same thread: cpp-httplib handles a request on one worker).
 struct RequestScope {
   Clock::time_point start;
   const char* label = "unmatched";
+  bool counted = false;  // the request metrics have it
 };
 thread_local RequestScope current_request;
 
@@ -282,17 +283,36 @@ void AnswerException(const Request& req, Response& res, const std::exception_ptr
   WriteProblem(res, Problem::kInternalError, "the daemon hit an internal error");
 }
 
-// The access log line and the request metrics, labelled by route.
+// The request metrics, labelled by route. Counted as the response is about to be sent, not
+// after it (the logger): a client that has its response and asks /metrics next, on another
+// connection, must find its request counted. The latency is to the response's first byte.
+void CountRequest(DaemonContext& ctx, const Request& req, const Response& res) {
+  if (current_request.counted) return;
+  current_request.counted = true;
+  const int status = CurrentRequestTimedOut() ? 408 : res.status;
+  // Refused before routing (unparsable, or cut by a deadline): no start time to measure from.
+  const double seconds =
+      current_request.start == Clock::time_point{}
+          ? 0.0
+          : std::chrono::duration<double>(Clock::now() - current_request.start).count();
+  ctx.metrics.RecordRequest(req.method, current_request.label, status, seconds);
+}
+
+// Every response, errors and 304 included, just before cpp-httplib writes it.
+void BeforeResponse(DaemonContext& ctx, const Request& req, Response& res) {
+  AddDashboardPolicy(req, res);
+  CountRequest(ctx, req, res);
+}
+
+// The access log line, once the response is sent.
 void LogRequest(DaemonContext& ctx, const Request& req, const Response& res) {
+  CountRequest(ctx, req, res);  // a response that skipped the post-routing step
   const int status = CurrentRequestTimedOut() ? 408 : res.status;
   if (current_request.start == Clock::time_point{}) {
-    // Refused before routing (unparsable, or cut by a deadline): no start time to measure from.
-    ctx.metrics.RecordRequest(req.method, current_request.label, status, 0.0);
     spdlog::info("{} {} {} (not routed)", req.method, req.path, status);
   } else {
     const double seconds =
         std::chrono::duration<double>(Clock::now() - current_request.start).count();
-    ctx.metrics.RecordRequest(req.method, current_request.label, status, seconds);
     spdlog::info("{} {} {} {:.3f} ms", req.method, req.path, status, seconds * 1e3);
   }
   current_request = RequestScope{};  // the next request on this worker starts afresh
@@ -308,7 +328,8 @@ void RegisterRoutes(httplib::Server& server, DaemonContext& context) {
   server.set_pre_routing_handler([routes, guard, &context](const Request& req, Response& res) {
     return PreRoute(*routes, *guard, context, req, res);
   });
-  server.set_post_routing_handler(AddDashboardPolicy);
+  server.set_post_routing_handler(
+      [&context](const Request& req, Response& res) { BeforeResponse(context, req, res); });
   server.set_error_handler(httplib::Server::HandlerWithResponse(AnswerServerError));
   server.set_exception_handler(AnswerException);
   server.set_logger(
