@@ -11,6 +11,7 @@ add_library(handeye_server
   deadline_server.cc
   deadline_stream.cc
   handlers_ops.cc
+  session_gauges.cc
   handlers_poses.cc
   handlers_streams.cc
   intake.cc

@@ -37,15 +37,16 @@ void GetSolve(DaemonContext& ctx, const Request& req, Response& res);
 // Verifications (handlers_verifications.cc)
 void PostVerification(DaemonContext& ctx, const Request& req, Response& res);
 void ListVerifications(DaemonContext& ctx, const Request& req, Response& res);
-// Prometheus text: handeye_session_drifted{session="ID"} 1 for every session whose drift state is
-// "drifted" (computed at scrape time).
-std::string DriftedSessionsMetrics(DaemonContext& ctx);
 
 // Suggestions (handlers_suggestions.cc)
 void GetSuggestions(DaemonContext& ctx, const Request& req, Response& res);
 void PostSuggestions(DaemonContext& ctx, const Request& req, Response& res);
 
 // Operations (handlers_ops.cc)
+// Prometheus text computed from the stored sessions at scrape time (session_gauges.cc):
+// handeye_sessions{state="..."} for every state, and handeye_session_drifted{session="ID"} 1 for
+// every session whose drift state is "drifted".
+std::string SessionGaugesMetrics(DaemonContext& ctx);
 void Healthz(DaemonContext& ctx, const Request& req, Response& res);
 void Readyz(DaemonContext& ctx, const Request& req, Response& res);
 void MetricsText(DaemonContext& ctx, const Request& req, Response& res);

@@ -22,7 +22,7 @@ void Readyz(DaemonContext& ctx, const Request&, Response& res) {
 
 void MetricsText(DaemonContext& ctx, const Request&, Response& res) {
   res.status = 200;
-  res.set_content(ctx.metrics.Render() + DriftedSessionsMetrics(ctx),
+  res.set_content(ctx.metrics.Render() + SessionGaugesMetrics(ctx),
                   "text/plain; version=0.0.4; charset=utf-8");
 }
 

@@ -82,24 +82,4 @@ void ListVerifications(DaemonContext& ctx, const Request& req, Response& res) {
   WritePage(res, "verifications", std::move(items), page->next_cursor);
 }
 
-std::string DriftedSessionsMetrics(DaemonContext& ctx) {
-  std::string out =
-      "# HELP handeye_session_drifted Sessions whose camera no longer agrees with X (drift "
-      "state drifted).\n# TYPE handeye_session_drifted gauge\n";
-  std::string cursor;
-  for (;;) {
-    auto page = ctx.store->ListSessions(storage::kMaxPageSize, cursor);
-    if (!page) break;
-    for (const storage::Session& session : page->items) {
-      auto status = ctx.status_cache.Get(*ctx.store, session);
-      if (status && status->drift.state == DriftState::kDrifted) {
-        out += "handeye_session_drifted{session=\"" + session.id + "\"} 1\n";
-      }
-    }
-    if (!page->next_cursor) break;
-    cursor = *page->next_cursor;
-  }
-  return out;
-}
-
 }  // namespace handeye::server

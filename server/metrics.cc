@@ -79,12 +79,6 @@ std::string Metrics::Render() const {
   out << "# HELP handeye_poses_stored_total Pose pairs stored since start.\n"
       << "# TYPE handeye_poses_stored_total counter\n"
       << "handeye_poses_stored_total " << poses_stored_.load() << "\n";
-  if (sessions_by_state_) {
-    out << "# HELP handeye_sessions Sessions by state.\n# TYPE handeye_sessions gauge\n";
-    for (const auto& [state, value] : sessions_by_state_()) {
-      out << "handeye_sessions{state=\"" << state << "\"} " << value << "\n";
-    }
-  }
   return out.str();
 }
 

@@ -4,12 +4,11 @@
 
 #include <array>
 #include <atomic>
-#include <functional>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
-#include <utility>
-#include <vector>
+#include <tuple>
 
 namespace handeye {
 
@@ -22,9 +21,8 @@ class Metrics {
   void RecordPosesStored(std::size_t count) { poses_stored_ += count; }
   void RecordSolve(const std::string& trigger, const std::string& outcome, double seconds);
 
-  // Gauges computed at scrape time (e.g. sessions by state from the store).
-  using GaugeSource = std::function<std::vector<std::pair<std::string, double>>()>;
-  void SetSessionsByState(GaugeSource source) { sessions_by_state_ = std::move(source); }
+  // The counters and histograms; the gauges computed from the store at scrape time are the
+  // handler's (server/session_gauges.cc).
 
   std::string Render() const;
 
@@ -44,7 +42,6 @@ class Metrics {
   std::map<std::pair<std::string, std::string>, std::uint64_t> solves_;
   Histogram solve_duration_;
   std::atomic<std::uint64_t> poses_stored_{0};
-  GaugeSource sessions_by_state_;
 };
 
 }  // namespace handeye

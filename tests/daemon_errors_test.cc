@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "daemon_fixture.h"
 #include "solver/simulation.h"
@@ -209,6 +211,40 @@ TEST_F(DaemonErrorsTest, OperationalRoutes) {
   const HttpReply page = daemon_->Get("/");
   EXPECT_EQ(page.status, 200);
   EXPECT_EQ(page.Header("Content-Type").rfind("text/html", 0), 0u);
+}
+
+// The sessions-by-state gauge counts every stored session, each state named, empty ones as 0.
+double SessionsInState(const std::string& metrics, const std::string& state) {
+  const std::string key = "handeye_sessions{state=\"" + state + "\"} ";
+  const std::size_t at = metrics.find(key);
+  return at == std::string::npos ? -1.0 : std::stod(metrics.substr(at + key.size()));
+}
+
+TEST(DaemonMetricsTest, SessionsByStateCountEveryStoredSession) {
+  Daemon daemon;
+  ASSERT_TRUE(daemon.Start({"--durability", "normal"}));
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i)
+    ids.push_back(daemon.CreateSession({{"configuration", "eye_in_hand"}}));
+  Rng rng(5);
+  RunScenario scenario;
+  scenario.stops = 12;
+  json pairs = json::array();
+  for (const PosePair& pair : SimulateRun(scenario, rng).pairs) {
+    pairs.push_back(PairJson(pair, PoseForm::kRotationVector));
+  }
+  ASSERT_EQ(daemon.Post("/v1/sessions/" + ids[0] + "/poses", {{"pairs", pairs}}).status, 201);
+  ASSERT_EQ(daemon.WaitForCalibration(ids[0], 12).status, 200);
+  ASSERT_EQ(daemon.Delete("/v1/sessions/" + ids[2]).status, 204);
+
+  const std::string metrics = daemon.Get("/metrics").body;
+  EXPECT_NE(metrics.find("# TYPE handeye_sessions gauge"), std::string::npos) << metrics;
+  EXPECT_EQ(SessionsInState(metrics, "solved"), 1.0) << metrics;
+  EXPECT_EQ(SessionsInState(metrics, "collecting"), 1.0) << metrics;
+  for (const char* state : {"ready", "solving", "degenerate", "failed", "inconsistent"}) {
+    EXPECT_EQ(SessionsInState(metrics, state), 0.0) << state << "\n" << metrics;
+  }
+  EXPECT_EQ(daemon.Stop(SIGTERM), 0) << daemon.Log();
 }
 
 }  // namespace
