@@ -21,37 +21,31 @@ std::optional<CalibrationBodyCache::Body> CalibrationBodyCache::Find(
     const std::string& session_id, const std::string& view, std::optional<std::int64_t> revision) {
   const std::lock_guard lock(mutex_);
   if (changing_.contains(session_id)) return std::nullopt;
-  const auto it = entries_.find(Key(session_id, view));
-  if (it == entries_.end() || (revision && it->second.revision != *revision)) return std::nullopt;
-  recency_.splice(recency_.begin(), recency_, it->second.recency);
-  return it->second.body;
+  const Entry* entry = entries_.Find(Key(session_id, view));
+  if (entry == nullptr || (revision && entry->revision != *revision)) return std::nullopt;
+  return entry->body;
 }
 
 void CalibrationBodyCache::Keep(const std::string& session_id, const std::string& view,
                                 Ticket ticket, std::int64_t revision, Body body) {
   if (SizeOf(body) > max_bytes_ / 16) return;
-  std::string key = Key(session_id, view);
+  const std::string key = Key(session_id, view);
   const std::lock_guard lock(mutex_);
   // A Change since (perhaps of this session, after its store was read: the body may be older than
   // the solve just stored), or one under way.
   if (ticket != invalidations_ || changing_.contains(session_id)) return;
-  if (const auto it = entries_.find(key); it != entries_.end()) {
-    if (it->second.revision > revision) return;  // a slower request rendered an older revision
-    Drop(it);
+  if (const Entry* kept = entries_.Find(key); kept != nullptr && kept->revision > revision) {
+    return;  // a slower request rendered an older revision
   }
-  recency_.push_front(key);
-  bytes_ += SizeOf(body);
-  entries_[std::move(key)] = {revision, std::move(body), recency_.begin()};
-  while (bytes_ > max_bytes_) Drop(entries_.find(recency_.back()));
+  const std::size_t cost = SizeOf(body);
+  entries_.Put(key, {revision, std::move(body)}, cost);
 }
 
 void CalibrationBodyCache::Invalidate(const std::string& session_id, int changing) {
   const std::lock_guard lock(mutex_);
   ++invalidations_;
   if ((changing_[session_id] += changing) == 0) changing_.erase(session_id);
-  const std::string prefix = Key(session_id, "");
-  auto it = entries_.lower_bound(prefix);
-  while (it != entries_.end() && it->first.starts_with(prefix)) Drop(it++);
+  entries_.ErasePrefix(Key(session_id, ""));
 }
 
 CalibrationBodyCache::Change::Change(CalibrationBodyCache& cache, std::string session_id)
@@ -63,13 +57,7 @@ CalibrationBodyCache::Change::~Change() { cache_.Invalidate(session_id_, -1); }
 
 std::size_t CalibrationBodyCache::bytes() {
   const std::lock_guard lock(mutex_);
-  return bytes_;
-}
-
-void CalibrationBodyCache::Drop(Entries::iterator it) {
-  bytes_ -= SizeOf(it->second.body);
-  recency_.erase(it->second.recency);
-  entries_.erase(it);
+  return entries_.cost();
 }
 
 }  // namespace handeye::server

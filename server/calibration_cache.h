@@ -13,11 +13,12 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <list>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <string>
+
+#include "server/lru_map.h"
 
 namespace handeye::server {
 
@@ -34,7 +35,8 @@ class CalibrationBodyCache {
   using Ticket = std::uint64_t;
 
   // Holds at most `max_bytes` of bodies; a body over a sixteenth of it is not kept.
-  explicit CalibrationBodyCache(std::size_t max_bytes = kDefaultMaxBytes) : max_bytes_(max_bytes) {}
+  explicit CalibrationBodyCache(std::size_t max_bytes = kDefaultMaxBytes)
+      : max_bytes_(max_bytes), entries_(max_bytes) {}
 
   Ticket Start();
   // The body kept for `session_id`'s `view`; with `revision`, only one rendered at that revision.
@@ -64,21 +66,15 @@ class CalibrationBodyCache {
   struct Entry {
     std::int64_t revision = 0;
     Body body;
-    std::list<std::string>::iterator recency;  // its place in recency_
   };
-  using Entries = std::map<std::string, Entry>;  // by Key(session id, view)
   static std::string Key(const std::string& session_id, const std::string& view);
   static std::size_t SizeOf(const Body& body);
-  // Drops `it`. Under mutex_.
-  void Drop(Entries::iterator it);
   // A Change begins or ends: drops the session's bodies, and no render started before is kept.
   void Invalidate(const std::string& session_id, int changing);
 
   const std::size_t max_bytes_;
   std::mutex mutex_;
-  Entries entries_;
-  std::list<std::string> recency_;  // keys, most recently used first
-  std::size_t bytes_ = 0;
+  LruMap<Entry> entries_;                // by Key(session id, view), each costing its bytes
   Ticket invalidations_ = 0;             // how many Changes began or ended so far
   std::map<std::string, int> changing_;  // sessions with a Change alive, and how many
 };

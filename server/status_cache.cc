@@ -12,11 +12,8 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Get(storage::Store& stor
                                                             const storage::Session& session) {
   std::unique_lock lock(mutex_);
   for (;;) {
-    auto it = entries_.find(session.id);
-    if (it != entries_.end() && it->second.revision == session.revision) {
-      Touch(it);
-      return it->second.status;
-    }
+    const Entry* entry = entries_.Find(session.id);
+    if (entry != nullptr && entry->revision == session.revision) return entry->status;
     auto running = computing_.find(session.id);
     if (running == computing_.end() || running->second != session.revision) break;
     computed_.wait(lock);
@@ -30,13 +27,11 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Get(storage::Store& stor
     computing_.erase(running);
   }
   if (status) {
-    auto [it, fresh] = entries_.try_emplace(session.id);
-    if (fresh) it->second.recency = recency_.insert(recency_.begin(), session.id);
-    if (session.revision >= it->second.revision) {
-      it->second.revision = session.revision;
-      it->second.status = *status;
+    const Entry* kept = entries_.Find(session.id);
+    // A slower computation of an older revision does not replace a newer one.
+    if (kept == nullptr || session.revision >= kept->revision) {
+      entries_.Put(session.id, {session.revision, *status});
     }
-    Touch(it);
   }
   computed_.notify_all();
   return status;
@@ -80,25 +75,13 @@ storage::StoreResult<SessionStatus> SessionStatusCache::Compute(storage::Store& 
 }
 
 void SessionStatusCache::Forget(const std::string& session_id) {
-  std::lock_guard lock(mutex_);
-  auto it = entries_.find(session_id);
-  if (it == entries_.end()) return;
-  recency_.erase(it->second.recency);
-  entries_.erase(it);
+  const std::lock_guard lock(mutex_);
+  entries_.Erase(session_id);
 }
 
 std::size_t SessionStatusCache::size() {
-  std::lock_guard lock(mutex_);
+  const std::lock_guard lock(mutex_);
   return entries_.size();
-}
-
-void SessionStatusCache::Touch(std::map<std::string, Entry>::iterator it) {
-  recency_.splice(recency_.begin(), recency_, it->second.recency);
-  while (entries_.size() > capacity_ && capacity_ > 0) {
-    const std::string oldest = recency_.back();
-    recency_.pop_back();
-    entries_.erase(oldest);
-  }
 }
 
 }  // namespace handeye::server

@@ -7,11 +7,11 @@
 
 #include <condition_variable>
 #include <cstddef>
-#include <list>
 #include <map>
 #include <mutex>
 #include <string>
 
+#include "server/lru_map.h"
 #include "server/session_json.h"
 #include "storage/store.h"
 
@@ -20,7 +20,7 @@ namespace handeye::server {
 class SessionStatusCache {
  public:
   static constexpr std::size_t kDefaultCapacity = 4096;
-  explicit SessionStatusCache(std::size_t capacity = kDefaultCapacity) : capacity_(capacity) {}
+  explicit SessionStatusCache(std::size_t capacity = kDefaultCapacity) : entries_(capacity) {}
 
   // The status of `session` at its revision, computing it from the store on a miss.
   storage::StoreResult<SessionStatus> Get(storage::Store& store, const storage::Session& session);
@@ -31,18 +31,12 @@ class SessionStatusCache {
   struct Entry {
     std::int64_t revision = 0;
     SessionStatus status;
-    std::list<std::string>::iterator recency;  // its place in recency_
   };
   storage::StoreResult<SessionStatus> Compute(storage::Store& store,
                                               const storage::Session& session);
-  // Marks `it` the most recently used; drops the least recently used beyond capacity_. Under
-  // mutex_.
-  void Touch(std::map<std::string, Entry>::iterator it);
 
-  const std::size_t capacity_;
   std::mutex mutex_;
-  std::map<std::string, Entry> entries_;
-  std::list<std::string> recency_;                 // session ids, most recently used first
+  LruMap<Entry> entries_;                          // by session id
   std::map<std::string, std::int64_t> computing_;  // session id -> the revision being computed
   std::condition_variable computed_;
 };

@@ -4,41 +4,25 @@ namespace handeye::server {
 
 std::optional<WarmStart> WarmStarts::Get(const std::string& session_id,
                                          const std::string& settings_key) {
-  std::lock_guard lock(mutex_);
-  const auto it = entries_.find(session_id);
-  if (it == entries_.end() || it->second.settings_key != settings_key) return std::nullopt;
-  return it->second.start;
+  const std::lock_guard lock(mutex_);
+  const Entry* entry = entries_.Find(session_id);
+  if (entry == nullptr || entry->settings_key != settings_key) return std::nullopt;
+  return entry->start;
 }
 
 void WarmStarts::Put(const std::string& session_id, const std::string& settings_key,
                      const WarmStart& start) {
-  if (capacity_ == 0) return;
-  std::lock_guard lock(mutex_);
-  auto [it, inserted] = entries_.try_emplace(session_id);
-  if (inserted) {
-    recency_.push_front(session_id);
-    it->second.recency = recency_.begin();
-  } else {
-    recency_.splice(recency_.begin(), recency_, it->second.recency);
-  }
-  it->second.settings_key = settings_key;
-  it->second.start = start;
-  while (entries_.size() > capacity_) {
-    entries_.erase(recency_.back());
-    recency_.pop_back();
-  }
+  const std::lock_guard lock(mutex_);
+  entries_.Put(session_id, {settings_key, start});
 }
 
 void WarmStarts::Forget(const std::string& session_id) {
-  std::lock_guard lock(mutex_);
-  const auto it = entries_.find(session_id);
-  if (it == entries_.end()) return;
-  recency_.erase(it->second.recency);
-  entries_.erase(it);
+  const std::lock_guard lock(mutex_);
+  entries_.Erase(session_id);
 }
 
 std::size_t WarmStarts::size() {
-  std::lock_guard lock(mutex_);
+  const std::lock_guard lock(mutex_);
   return entries_.size();
 }
 

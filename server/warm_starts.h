@@ -9,12 +9,11 @@
 #pragma once
 
 #include <cstddef>
-#include <list>
-#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
 
+#include "server/lru_map.h"
 #include "solver/refine.h"
 
 namespace handeye::server {
@@ -22,7 +21,7 @@ namespace handeye::server {
 class WarmStarts {
  public:
   static constexpr std::size_t kDefaultCapacity = 4096;
-  explicit WarmStarts(std::size_t capacity = kDefaultCapacity) : capacity_(capacity) {}
+  explicit WarmStarts(std::size_t capacity = kDefaultCapacity) : entries_(capacity) {}
 
   // The session's last start if it was solved under `settings_key`.
   std::optional<WarmStart> Get(const std::string& session_id, const std::string& settings_key);
@@ -35,13 +34,10 @@ class WarmStarts {
   struct Entry {
     std::string settings_key;
     WarmStart start;
-    std::list<std::string>::iterator recency;  // its place in recency_
   };
 
-  const std::size_t capacity_;
   std::mutex mutex_;
-  std::map<std::string, Entry> entries_;
-  std::list<std::string> recency_;  // session ids, most recently used first
+  LruMap<Entry> entries_;  // by session id
 };
 
 }  // namespace handeye::server
