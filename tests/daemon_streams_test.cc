@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -159,20 +160,37 @@ TEST_F(DaemonStreamsTest, TheEthRawStreamsAreAlignedAndSolvedInTheBackground) {
   const HttpReply robot =
       daemon_->Send("POST", Path(id, "/streams/robot"), Ndjson(eth.robot), "application/x-ndjson");
   ASSERT_EQ(robot.status, 201) << robot.body.substr(0, 500);
-  const HttpReply camera = daemon_->Send("POST", Path(id, "/streams/camera"), Ndjson(eth.camera),
-                                         "application/x-ndjson");
+  // The camera's samples in two posts, as a cell streams them: the background solve after the
+  // second starts from the first one's calibration (issue 18), and describes all the samples.
+  const std::size_t first_part = eth.camera.size() * 2 / 3;
+  const auto post_camera = [&](std::size_t from, std::size_t to) {
+    const std::vector<TimedPose> part(eth.camera.begin() + static_cast<std::ptrdiff_t>(from),
+                                      eth.camera.begin() + static_cast<std::ptrdiff_t>(to));
+    return daemon_->Send("POST", Path(id, "/streams/camera"), Ndjson(part), "application/x-ndjson");
+  };
+  const auto wait_for_camera_samples = [&](std::size_t count) {
+    HttpReply reply;
+    for (int k = 0; k < 600; ++k) {  // a minute at most under the sanitizers
+      reply = daemon_->Get(Path(id, "/calibration"));
+      if (reply.status == 200 && reply.doc["stream"]["camera_samples"] == static_cast<int>(count)) {
+        break;
+      }
+      std::this_thread::sleep_for(100ms);
+    }
+    return reply;
+  };
+  const HttpReply first = post_camera(0, first_part);
+  ASSERT_EQ(first.status, 201) << first.body.substr(0, 500);
+  const HttpReply cold = wait_for_camera_samples(first_part);
+  ASSERT_EQ(cold.status, 200) << daemon_->Get(Path(id, "")).body;
+  EXPECT_EQ(cold.doc["diagnostics"]["warm_start"], false);
+  const HttpReply camera = post_camera(first_part, eth.camera.size());
   ASSERT_EQ(camera.status, 201) << camera.body.substr(0, 500);
 
-  HttpReply calibration;
-  for (int k = 0; k < 600; ++k) {  // a minute at most under the sanitizers
-    calibration = daemon_->Get(Path(id, "/calibration"));
-    if (calibration.status == 200 &&
-        calibration.doc["stream"]["camera_samples"] == static_cast<int>(eth.camera.size())) {
-      break;
-    }
-    std::this_thread::sleep_for(100ms);
-  }
+  const HttpReply calibration = wait_for_camera_samples(eth.camera.size());
   ASSERT_EQ(calibration.status, 200) << daemon_->Get(Path(id, "")).body;
+  ASSERT_EQ(calibration.doc["stream"]["camera_samples"], static_cast<int>(eth.camera.size()));
+  EXPECT_EQ(calibration.doc["diagnostics"]["warm_start"], true);
   const json& offset = calibration.doc["time_offset"];
   EXPECT_TRUE(offset["estimated"].get<bool>());
   EXPECT_NEAR(offset["seconds"].get<double>(), -0.017, 0.010) << offset;
