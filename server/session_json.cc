@@ -305,13 +305,12 @@ json SolveSummaryJson(const storage::SolveRecord& solve) {
                   {"stale", solve.stale}};
   const json doc = json::parse(solve.calibration_json, nullptr, false);
   if (doc.is_object()) {
-    for (const char* key : {"X", "pose_count", "motions_used", "translation_norm", "duration_ms"}) {
+    for (const char* key : kSolveSummaryFields) {
       if (doc.contains(key)) summary[key] = doc[key];
     }
     if (doc.contains("residuals")) {
       const json& r = doc["residuals"];
-      for (const char* key :
-           {"rotation_deg", "translation", "pose_rotation_deg", "pose_translation", "linf"}) {
+      for (const char* key : kSolveSummaryResidualFields) {
         if (r.contains(key)) summary["residuals"][key] = r[key];
       }
     }

@@ -2,6 +2,7 @@
 // API's JSON conventions to the store's records.
 #pragma once
 
+#include <array>
 #include <nlohmann/json.hpp>
 
 #include "api/frames.h"
@@ -59,7 +60,15 @@ Frames SessionFrames(const storage::Session& session);
 // One stored pair: {"index", "id", "robot", "camera", "excluded", "received_at", "canonical"}.
 nlohmann::json PairToJson(const storage::PairRecord& pair);
 
-// {"number", "trigger", "method", "created_at", "X", "residuals"} from a stored solve.
+// The fields of a stored calibration document that its summary in the solve history repeats: at
+// the top level, and in "residuals". A pruned document keeps at least these (solve_pruning.h).
+inline constexpr std::array<const char*, 5> kSolveSummaryFields = {
+    "X", "pose_count", "motions_used", "translation_norm", "duration_ms"};
+inline constexpr std::array<const char*, 5> kSolveSummaryResidualFields = {
+    "rotation_deg", "translation", "pose_rotation_deg", "pose_translation", "linf"};
+
+// {"number", "trigger", "method", "created_at", "read_revision", "stale"} and the document's
+// kSolveSummaryFields from a stored solve.
 nlohmann::json SolveSummaryJson(const storage::SolveRecord& solve);
 
 }  // namespace handeye::server

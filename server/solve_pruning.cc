@@ -2,17 +2,23 @@
 
 #include <spdlog/spdlog.h>
 
+#include "server/session_json.h"
+
 namespace handeye::server {
 
 using nlohmann::json;
 
 json PrunedDocument(const json& calibration) {
   json summary = {{"pruned", true}};
-  for (const char* key :
-       {"X", "Y", "configuration", "method", "translation_norm", "pairing", "pose_count",
-        "motion_count", "motions_used", "refined", "duration_ms", "solve_number"}) {
+  const auto keep = [&](const char* key) {
     if (calibration.contains(key)) summary[key] = calibration[key];
+  };
+  for (const char* key : kSolveSummaryFields) keep(key);  // the solve history lists the same
+  for (const char* key :
+       {"Y", "configuration", "method", "pairing", "motion_count", "refined", "solve_number"}) {
+    keep(key);
   }
+  // Every residual summary (kSolveSummaryResidualFields among them), none of the rows.
   if (calibration.contains("residuals") && calibration["residuals"].is_object()) {
     for (const auto& [key, value] : calibration["residuals"].items()) {
       if (!value.is_array()) summary["residuals"][key] = value;  // the rows are arrays
