@@ -97,11 +97,14 @@ function solverSummary(solver) {
   return text;
 }
 
-// What produced a calibration: "IDQ (L∞), refined · 12 stops · 11 motions used".
+// What produced a calibration: "IDQ (L∞), refined · 12 stops · 11 motions used", "refined from
+// the previous solve" where the refinement started from it (a warm start).
 function calibrationSummary(cal) {
   let text = methodName(cal.method);
   if (cal.translation_norm) text += ` (${normName(cal.translation_norm)})`;
-  if (cal.refined) text += ", refined";
+  if (cal.refined) {
+    text += cal.diagnostics?.warm_start ? ", refined from the previous solve" : ", refined";
+  }
   return `${text} · ${cal.pose_count} stops · ${cal.motions_used} motions used`;
 }
 

@@ -380,6 +380,11 @@ async function main() {
         [q.w, q.x, q.y, q.z].every((v, k) => Math.abs(v - quatShown[k]) < 1e-6),
       "the quaternion shown equals the API's",
     );
+    const summary = await page.textContent("#x-card p.muted.small");
+    check(
+      /from the previous solve/.test(summary) === (api.diagnostics.warm_start === true),
+      `the summary says whether the solve started from the previous one ("${summary}")`,
+    );
     if (api.uncertainty)
       check(
         await page.isVisible("[data-testid=uncertainty]"),
