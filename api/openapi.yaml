@@ -989,8 +989,10 @@ paths:
       description: >-
         Prometheus text exposition format (version 0.0.4). Families include
         `handeye_http_requests_total`, `handeye_http_request_duration_seconds`,
-        `handeye_poses_stored_total`, `handeye_sessions`, `handeye_solves_total` (by trigger and
-        outcome) and `handeye_solve_duration_seconds`.
+        `handeye_poses_stored_total`, `handeye_sessions` (by state: every state, 0 where no
+        session is in it), `handeye_session_drifted` (1 for each session whose drift state is
+        `drifted`), `handeye_solves_total` (by trigger and outcome) and
+        `handeye_solve_duration_seconds`.
       responses:
         '200':
           description: The metrics.
