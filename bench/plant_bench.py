@@ -119,21 +119,23 @@ def create_session(client, name):
 
 
 def unsolved_count(client):
-    """Sessions still waiting for their solve (collecting, ready or solving), from the session list.
-
-    (/metrics has no per-state session gauge: the daemon never sets one, so counting it found 0 at
-    once and the database was measured with most sessions not solved yet.)"""
-    waiting, cursor = 0, None
-    while True:
-        path = "/v1/sessions?limit=1000" + (f"&cursor={cursor}" if cursor else "")
-        status, data = client.call("GET", path)
-        if status != 200:
-            sys.exit(f"plant_bench: the session list answered {status}: {data[:200]!r}")
-        page = json.loads(data)
-        waiting += sum(1 for s in page["sessions"] if s["state"] in ("collecting", "ready", "solving"))
-        cursor = page.get("next_cursor")
-        if not cursor:
-            return waiting
+    """Sessions still waiting for their solve (collecting, ready or solving): the daemon's
+    handeye_sessions gauge on /metrics, counted from the session rows alone, so that watching the
+    drain does not make the daemon recompute 10,000 session statuses each time (as walking the
+    session list does)."""
+    status, data = client.call("GET", "/metrics")
+    if status != 200:
+        sys.exit(f"plant_bench: /metrics answered {status}: {data[:200]!r}")
+    waiting, seen = 0, False
+    for line in data.decode().splitlines():
+        if line.startswith('handeye_sessions{state="'):
+            seen = True
+            state = line.split('"')[1]
+            if state in ("collecting", "ready", "solving"):
+                waiting += int(float(line.rsplit(" ", 1)[1]))
+    if not seen:
+        sys.exit("plant_bench: /metrics has no handeye_sessions gauge")
+    return waiting
 
 
 def bytes_by_table(db):

@@ -72,6 +72,7 @@ class PgStore final : public Store {
                                                           const std::string& cursor) override;
   StoreResult<std::vector<Verdict>> VerdictsOfSolve(const std::string& session_id,
                                                     std::int64_t solve_number) override;
+  StoreResult<std::vector<std::string>> SessionsWithVerifications() override;
 
   Status BackupTo(const std::string& path) override;
   Status Ping() override;

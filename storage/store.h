@@ -132,6 +132,9 @@ class Store {
   // times: what the drift state is derived from.
   virtual StoreResult<std::vector<Verdict>> VerdictsOfSolve(const std::string& session_id,
                                                             std::int64_t solve_number) = 0;
+  // The ids of the sessions holding at least one verification, in creation order: the only ones
+  // whose drift state can be other than "none" (the /metrics drift gauge reads no other).
+  virtual StoreResult<std::vector<std::string>> SessionsWithVerifications() = 0;
 
   // --- Operations
 

@@ -2,9 +2,12 @@
 // exactly as written; batches all-or-nothing; duplicate client ids acknowledged, not stored twice.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "storage_test_support.h"
 #include "tests/full_precision_pair.h"
@@ -402,6 +405,34 @@ TEST_P(Solves, HistoryIsNumberedAndListedNewestFirst) {
     cursor = page->next_cursor.value_or("");
   } while (!cursor.empty());
   EXPECT_EQ(numbers, (std::vector<std::int64_t>{5, 4, 3, 2, 1}));
+}
+
+// Only the sessions holding a verification are drift candidates (the /metrics gauge reads no
+// other session's status), in creation order; a deleted one is gone from the list.
+TEST_P(Solves, SessionsWithVerificationsAreExactlyThoseHoldingOne) {
+  const std::string none = NewSessionId("no verification");
+  const std::string one = NewSessionId("one");
+  const std::string two = NewSessionId("two");
+  for (const std::string& id : {none, one, two}) {
+    ASSERT_OK(store_->AddSolve(
+        id, NewSolve{SolveTrigger::kAuto, Method::kIdq, "{}", R"({"pose_count": 3})", {}, "", {}}));
+  }
+  const NewVerification verification{1, R"({"robot": {}})", R"({"verdict": "consistent"})", false};
+  ASSERT_OK(store_->AddVerification(one, verification));
+  ASSERT_OK(store_->AddVerification(two, verification));
+  ASSERT_OK(store_->AddVerification(two, verification));
+  const auto position = [](const std::vector<std::string>& ids, const std::string& id) {
+    return std::find(ids.begin(), ids.end(), id) - ids.begin();
+  };
+  const std::vector<std::string> ids = store_->SessionsWithVerifications().value();
+  EXPECT_EQ(std::count(ids.begin(), ids.end(), none), 0);
+  EXPECT_EQ(std::count(ids.begin(), ids.end(), one), 1);
+  EXPECT_EQ(std::count(ids.begin(), ids.end(), two), 1);
+  EXPECT_LT(position(ids, one), position(ids, two));
+  ASSERT_OK(store_->DeleteSession(two));
+  const std::vector<std::string> after = store_->SessionsWithVerifications().value();
+  EXPECT_EQ(std::count(after.begin(), after.end(), two), 0);
+  EXPECT_EQ(std::count(after.begin(), after.end(), one), 1);
 }
 
 TEST_P(Solves, ASolveCarriesItsStateChangeInTheSameTransaction) {
