@@ -17,7 +17,8 @@ Starts handeyed on a free loopback port with a temporary SQLite database and mea
     SESSIONS=1000 STREAMS=20 bench/plant_bench.py    # quick look
 
 Environment: BUILD_DIR (build/), SESSIONS, PAIRS, CLIENTS, STREAMS, STREAM_PAIRS, DAEMON_ARGS
-(more handeyed flags), ONLY ("sessions" or "streams"). A measurement: exit status 0 whatever the
+(more handeyed flags), ONLY ("sessions" or "streams"), WATCH (how the drain is watched, every
+0.2 s: "metrics", the sessions gauge, or "list", every page of the session list). A measurement: exit status 0 whatever the
 figures; the issue's targets are printed beside them.
 """
 
@@ -43,6 +44,7 @@ CLIENTS = int(os.environ.get("CLIENTS", "8"))
 STREAMS = int(os.environ.get("STREAMS", "100"))
 STREAM_PAIRS = int(os.environ.get("STREAM_PAIRS", "50"))
 ONLY = os.environ.get("ONLY", "")
+WATCH = os.environ.get("WATCH", "metrics")
 
 
 def free_port():
@@ -119,10 +121,13 @@ def create_session(client, name):
 
 
 def unsolved_count(client):
-    """Sessions still waiting for their solve (collecting, ready or solving): the daemon's
-    handeye_sessions gauge on /metrics, counted from the session rows alone, so that watching the
-    drain does not make the daemon recompute 10,000 session statuses each time (as walking the
-    session list does)."""
+    """Sessions still waiting for their solve (collecting, ready or solving). WATCH=metrics (the
+    default): the daemon's handeye_sessions gauge on /metrics, counted from the session rows
+    alone. WATCH=list: every page of the session list, as a dashboard listing the whole plant
+    would; each page answers full session documents, so the daemon computes the status of every
+    session whose revision changed (and of every one its 4,096-entry status cache dropped)."""
+    if WATCH == "list":
+        return unsolved_in_list(client)
     status, data = client.call("GET", "/metrics")
     if status != 200:
         sys.exit(f"plant_bench: /metrics answered {status}: {data[:200]!r}")
@@ -136,6 +141,20 @@ def unsolved_count(client):
     if not seen:
         sys.exit("plant_bench: /metrics has no handeye_sessions gauge")
     return waiting
+
+
+def unsolved_in_list(client):
+    waiting, cursor = 0, None
+    while True:
+        path = "/v1/sessions?limit=1000" + (f"&cursor={cursor}" if cursor else "")
+        status, data = client.call("GET", path)
+        if status != 200:
+            sys.exit(f"plant_bench: the session list answered {status}: {data[:200]!r}")
+        page = json.loads(data)
+        waiting += sum(1 for s in page["sessions"] if s["state"] in ("collecting", "ready", "solving"))
+        cursor = page.get("next_cursor")
+        if not cursor:
+            return waiting
 
 
 def bytes_by_table(db):
@@ -185,7 +204,9 @@ def many_sessions(daemon, db):
     size = sum(os.path.getsize(p) for p in (db, db + "-wal") if os.path.exists(p))
     tables = bytes_by_table(db)
     restart = daemon.start()
-    print(f"{SESSIONS} sessions x {PAIRS} pairs, {CLIENTS} clients, auto-solve on:")
+    watched = "the sessions gauge" if WATCH != "list" else "every page of the session list"
+    print(f"{SESSIONS} sessions x {PAIRS} pairs, {CLIENTS} clients, auto-solve on, drain watched on "
+          f"{watched}:")
     print(f"  created in {created:.1f} s ({SESSIONS / created:.0f} sessions/s)")
     print(f"  background solves drained {drain:.1f} s after the last 201 (target <= 60 s)")
     print(f"  daemon RSS after the drain: {rss:.0f} MB")
