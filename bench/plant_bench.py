@@ -125,7 +125,7 @@ def unsolved_count(client):
     default): the daemon's handeye_sessions gauge on /metrics, counted from the session rows
     alone. WATCH=list: every page of the session list, as a dashboard listing the whole plant
     would; each page answers full session documents, so the daemon computes the status of every
-    session whose revision changed (and of every one its 4,096-entry status cache dropped)."""
+    session whose revision changed (and of every one its status cache dropped)."""
     if WATCH == "list":
         return unsolved_in_list(client)
     status, data = client.call("GET", "/metrics")

@@ -19,7 +19,9 @@ namespace handeye::server {
 
 class SessionStatusCache {
  public:
-  static constexpr std::size_t kDefaultCapacity = 4096;
+  // A plant of 16,384 sessions walked page by page (a dashboard listing them all) recomputes only
+  // the sessions that changed since its last walk; an entry is a few KB.
+  static constexpr std::size_t kDefaultCapacity = 16384;
   explicit SessionStatusCache(std::size_t capacity = kDefaultCapacity) : entries_(capacity) {}
 
   // The status of `session` at its revision, computing it from the store on a miss.
