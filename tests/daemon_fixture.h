@@ -34,6 +34,14 @@ namespace handeye::testing {
 using nlohmann::json;
 using namespace std::chrono_literals;
 
+// cpp-httplib's client writes with plain send(): a request written to a connection the daemon has
+// just closed (a test stopping it, a SIGKILL) would kill the test process with SIGPIPE, and its
+// output with it. Every test program that includes this ignores SIGPIPE: the write fails instead.
+inline const bool kSigpipeIgnored = [] {
+  std::signal(SIGPIPE, SIG_IGN);
+  return true;
+}();
+
 inline std::string DaemonBinary() { return std::string(HANDEYE_BINARY_DIR) + "/server/handeyed"; }
 
 // One HTTP exchange. status 0: no response (connection refused or reset).
