@@ -8,6 +8,7 @@
 #include <exception>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -286,16 +287,21 @@ void AnswerException(const Request& req, Response& res, const std::exception_ptr
 // The request metrics, labelled by route. Counted as the response is about to be sent, not
 // after it (the logger): a client that has its response and asks /metrics next, on another
 // connection, must find its request counted. The latency is to the response's first byte.
+// The status the client sees: a request cut by a deadline was answered 408 by the stream.
+int AnsweredStatus(const Response& res) { return CurrentRequestTimedOut() ? 408 : res.status; }
+
+// Seconds since routing began; nullopt for a request refused before routing (unparsable, or cut
+// by a deadline): no start time to measure from.
+std::optional<double> SecondsSinceRouting() {
+  if (current_request.start == Clock::time_point{}) return std::nullopt;
+  return std::chrono::duration<double>(Clock::now() - current_request.start).count();
+}
+
 void CountRequest(DaemonContext& ctx, const Request& req, const Response& res) {
   if (current_request.counted) return;
   current_request.counted = true;
-  const int status = CurrentRequestTimedOut() ? 408 : res.status;
-  // Refused before routing (unparsable, or cut by a deadline): no start time to measure from.
-  const double seconds =
-      current_request.start == Clock::time_point{}
-          ? 0.0
-          : std::chrono::duration<double>(Clock::now() - current_request.start).count();
-  ctx.metrics.RecordRequest(req.method, current_request.label, status, seconds);
+  ctx.metrics.RecordRequest(req.method, current_request.label, AnsweredStatus(res),
+                            SecondsSinceRouting().value_or(0.0));
 }
 
 // Every response, errors and 304 included, just before cpp-httplib writes it.
@@ -307,13 +313,11 @@ void BeforeResponse(DaemonContext& ctx, const Request& req, Response& res) {
 // The access log line, once the response is sent.
 void LogRequest(DaemonContext& ctx, const Request& req, const Response& res) {
   CountRequest(ctx, req, res);  // a response that skipped the post-routing step
-  const int status = CurrentRequestTimedOut() ? 408 : res.status;
-  if (current_request.start == Clock::time_point{}) {
-    spdlog::info("{} {} {} (not routed)", req.method, req.path, status);
+  const int status = AnsweredStatus(res);
+  if (const std::optional<double> seconds = SecondsSinceRouting()) {
+    spdlog::info("{} {} {} {:.3f} ms", req.method, req.path, status, *seconds * 1e3);
   } else {
-    const double seconds =
-        std::chrono::duration<double>(Clock::now() - current_request.start).count();
-    spdlog::info("{} {} {} {:.3f} ms", req.method, req.path, status, seconds * 1e3);
+    spdlog::info("{} {} {} (not routed)", req.method, req.path, status);
   }
   current_request = RequestScope{};  // the next request on this worker starts afresh
 }
