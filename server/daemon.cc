@@ -89,6 +89,10 @@ void DaemonContext::EvaluateAndSolve(const std::string& session_id) {
     spdlog::warn("session {}: cannot read pairs: {}", session_id, status.status().ToString());
     return;
   }
+  if (UnchangedSinceItsAutoSolve(*session, *status)) {
+    spdlog::debug("session {}: unchanged since its last auto solve: not solved again", session_id);
+    return;
+  }
   if (!status->diagnostics.ready) {
     // Not ready yet: say why, without bumping the revision when nothing changed. Under 3 stops
     // the session is simply collecting; from 3 on, the motions so far cannot fix X.
@@ -127,6 +131,19 @@ void DaemonContext::EvaluateAndSolve(const std::string& session_id) {
   }
   spdlog::info("session {}: auto solve {} in {:.1f} ms", session_id,
                storage::SessionStateName(outcome->state), outcome->seconds * 1e3);
+}
+
+// A request that comes in while the session's solve runs (samples stored in the same batches
+// the solve had already read, a look again after another daemon's solve) must not solve the same
+// data twice. The latest auto solve read revision R, and storing it made the session R + 1:
+// nothing has changed since if the session is still there, solved, and that solve is its latest.
+bool DaemonContext::UnchangedSinceItsAutoSolve(const storage::Session& session,
+                                               const SessionStatus& status) {
+  const nlohmann::json& latest = status.latest_solve;
+  if (session.state != SessionState::kSolved || !latest.is_object()) return false;
+  return latest.value("number", std::int64_t{-1}) == session.solve_count &&
+         latest.value("trigger", "") == storage::SolveTriggerName(storage::SolveTrigger::kAuto) &&
+         latest.value("read_revision", std::int64_t{-1}) + 1 == session.revision;
 }
 
 bool DaemonContext::SolvedOnAllIncludedPairs(const storage::Session& session) {

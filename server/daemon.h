@@ -55,6 +55,7 @@ struct DaemonContext {
   // Evaluates the session and solves it when ready; BackgroundSolve runs it under the session's
   // solve claim (Store::ClaimSolve), so that of several daemons one solves a session at a time.
   void EvaluateAndSolve(const std::string& session_id);
+  bool UnchangedSinceItsAutoSolve(const storage::Session& session, const SessionStatus& status);
   bool SolvedOnAllIncludedPairs(const storage::Session& session);
   bool HasNoPairs(const storage::Session& session);
 

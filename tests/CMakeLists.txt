@@ -180,6 +180,7 @@ handeye_add_test(session_solver_test session_solver_test.cc LIBS handeye_server 
 handeye_add_test(status_cache_test status_cache_test.cc LIBS handeye_server)
 handeye_add_test(lru_map_test lru_map_test.cc LIBS handeye_server)
 handeye_add_test(solve_pruning_test solve_pruning_test.cc LIBS handeye_server)
+handeye_add_test(background_solve_test background_solve_test.cc LIBS handeye_server)
 handeye_add_test(calibration_cache_test calibration_cache_test.cc LIBS handeye_server)
 handeye_add_test(motion_residuals_test motion_residuals_test.cc LIBS handeye_server SQLite::SQLite3)
 handeye_add_test(problems_test problems_test.cc LIBS handeye_server)

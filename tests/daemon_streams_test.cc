@@ -162,11 +162,16 @@ TEST_F(DaemonStreamsTest, TheEthRawStreamsAreAlignedAndSolvedInTheBackground) {
   ASSERT_EQ(robot.status, 201) << robot.body.substr(0, 500);
   // The camera's samples in two posts, as a cell streams them: the background solve after the
   // second starts from the first one's calibration (issue 18), and describes all the samples.
+  // Each part is one JSON batch, stored at once: an NDJSON body is stored as its lines arrive, so
+  // that a solve may start on part of it, and the first calibration on the whole first part
+  // would then be warm-started already (it was, once, under the sanitizers).
   const std::size_t first_part = eth.camera.size() * 2 / 3;
   const auto post_camera = [&](std::size_t from, std::size_t to) {
-    const std::vector<TimedPose> part(eth.camera.begin() + static_cast<std::ptrdiff_t>(from),
-                                      eth.camera.begin() + static_cast<std::ptrdiff_t>(to));
-    return daemon_->Send("POST", Path(id, "/streams/camera"), Ndjson(part), "application/x-ndjson");
+    json samples = json::array();
+    for (std::size_t k = from; k < to; ++k) {
+      samples.push_back(SampleJson(eth.camera[k].t_s, eth.camera[k].pose));
+    }
+    return daemon_->Post(Path(id, "/streams/camera"), {{"samples", samples}});
   };
   const auto wait_for_camera_samples = [&](std::size_t count) {
     HttpReply reply;
