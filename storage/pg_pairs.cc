@@ -398,9 +398,7 @@ StoreResult<std::vector<Verdict>> PgStore::VerdictsOfSolve(const std::string& se
 StoreResult<std::vector<std::string>> PgStore::SessionsWithVerifications() {
   return Read("sessions with verifications",
               [&](pqxx::dbtransaction& tx) -> StoreResult<std::vector<std::string>> {
-                const pqxx::result rows = tx.exec(
-                    "SELECT id FROM sessions AS s WHERE EXISTS (SELECT 1 FROM verifications AS v "
-                    "WHERE v.session_seq = s.seq) ORDER BY seq");
+                const pqxx::result rows = tx.exec(kSessionsWithVerificationsQuery);
                 std::vector<std::string> ids;
                 ids.reserve(rows.size());
                 for (const pqxx::row& row : rows) ids.push_back(row[0].as<std::string>());

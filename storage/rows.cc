@@ -70,6 +70,9 @@ const char* const kPairColumns =
 const char* const kStreamSampleColumns = "idx, t, received, pose, received_at_ms";
 const char* const kSolveColumns =
     "number, solve_trigger, method, options, calibration, created_at_ms, read_revision, stale";
+const char* const kSessionsWithVerificationsQuery =
+    "SELECT id FROM sessions AS s WHERE EXISTS (SELECT 1 FROM verifications AS v "
+    "WHERE v.session_seq = s.seq) ORDER BY seq";
 
 std::string ReadReceived(const SQLite::Column& column, const char* name) {
   return DecodeReceived(column.getBlob(), static_cast<std::size_t>(column.getBytes()), name);

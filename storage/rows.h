@@ -50,6 +50,9 @@ extern const int kSessionColumnCount;
 extern const char* const kPairColumns;          // from `pairs`
 extern const char* const kStreamSampleColumns;  // from `stream_samples`
 extern const char* const kSolveColumns;         // from `solves`
+// Store::SessionsWithVerifications in both engines: the ids of the sessions holding a
+// verification, in creation order, by one probe of the verifications' primary key per session.
+extern const char* const kSessionsWithVerificationsQuery;
 
 // The text of a `received` column (storage/received_codec.h); `name` ("pairs.received") is the
 // column a damaged value is reported at.

@@ -430,10 +430,7 @@ StoreResult<std::vector<Verdict>> SqliteStore::VerdictsOfSolve(const std::string
 StoreResult<std::vector<std::string>> SqliteStore::SessionsWithVerifications() {
   return Read("sessions with verifications",
               [&](Connection& db) -> StoreResult<std::vector<std::string>> {
-                // One probe of the verifications' primary key per session.
-                CachedStatement query = db.Prepare(
-                    "SELECT id FROM sessions AS s WHERE EXISTS (SELECT 1 FROM verifications AS v "
-                    "WHERE v.session_seq = s.seq) ORDER BY seq");
+                CachedStatement query = db.Prepare(kSessionsWithVerificationsQuery);
                 std::vector<std::string> ids;
                 while (query->executeStep()) ids.push_back(query->getColumn(0).getString());
                 return ids;
