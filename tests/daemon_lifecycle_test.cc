@@ -63,8 +63,13 @@ TEST(DaemonLifecycleTest, RestartOnTheSameDatabaseKeepsEverything) {
   const std::string collecting = daemon.CreateSession(
       {{"name", "collecting"}, {"configuration", "eye_to_hand"}, {"units", {{"length", "mm"}}}});
   ASSERT_EQ(daemon.Post(Path(collecting, "/poses"), PairJson(run.pairs[0])).status, 201);
-  // Let the background worker settle before the snapshot.
-  std::this_thread::sleep_for(200ms);
+  // The snapshot comes after the background worker has evaluated the collecting session (its
+  // reason set): a snapshot taken before would miss that change, however long it slept.
+  for (int k = 0; k < 600; ++k) {  // a minute at most under the sanitizers
+    if (!daemon.Get(Path(collecting)).doc.value("state_reason", "").empty()) break;
+    std::this_thread::sleep_for(100ms);
+  }
+  ASSERT_FALSE(daemon.Get(Path(collecting)).doc.value("state_reason", "").empty());
 
   const json before_solved = Snapshot(daemon, solved);
   const json before_collecting = Snapshot(daemon, collecting);
