@@ -1,6 +1,7 @@
 #include "server/solve_scheduler.h"
 
 #include <malloc.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 
@@ -70,7 +71,7 @@ void SolveScheduler::WorkerLoop() {
     waiting_.erase(next);
     running_.insert(id);
     lock.unlock();
-    solve_(id);
+    RunGuarded(id);
     lock.lock();
     running_.erase(id);
     if (auto again = again_.find(id); again != again_.end()) {
@@ -84,6 +85,18 @@ void SolveScheduler::WorkerLoop() {
       ReleaseFreedMemory();
       lock.lock();
     }
+  }
+}
+
+// A solve that throws is a defect, but one session's: on a worker thread it would end the whole
+// daemon (std::terminate). It is logged, and the worker goes on with the other sessions.
+void SolveScheduler::RunGuarded(const std::string& session_id) {
+  try {
+    solve_(session_id);
+  } catch (const std::exception& e) {
+    spdlog::error("session {}: the background solve stopped: {}", session_id, e.what());
+  } catch (...) {
+    spdlog::error("session {}: the background solve stopped (not a std::exception)", session_id);
   }
 }
 

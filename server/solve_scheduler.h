@@ -5,6 +5,8 @@
 // time; scheduling one whose solve is running queues exactly one more run after it. A burst of
 // 100 poses therefore gives one or two solves, and ingestion never waits for one.
 //
+// A solve that throws is logged, and its worker goes on.
+//
 // Thread-safe. Stop() drops what is waiting (the start-up catch-up solves it after a restart),
 // lets running solves finish, then joins the workers.
 #pragma once
@@ -44,6 +46,7 @@ class SolveScheduler {
   };
   Clock::time_point Due(const Request& request) const;
   void WorkerLoop();
+  void RunGuarded(const std::string& session_id);
   void ReleaseFreedMemory();
 
   const Clock::duration settle_;

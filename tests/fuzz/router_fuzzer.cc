@@ -5,10 +5,12 @@
 // 500, and must keep answering.
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -27,6 +29,9 @@ struct Fixture {
   std::thread thread;
 
   Fixture() {
+    // Warnings and errors only: an access-log line per input slowed the fuzzing, and buried
+    // what the daemon said before a failure.
+    spdlog::set_level(spdlog::level::warn);
     const std::string db = std::filesystem::temp_directory_path() /
                            ("handeye-router-fuzz-" + std::to_string(getpid()) + ".db");
     handeye::storage::StoreOptions options;
@@ -86,9 +91,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string response = Exchange(f.port, request);
   // cpp-httplib may close a connection on a request line it cannot read at all; anything it
   // answers must be a well-formed status line, and never a 500.
-  if (!response.empty()) {
-    if (response.rfind("HTTP/1.1 ", 0) != 0) __builtin_trap();
-    if (response.compare(9, 3, "500") == 0) __builtin_trap();
+  if (!response.empty() &&
+      (response.rfind("HTTP/1.1 ", 0) != 0 || response.compare(9, 3, "500") == 0)) {
+    // The reproducer holds the request; what the daemon answered is said here.
+    std::fprintf(stderr, "router_fuzzer: the daemon answered\n%s\n", response.c_str());
+    __builtin_trap();
   }
   return 0;
 }

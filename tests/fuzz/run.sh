@@ -16,12 +16,15 @@ cmake --build "$BUILD_DIR" -j"$(nproc)" --target dataset_fuzzer pose_fuzzer rout
 for target in dataset pose router; do
   corpus=$(mktemp -d)  # new inputs go here; the committed seeds stay as they are
   echo "== fuzzing ${target}_fuzzer for ${SECONDS_PER_TARGET} s"
+  log="$(cd "$BUILD_DIR" && pwd)/${target}_fuzzer.log"  # the whole output, for the failure's stack and reason
   (cd "$BUILD_DIR" && ASAN_OPTIONS=detect_leaks=0 "./tests/fuzz/${target}_fuzzer" \
     -max_total_time="$SECONDS_PER_TARGET" -max_len=8192 -timeout=10 -print_final_stats=1 \
-    "$corpus" "$OLDPWD/tests/fuzz/corpus/$target" 2>&1 | grep -E "^(#[0-9]+ +DONE|Done|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)" || true)
+    "$corpus" "$OLDPWD/tests/fuzz/corpus/$target" >"$log" 2>&1 || true)
+  grep -aE "^(INFO: Seed|#[0-9]+ +DONE|Done|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)" "$log" || true
   failures=$(compgen -G "$BUILD_DIR/crash-*"; compgen -G "$BUILD_DIR/timeout-*"; compgen -G "$BUILD_DIR/oom-*") || true
   if [ -n "$failures" ]; then
-    echo "fuzzing found a failure: $failures"
+    echo "fuzzing found a failure: $failures; the end of $log:"
+    grep -av "^#[0-9]" "$log" | tail -n 120
     exit 1
   fi
   rm -rf "$corpus"
