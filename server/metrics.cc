@@ -1,5 +1,7 @@
 #include "server/metrics.h"
 
+#include <algorithm>
+#include <array>
 #include <sstream>
 #include <tuple>
 
@@ -22,6 +24,16 @@ void WriteHistogram(std::ostringstream& out, const std::string& name, const std:
   out << name << "_count" << (labels.empty() ? "" : "{" + labels + "}") << " " << count << "\n";
 }
 
+// The request line's method as its label: a client can send any token there (cpp-httplib
+// answers 400 to it), and every distinct one would be a counter kept forever, quotes and all.
+const std::string& MethodLabel(const std::string& method) {
+  static const std::array<std::string, 9> kMethods = {
+      "GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS", "CONNECT", "TRACE"};
+  static const std::string kOther = "other";
+  const auto known = std::find(kMethods.begin(), kMethods.end(), method);
+  return known != kMethods.end() ? *known : kOther;
+}
+
 }  // namespace
 
 void Metrics::Histogram::Observe(double seconds) {
@@ -38,7 +50,7 @@ void Metrics::Histogram::Observe(double seconds) {
 void Metrics::RecordRequest(const std::string& method, const std::string& route, int status,
                             double seconds) {
   std::lock_guard lock(mutex_);
-  ++requests_[{method, route, status}];
+  ++requests_[{MethodLabel(method), route, status}];
   latency_by_route_[route].Observe(seconds);
 }
 

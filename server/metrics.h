@@ -15,7 +15,8 @@ namespace handeye {
 class Metrics {
  public:
   // One finished HTTP request. `route` is the route pattern (e.g. "/v1/sessions/{id}"), never the
-  // raw path, so the label set stays bounded.
+  // raw path, and a method other than HTTP's own is counted as "other", so the label set stays
+  // bounded and every label is safe to write.
   void RecordRequest(const std::string& method, const std::string& route, int status,
                      double seconds);
   void RecordPosesStored(std::size_t count) { poses_stored_ += count; }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "daemon_fixture.h"
+#include "raw_http_client.h"
 #include "solver/simulation.h"
 
 namespace handeye::testing {
@@ -211,6 +212,22 @@ TEST_F(DaemonErrorsTest, OperationalRoutes) {
   const HttpReply page = daemon_->Get("/");
   EXPECT_EQ(page.status, 200);
   EXPECT_EQ(page.Header("Content-Type").rfind("text/html", 0), 0u);
+}
+
+// Any token can stand as a request line's method. Each used to become a label of its own, kept
+// forever and written as sent: quotes and all, which broke the exposition format.
+TEST_F(DaemonErrorsTest, MetricsCountUnknownMethodsAsOther) {
+  for (const char* method : {"BREW", "GE\"T", "POST!/v1"}) {
+    RawClient client(daemon_->port());
+    ASSERT_TRUE(client.Send(std::string(method) + " /healthz HTTP/1.1\r\nHost: localhost\r\n\r\n"));
+    client.ReadResponses(1, 5s);
+  }
+  const std::string metrics = daemon_->Get("/metrics").body;
+  for (const char* method : {"BREW", "GE\"T", "POST!/v1"}) {
+    EXPECT_EQ(metrics.find(std::string("method=\"") + method), std::string::npos) << metrics;
+  }
+  EXPECT_NE(metrics.find("method=\"other\""), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("method=\"GET\""), std::string::npos) << metrics;
 }
 
 // The sessions-by-state gauge counts every stored session, each state named, empty ones as 0.
