@@ -988,7 +988,8 @@ paths:
       summary: Prometheus metrics
       description: >-
         Prometheus text exposition format (version 0.0.4). Families include
-        `handeye_http_requests_total`, `handeye_http_request_duration_seconds`,
+        `handeye_http_requests_total` (by method, route pattern and status; a method other than
+        HTTP's own is counted as `other`), `handeye_http_request_duration_seconds` (by route),
         `handeye_poses_stored_total`, `handeye_sessions` (by state: every state, 0 where no
         session is in it), `handeye_session_drifted` (1 for each session whose drift state is
         `drifted`), `handeye_solves_total` (by trigger and outcome) and
