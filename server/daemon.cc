@@ -178,53 +178,49 @@ void DaemonContext::StartCatchUpAfterRestart() {
 // sees a database that came up short; on the catch-up's thread, not before the daemon listens.
 void DaemonContext::LogDatabaseContents() {
   std::int64_t sessions = 0, pairs = 0;
-  std::string cursor;
-  for (;;) {
-    auto page = store->ListSessions(storage::kMaxPageSize, cursor);
-    if (!page) break;
-    for (const storage::Session& session : page->items) {
-      ++sessions;
-      pairs += session.pair_count;
-    }
-    if (!page->next_cursor) break;
-    cursor = *page->next_cursor;
-  }
+  // A page that cannot be read ends the count: the log says what was found.
+  storage::ForEachSession(*store, [&](const storage::Session& session) {
+    ++sessions;
+    pairs += session.pair_count;
+    return true;
+  });
   spdlog::info("start: database {} holds {} sessions and {} pose pairs",
                storage::DisplayDbName(config.db_path), sessions, pairs);
 }
 
 void DaemonContext::CatchUpAfterRestart(bool at_start) {
-  std::string cursor;
   int scheduled = 0;
-  for (;;) {
-    auto page = store->ListSessions(storage::kMaxPageSize, cursor);
-    if (!page) {
-      spdlog::error("cannot list sessions {}: {}", at_start ? "at start" : "to catch up",
-                    page.status().ToString());
-      return;
-    }
-    for (const storage::Session& session : page->items) {
-      if (stopping_) return;
-      if (session.state == SessionState::kSolving) {
-        // Solving under a live claim: another daemon (or a worker here) is at it.
-        const auto claimed =
-            store->ClaimSolve(session.id, std::chrono::seconds(config.solve_claim_lease_s));
-        if (!claimed || !*claimed) continue;
-        // At the revision listed: a solve that ended since is kept (kConflict), not undone.
-        if (store->UpdateSessionState(session.id, SessionState::kReady, "interrupted by a restart",
-                                      session.revision)) {
-          spdlog::warn("session {} was left solving by a restart: solving again", session.id);
+  bool stopped = false;
+  const storage::Status listed =
+      storage::ForEachSession(*store, [&](const storage::Session& session) {
+        if (stopping_) {
+          stopped = true;
+          return false;
         }
-        store->ReleaseSolve(session.id);
-      } else if (SolvedOnAllIncludedPairs(session) || HasNoPairs(session)) {
-        continue;  // nothing to evaluate: re-evaluating would only rewrite its reason
-      }
-      scheduler.Schedule(session.id);
-      ++scheduled;
-    }
-    if (!page->next_cursor) break;
-    cursor = *page->next_cursor;
+        if (session.state == SessionState::kSolving) {
+          // Solving under a live claim: another daemon (or a worker here) is at it.
+          const auto claimed =
+              store->ClaimSolve(session.id, std::chrono::seconds(config.solve_claim_lease_s));
+          if (!claimed || !*claimed) return true;
+          // At the revision listed: a solve that ended since is kept (kConflict), not undone.
+          if (store->UpdateSessionState(session.id, SessionState::kReady,
+                                        "interrupted by a restart", session.revision)) {
+            spdlog::warn("session {} was left solving by a restart: solving again", session.id);
+          }
+          store->ReleaseSolve(session.id);
+        } else if (SolvedOnAllIncludedPairs(session) || HasNoPairs(session)) {
+          return true;  // nothing to evaluate: re-evaluating would only rewrite its reason
+        }
+        scheduler.Schedule(session.id);
+        ++scheduled;
+        return true;
+      });
+  if (!listed.ok()) {
+    spdlog::error("cannot list sessions {}: {}", at_start ? "at start" : "to catch up",
+                  listed.ToString());
+    return;
   }
+  if (stopped) return;
   if (scheduled > 0) {
     spdlog::log(at_start ? spdlog::level::info : spdlog::level::debug,
                 "{}: {} sessions to evaluate again", at_start ? "start" : "catch-up", scheduled);

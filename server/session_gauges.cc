@@ -52,14 +52,12 @@ std::string DriftedSessions(DaemonContext& ctx, const std::vector<storage::Sessi
 std::string SessionGaugesMetrics(DaemonContext& ctx) {
   // The session rows, read once for both gauges.
   std::vector<storage::Session> sessions;
-  std::string cursor;
-  for (;;) {
-    auto page = ctx.store->ListSessions(storage::kMaxPageSize, cursor);
-    if (!page) return "";  // no gauges rather than undercounted ones
-    sessions.insert(sessions.end(), page->items.begin(), page->items.end());
-    if (!page->next_cursor) break;
-    cursor = *page->next_cursor;
-  }
+  const storage::Status listed =
+      storage::ForEachSession(*ctx.store, [&](const storage::Session& s) {
+        sessions.push_back(s);
+        return true;
+      });
+  if (!listed.ok()) return "";  // no gauges rather than undercounted ones
   return SessionsByState(sessions) + DriftedSessions(ctx, sessions);
 }
 

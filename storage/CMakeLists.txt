@@ -27,6 +27,7 @@ add_library(handeye_storage
   records.cc
   rows.cc
   schema.cc
+  store.cc
   sqlite_error.cc
   session_rows.cc
   sqlite_claims.cc

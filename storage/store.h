@@ -15,6 +15,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -196,6 +197,10 @@ struct StoreOptions {
   // Samples one stream of a stream session may hold (kSessionFull beyond); 0: no limit.
   std::int64_t max_samples_per_stream = 0;
 };
+
+// Calls `visit` with every session, oldest first, a page of kMaxPageSize at a time, until it
+// returns false. The status of the first page that could not be read, else Ok.
+Status ForEachSession(Store& store, const std::function<bool(const Session&)>& visit);
 
 // Opens (creating if allowed) the SQLite database at `path`, applies forward schema migrations,
 // each in its own transaction, and checks the file's integrity. Errors: kIo (cannot open or write),
