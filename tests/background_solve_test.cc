@@ -5,6 +5,8 @@
 // calibration with a copy of itself.
 #include <gtest/gtest.h>
 
+#include <span>
+
 #include "server/daemon.h"
 #include "solver/simulation.h"
 #include "storage_test_support.h"
@@ -14,6 +16,7 @@ namespace handeye::server {
 namespace {
 
 using storage::testing::MustOpen;
+using storage::testing::NewPairs;
 using storage::testing::TempDir;
 
 class BackgroundSolveTest : public ::testing::TestWithParam<Configuration> {
@@ -34,11 +37,8 @@ class BackgroundSolveTest : public ::testing::TestWithParam<Configuration> {
   }
 
   void Append(std::size_t from, std::size_t to) {
-    std::vector<storage::NewPair> pairs;
-    for (std::size_t k = from; k < to; ++k) {
-      pairs.push_back({std::nullopt, "{}", run_[k].T_base_flange, run_[k].T_cam_target});
-    }
-    ASSERT_TRUE(context_->store->AppendPairs(id_, pairs).ok());
+    const std::span<const PosePair> stops(run_);
+    ASSERT_TRUE(context_->store->AppendPairs(id_, NewPairs(stops.subspan(from, to - from))).ok());
   }
 
   // Asks for a solve, as a handler does after storing, and waits for the workers to finish.

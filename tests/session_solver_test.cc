@@ -17,15 +17,8 @@ namespace {
 
 using storage::SessionState;
 using storage::testing::MustOpen;
+using storage::testing::NewPairs;
 using storage::testing::TempDir;
-
-std::vector<storage::NewPair> NewPairs(std::span<const PosePair> pairs) {
-  std::vector<storage::NewPair> out;
-  for (const PosePair& pair : pairs) {
-    out.push_back({std::nullopt, "{}", pair.T_base_flange, pair.T_cam_target});
-  }
-  return out;
-}
 
 // A session of `stops` simulated stops in a database at `path` (closed again).
 std::string FillSession(const std::string& path, int stops) {

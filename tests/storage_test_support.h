@@ -11,10 +11,12 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "postgres_fixture.h"
+#include "solver/motions.h"
 #include "storage/open_store.h"
 #include "storage/store.h"
 
@@ -159,6 +161,15 @@ inline std::unique_ptr<Store> MustOpen(const std::string& db, const StoreOptions
   StoreResult<std::unique_ptr<Store>> store = OpenStore(db, options);
   EXPECT_TRUE(store.ok()) << store.status().ToString();
   return store.ok() ? std::move(store).value() : nullptr;
+}
+
+// Simulated stops as pairs to append: no client id, no received text.
+inline std::vector<NewPair> NewPairs(std::span<const PosePair> pairs) {
+  std::vector<NewPair> out;
+  for (const PosePair& pair : pairs) {
+    out.push_back({std::nullopt, "{}", pair.T_base_flange, pair.T_cam_target});
+  }
+  return out;
 }
 
 // The pairs of a session must have indices 0..n-1 in order and as many as the session counts.
