@@ -1,6 +1,8 @@
 #include "storage/pg_connections.h"
 
 #include <algorithm>
+#include <atomic>
+#include <mutex>
 #include <pqxx/connection>
 
 #include "storage/pg_error.h"
@@ -10,6 +12,23 @@ namespace {
 
 constexpr std::chrono::milliseconds kFirstBackoff{100};
 constexpr std::chrono::milliseconds kLongestBackoff{5000};
+
+// libpqxx 6.4 builds a function-local static table (its encoding names) while a
+// connection is set up. The guard's fast path is compiled into the library, which
+// ThreadSanitizer does not instrument, so two first connections made at once read
+// as a data race. The process's first connection is therefore made alone, and every
+// later one starts after it, ordered by `first_connection_made`.
+std::mutex first_connection_mutex;
+std::atomic<bool> first_connection_made{false};
+
+template <typename ConnectFn>
+auto ConnectOrderedAfterTheFirst(const ConnectFn& connect) {
+  if (first_connection_made.load(std::memory_order_acquire)) return connect();
+  const std::lock_guard<std::mutex> lock(first_connection_mutex);
+  auto connection = connect();  // a throw leaves the next caller to be the first
+  first_connection_made.store(true, std::memory_order_release);
+  return connection;
+}
 
 }  // namespace
 
@@ -38,13 +57,16 @@ PgConnectionPool::PgConnectionPool(std::string uri, PgSessionSettings settings, 
 PgConnectionPool::~PgConnectionPool() = default;
 
 std::unique_ptr<pqxx::connection> PgConnectionPool::Connect() const {
-  auto connection = std::make_unique<pqxx::connection>(uri_);
-  // set_variable, not a raw SET: libpqxx restores these should it ever reconnect by itself.
-  connection->set_variable("synchronous_commit", settings_.synchronous_commit ? "on" : "off");
-  connection->set_variable("lock_timeout", std::to_string(std::max(0, settings_.lock_timeout_ms)));
-  if (settings_.read_only) connection->set_variable("default_transaction_read_only", "on");
-  for (const auto& [name, sql] : prepared_) connection->prepare(name, sql);
-  return connection;
+  return ConnectOrderedAfterTheFirst([this] {
+    auto connection = std::make_unique<pqxx::connection>(uri_);
+    // set_variable, not a raw SET: libpqxx restores these should it ever reconnect by itself.
+    connection->set_variable("synchronous_commit", settings_.synchronous_commit ? "on" : "off");
+    connection->set_variable("lock_timeout",
+                             std::to_string(std::max(0, settings_.lock_timeout_ms)));
+    if (settings_.read_only) connection->set_variable("default_transaction_read_only", "on");
+    for (const auto& [name, sql] : prepared_) connection->prepare(name, sql);
+    return connection;
+  });
 }
 
 StoreResult<PgConnectionPool::Lease> PgConnectionPool::Acquire() {
