@@ -75,8 +75,15 @@ Result<HandEyeEstimate> SolveCdq(std::span<const Motion> motions) {
     }
   } else {
     double roots[2] = {0.0, 0.0};
+    // Data that fit one X, with noise small against the motions, keep it near the null space and
+    // so have a real root. No real root means the motions are far from those of one rigid X: the
+    // data's fault, not the solver's (a robot and a camera pose that do not belong together, mixed
+    // conventions).
     if (QuadraticRoots(a, b, c, roots) == 0) {
-      return Error::Numerical("Daniilidis: no real root for the unit dual quaternion constraint");
+      return Error::Inconsistent(
+          "Daniilidis: no unit dual quaternion fits the motions (its constraint has no real "
+          "root): the robot and camera motions are not those of one rigid transform; check the "
+          "pairing and the pose conventions");
     }
     auto f = [&](double s) { return s * s * u1.dot(u1) + 2.0 * s * u1.dot(u2) + u2.dot(u2); };
     lambda1 = f(roots[1]) > f(roots[0]) ? roots[1] : roots[0];

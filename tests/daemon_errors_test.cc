@@ -102,6 +102,30 @@ TEST_F(DaemonErrorsTest, CalibrationBeforeEnoughStopsIs409NotReady) {
   EXPECT_TRUE(solve.IsProblem(409)) << solve.body;
 }
 
+// Robot and camera poses drawn independently fit no rigid X. Daniilidis finds no solution on most
+// such sets: that is the data's fault, 409 inconsistent, never the daemon's 500 (the router
+// fuzzer's posted pairs and its {"method":"cdq"} seed met it).
+TEST_F(DaemonErrorsTest, ASolveOfMotionsOfNoRigidTransformIsInconsistentNotA500) {
+  Rng rng(41);
+  int inconsistent = 0;
+  for (int set = 0; set < 8; ++set) {
+    const std::string id = daemon_->CreateSession({{"configuration", "eye_in_hand"}});
+    const std::string path = "/v1/sessions/" + id;
+    for (int k = 0; k < 4 + set % 5; ++k) {  // one a request: the suite's body limit is 1000 bytes
+      const PosePair pair{RandomPose(rng, kPi, 2.0), RandomPose(rng, kPi, 2.0), k};
+      ASSERT_EQ(daemon_->Post(path + "/poses", PairJson(pair, PoseForm::kRotationVector)).status,
+                201);
+    }
+    const HttpReply solve = daemon_->Post(path + "/solve", {{"method", "cdq"}, {"refine", false}});
+    EXPECT_LT(solve.status, 500) << "set " << set << ": " << solve.body;
+    if (solve.IsProblem(409) && solve.doc.value("type", "").ends_with("/inconsistent")) {
+      ++inconsistent;
+      EXPECT_NE(solve.doc.value("detail", "").find("Daniilidis"), std::string::npos) << solve.body;
+    }
+  }
+  EXPECT_GT(inconsistent, 0) << "no set reached Daniilidis' inconsistent case";
+}
+
 TEST_F(DaemonErrorsTest, BodyOverTheLimitIs413) {
   json pairs = json::array();
   for (int k = 0; k < 10; ++k) pairs.push_back(OnePair());

@@ -145,6 +145,33 @@ TEST(Diagnostics, SmallMotionsAreLeftOutWithAWarning) {
   EXPECT_TRUE(testing::PosesNear(result->estimate.X, run.X, 1e-8, 1e-8));
 }
 
+// Robot and camera poses drawn independently: motions of no rigid X. A closed form either gives
+// some X (its residuals then tell) or says the data are inconsistent; never a numerical failure,
+// which the daemon answers as its own fault (500). Daniilidis' constraint has no real root on most
+// such sets: that was a numerical failure.
+TEST_P(Degenerate, MotionsOfNoRigidTransformAreInconsistentNotANumericalFailure) {
+  Rng rng(41);
+  int inconsistent = 0;
+  for (int set = 0; set < 20; ++set) {
+    std::vector<PosePair> pairs;
+    for (int k = 0; k < 4 + set % 5; ++k) {
+      pairs.push_back({RandomPose(rng, kPi, 2.0), RandomPose(rng, kPi, 2.0), k});
+    }
+    for (Method method : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
+      CalibrationOptions options;
+      options.refine = false;
+      options.configuration = GetParam();
+      options.method = method;
+      const Result<Calibration> result = Calibrate(pairs, options);
+      if (result.ok()) continue;
+      EXPECT_EQ(result.error().code, ErrorCode::kInconsistent)
+          << MethodName(method) << ", set " << set << ": " << result.error().message;
+      inconsistent += result.error().code == ErrorCode::kInconsistent ? 1 : 0;
+    }
+  }
+  EXPECT_GT(inconsistent, 0) << "no set reached the inconsistent case: the test tests nothing";
+}
+
 INSTANTIATE_TEST_SUITE_P(BothConfigurations, Degenerate,
                          ::testing::Values(Configuration::kEyeInHand, Configuration::kEyeToHand),
                          testing::ConfigurationName());
