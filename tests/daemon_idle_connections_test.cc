@@ -151,8 +151,10 @@ TEST(DaemonIdleConnectionsTest, ConnectionsBeyondThePerClientCapAre503) {
   for (int k = 0; k < 4; ++k) {
     held.push_back(std::make_unique<RawClient>(daemon.port(), "127.0.0.5"));
     ASSERT_TRUE(held.back()->connected());
+    // Answered, so admitted (and still open: keep-alive), whatever the machine's load.
+    ASSERT_TRUE(held.back()->Send(kHealthzRequest));
+    ASSERT_EQ(held.back()->ReadResponses(1, 10s).size(), 1u) << "connection " << k;
   }
-  std::this_thread::sleep_for(100ms);  // all four admitted
   RawClient fifth(daemon.port(), "127.0.0.5");
   ASSERT_TRUE(fifth.connected());
   ASSERT_TRUE(fifth.Send(kHealthzRequest));
@@ -169,12 +171,22 @@ TEST(DaemonIdleConnectionsTest, ConnectionsBeyondThePerClientCapAre503) {
   ASSERT_TRUE(other.Send(kHealthzRequest));
   ASSERT_EQ(other.ReadResponses(1, 5s).size(), 1u);
   held.pop_back();
-  std::this_thread::sleep_for(300ms);  // the daemon sees the close and uncounts it
-  RawClient again(daemon.port(), "127.0.0.5");
-  ASSERT_TRUE(again.Send(kHealthzRequest));
-  const std::vector<HttpReply> served = again.ReadResponses(1, 5s);
-  ASSERT_EQ(served.size(), 1u);
-  EXPECT_EQ(served[0].status, 200);
+  // The daemon uncounts the closed connection once it sees the close: until then a new one may
+  // still be refused. Within 10 s (a loaded sanitized run), one must be served.
+  int served_status = 0;
+  for (const auto deadline = std::chrono::steady_clock::now() + 10s;
+       served_status != 200 && std::chrono::steady_clock::now() < deadline;) {
+    RawClient again(daemon.port(), "127.0.0.5");
+    ASSERT_TRUE(again.Send(kHealthzRequest));
+    const std::vector<HttpReply> served = again.ReadResponses(1, 5s);
+    ASSERT_EQ(served.size(), 1u);
+    served_status = served[0].status;
+    if (served_status != 200) {
+      EXPECT_TRUE(served[0].IsProblem(503)) << served[0].body;
+      std::this_thread::sleep_for(50ms);
+    }
+  }
+  EXPECT_EQ(served_status, 200) << "a connection closed 10 s ago is still counted";
   EXPECT_NE(daemon.Log().find("more than 4 open from one address"), std::string::npos)
       << daemon.Log();
 }
