@@ -102,9 +102,9 @@ TEST_F(DaemonErrorsTest, CalibrationBeforeEnoughStopsIs409NotReady) {
   EXPECT_TRUE(solve.IsProblem(409)) << solve.body;
 }
 
-// Robot and camera poses drawn independently fit no rigid X. Daniilidis finds no solution on most
-// such sets: that is the data's fault, 409 inconsistent, never the daemon's 500 (the router
-// fuzzer's posted pairs and its {"method":"cdq"} seed met it).
+// Robot and camera poses drawn independently fit no rigid X. Daniilidis finds no solution on some
+// such sets (2 of these 8): that is the data's fault, 409 inconsistent, never the daemon's 500 (the
+// router fuzzer's posted pairs and its {"method":"cdq"} seed met it).
 TEST_F(DaemonErrorsTest, ASolveOfMotionsOfNoRigidTransformIsInconsistentNotA500) {
   Rng rng(41);
   int inconsistent = 0;

@@ -27,14 +27,23 @@ std::vector<PosePair> ExactStops(int count, Configuration configuration, Rotatio
   return pairs;
 }
 
+constexpr Method kClosedForms[] = {Method::kIdq, Method::kCdq, Method::kTsaiLenz,
+                                   Method::kParkMartin};
+
+// The closed form itself (refinement is tested in refine_test).
+Result<Calibration> ClosedForm(const std::vector<PosePair>& pairs, Configuration configuration,
+                               Method method) {
+  CalibrationOptions options;
+  options.refine = false;
+  options.configuration = configuration;
+  options.method = method;
+  return Calibrate(pairs, options);
+}
+
 void ExpectDegenerate(const std::vector<PosePair>& pairs, Configuration configuration,
                       const std::string& reason_part) {
-  for (Method method : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
-    CalibrationOptions options;
-    options.refine = false;  // the closed form itself (refinement is tested in refine_test)
-    options.configuration = configuration;
-    options.method = method;
-    const Result<Calibration> result = Calibrate(pairs, options);
+  for (Method method : kClosedForms) {
+    const Result<Calibration> result = ClosedForm(pairs, configuration, method);
     ASSERT_FALSE(result.ok()) << MethodName(method);
     EXPECT_EQ(result.error().code, ErrorCode::kDegenerate);
     EXPECT_NE(result.error().message.find(reason_part), std::string::npos)
@@ -60,12 +69,8 @@ TEST_P(Degenerate, AllRotationsAboutOneAxis) {
 TEST_P(Degenerate, AllRotationsAboutOneAxisWithPlanarTranslationsSolveInFourAxisMode) {
   Pose X;
   const auto pairs = ExactStops(8, GetParam(), AboutZ, false, &X);
-  for (Method method : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
-    CalibrationOptions options;
-    options.refine = false;
-    options.configuration = GetParam();
-    options.method = method;
-    const Result<Calibration> result = Calibrate(pairs, options);
+  for (Method method : kClosedForms) {
+    const Result<Calibration> result = ClosedForm(pairs, GetParam(), method);
     ASSERT_TRUE(result.ok()) << result.error().ToString();
     EXPECT_TRUE(result->diagnostics.one_axis);
     EXPECT_FALSE(result->observability.complete);
@@ -147,8 +152,8 @@ TEST(Diagnostics, SmallMotionsAreLeftOutWithAWarning) {
 
 // Robot and camera poses drawn independently: motions of no rigid X. A closed form either gives
 // some X (its residuals then tell) or says the data are inconsistent; never a numerical failure,
-// which the daemon answers as its own fault (500). Daniilidis' constraint has no real root on most
-// such sets: that was a numerical failure.
+// which the daemon answers as its own fault (500). Daniilidis' constraint has no real root on some
+// such sets (4 of these 20): that was a numerical failure.
 TEST_P(Degenerate, MotionsOfNoRigidTransformAreInconsistentNotANumericalFailure) {
   Rng rng(41);
   int inconsistent = 0;
@@ -157,12 +162,8 @@ TEST_P(Degenerate, MotionsOfNoRigidTransformAreInconsistentNotANumericalFailure)
     for (int k = 0; k < 4 + set % 5; ++k) {
       pairs.push_back({RandomPose(rng, kPi, 2.0), RandomPose(rng, kPi, 2.0), k});
     }
-    for (Method method : {Method::kIdq, Method::kCdq, Method::kTsaiLenz, Method::kParkMartin}) {
-      CalibrationOptions options;
-      options.refine = false;
-      options.configuration = GetParam();
-      options.method = method;
-      const Result<Calibration> result = Calibrate(pairs, options);
+    for (Method method : kClosedForms) {
+      const Result<Calibration> result = ClosedForm(pairs, GetParam(), method);
       if (result.ok()) continue;
       EXPECT_EQ(result.error().code, ErrorCode::kInconsistent)
           << MethodName(method) << ", set " << set << ": " << result.error().message;
