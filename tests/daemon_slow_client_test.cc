@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -75,12 +76,19 @@ TEST(DaemonSlowClientTest, BodyTrickledInGets408AtTheRequestTimeout) {
 TEST(DaemonSlowClientTest, SlowClientsOnEveryWorkerAreCutAndAQueuedClientIsServed) {
   Daemon daemon;
   ASSERT_TRUE(daemon.Start({"--threads", "2", "--header-timeout", "2"}));
+  // Both slow clients are connected and have sent their first byte before the queued client
+  // connects (a thread's late start on a loaded machine must not let the queued one in first);
+  // then they trickle the rest from threads of their own.
+  std::vector<std::unique_ptr<RawClient>> slow(2);
   std::vector<Exchange> slow_exchanges(2);
   std::vector<std::thread> slow_clients;
-  for (Exchange& exchange : slow_exchanges) {
-    slow_clients.emplace_back([&daemon, &exchange] {
-      RawClient slow(daemon.port());
-      exchange = slow.Trickle(kHealthzRequest, std::chrono::seconds(1), 8s);
+  for (std::unique_ptr<RawClient>& client : slow) {
+    client = std::make_unique<RawClient>(daemon.port());
+    ASSERT_TRUE(client->Send(kHealthzRequest.substr(0, 1)));
+  }
+  for (std::size_t k = 0; k < slow.size(); ++k) {
+    slow_clients.emplace_back([&slow, &slow_exchanges, k] {
+      slow_exchanges[k] = slow[k]->Trickle(kHealthzRequest.substr(1), std::chrono::seconds(1), 8s);
     });
   }
   std::this_thread::sleep_for(300ms);  // both workers now hold a slow client
