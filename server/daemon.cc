@@ -190,13 +190,9 @@ void DaemonContext::LogDatabaseContents() {
 
 void DaemonContext::CatchUpAfterRestart(bool at_start) {
   int scheduled = 0;
-  bool stopped = false;
   const storage::Status listed =
       storage::ForEachSession(*store, [&](const storage::Session& session) {
-        if (stopping_) {
-          stopped = true;
-          return false;
-        }
+        if (stopping_) return false;
         if (session.state == SessionState::kSolving) {
           // Solving under a live claim: another daemon (or a worker here) is at it.
           const auto claimed =
@@ -220,7 +216,7 @@ void DaemonContext::CatchUpAfterRestart(bool at_start) {
                   listed.ToString());
     return;
   }
-  if (stopped) return;
+  if (stopping_) return;  // the walk ended early, or the daemon stops anyway: no count to log
   if (scheduled > 0) {
     spdlog::log(at_start ? spdlog::level::info : spdlog::level::debug,
                 "{}: {} sessions to evaluate again", at_start ? "start" : "catch-up", scheduled);
