@@ -106,8 +106,9 @@ void RunWriter(const Daemon& daemon, const std::string& session_id, const Simula
   }
 }
 
-// Polls until no session of `ids` is `solving` and each solved one's calibration used all its
-// included pairs (the background solver caught up after the restart). Returns the session docs.
+// Polls until no session of `ids` is `solving`, each unsolved one with pairs has its reason
+// stored, and each solved one's calibration used all its included pairs (the background solver
+// caught up after the restart). Returns the session docs.
 std::vector<json> WaitUntilSettled(const Daemon& daemon, const std::vector<std::string>& ids,
                                    std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -122,11 +123,19 @@ std::vector<json> WaitUntilSettled(const Daemon& daemon, const std::vector<std::
       const std::string state = session.doc.value("state", "");
       const int included =
           session.doc.value("pose_count", 0) - session.doc.value("excluded_count", 0);
+      const int stored = session.doc.value("pose_count", 0);
+      const std::string reason = session.doc.value("state_reason", "");
+      const std::string readiness = session.doc["readiness"].value("reason", "");
       if (state == "solving" || state == "ready") {
         why = id + " is " + state;
+      } else if (state != "solved" && stored > 0 && reason != readiness) {
+        // Not evaluated since its last pairs (a kill before the background worker came to it):
+        // the restart's catch-up will store the reason, which would change the session later.
+        why = id + " is " + state + " with the reason \"" + reason + "\", not yet \"" + readiness +
+              "\"";
       } else if (included >= 3 && state != "solved") {
-        why = id + " has " + std::to_string(included) + " pairs but is " + state + " (" +
-              session.doc.value("state_reason", "") + ")";
+        why = id + " has " + std::to_string(included) + " pairs but is " + state + " (" + reason +
+              ")";
       } else if (state == "solved") {
         const HttpReply calibration = daemon.Get(Path(id, "/calibration"));
         const int used = calibration.doc.value("pose_count", -1);
