@@ -258,6 +258,17 @@ Result<StreamCalibration> CalibrateStream(std::span<const TimedPose> robot,
   const Result<TimeOffsetFit> fit =
       JointFit(trajectory, camera_sorted, stream, limits, options, offset0_s, estimate);
   if (!fit) return fit.error();
+  // The fine fit is not bounded (a bound would stop a fit at the edge that the data carry past
+  // it); one that ends outside the range the user allows found no offset within it.
+  if (estimate && std::abs(fit->offset_s) > stream.max_offset_s) {
+    return Error::Degenerate(
+        "the joint fit of X, Y and the clock offset ends outside the search "
+        "range (δ = " +
+        Seconds(fit->offset_s) + "): the streams agree on no offset within ±" +
+        Seconds(stream.max_offset_s) +
+        "; check that the camera stream records the robot's motion, or raise "
+        "max_offset_s");
+  }
   const double offset_s = estimate ? fit->offset_s : offset0_s;
   result.time_offset.seconds = offset_s;
   result.time_offset.estimated = estimate;

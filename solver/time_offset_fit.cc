@@ -114,12 +114,13 @@ class OffsetProblem {
     return summary.IsSolutionUsable();
   }
 
-  // Unweighted residual of camera sample k at u (nothing when k's time + δ leaves the stream).
-  std::optional<Vector6d> Residual(std::size_t k, const Unknowns& u) const {
+  // Unweighted residual of camera sample k at u (past the robot stream's ends, against its end
+  // segment extrapolated: the samples used in the end are checked at the final δ by the caller).
+  Vector6d Residual(std::size_t k, const Unknowns& u) const {
     const GroupWeights unit;
     const OffsetSampleCost cost{&robot_, camera_t_s_[k], camera_poses_[k], in_hand_, &unit};
     Vector6d r;
-    if (!cost(u.x.data(), u.y.data(), &u.offset_s, r.data())) return std::nullopt;
+    cost(u.x.data(), u.y.data(), &u.offset_s, r.data());
     return r;
   }
 
@@ -216,26 +217,28 @@ Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const
   }
 
   // Robust scatter of each group, then the samples far outside it left out.
-  std::vector<std::optional<Vector6d>> residual(use.size());
+  std::vector<Vector6d> residual(use.size());
   std::vector<double> rotation_sq, translation_sq;
   for (const std::size_t k : use) {
     residual[k] = problem.Residual(k, u);
-    if (!residual[k]) continue;
-    for (int i = 0; i < 3; ++i) rotation_sq.push_back((*residual[k])(i) * (*residual[k])(i));
-    for (int i = 3; i < 6; ++i) translation_sq.push_back((*residual[k])(i) * (*residual[k])(i));
+    for (int i = 0; i < 3; ++i) rotation_sq.push_back(residual[k](i) * residual[k](i));
+    for (int i = 3; i < 6; ++i) translation_sq.push_back(residual[k](i) * residual[k](i));
   }
-  if (rotation_sq.empty()) return Error::Numerical("the clock offset fit left no sample in time");
   w.rotation = 1.0 / std::max(std::sqrt(Median(rotation_sq) / kMedianChi2OneDof), 1e-12);
   w.translation = 1.0 / std::max(std::sqrt(Median(translation_sq) / kMedianChi2OneDof), 1e-12);
   std::vector<std::size_t> kept;
   for (const std::size_t k : use) {
-    if (!residual[k]) continue;
-    const Vector6d& e = *residual[k];
+    const Vector6d& e = residual[k];
     const double chi2 =
         (e.head<3>() * w.rotation).squaredNorm() + (e.tail<3>() * w.translation).squaredNorm();
     if (chi2 <= kOffsetOutlierChi2) kept.push_back(k);
   }
-  if (kept.size() < 3) return Error::Numerical("the clock offset fit kept fewer than 3 samples");
+  if (kept.size() < 3) {
+    return Error::Degenerate("only " + std::to_string(kept.size()) + " of " +
+                             std::to_string(use.size()) +
+                             " camera samples agree with the joint fit of X, Y and the clock "
+                             "offset (at least 3 are needed)");
+  }
 
   // Least squares on the kept samples, reweighted once by their own scatter.
   TimeOffsetFit fit;
@@ -244,10 +247,9 @@ Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const
       return Error::Numerical("the clock offset fit did not converge");
     double rotation_ss = 0.0, translation_ss = 0.0;
     for (const std::size_t k : kept) {
-      const std::optional<Vector6d> e = problem.Residual(k, u);
-      if (!e) return Error::Numerical("the clock offset fit moved a sample out of the stream");
-      rotation_ss += e->head<3>().squaredNorm();
-      translation_ss += e->tail<3>().squaredNorm();
+      const Vector6d e = problem.Residual(k, u);
+      rotation_ss += e.head<3>().squaredNorm();
+      translation_ss += e.tail<3>().squaredNorm();
     }
     const auto axes = static_cast<double>(3 * kept.size());
     fit.rotation_sigma_rad = std::sqrt(rotation_ss / axes);

@@ -161,6 +161,36 @@ TEST(StreamCalibration, NonOverlappingStreamsAreDegenerate) {
   EXPECT_EQ(with_fixed.error().code, ErrorCode::kDegenerate);
 }
 
+// A camera stream played backwards records no motion of the robot's: the coarse search may still
+// find a peak inside ±max_offset_s, and the fine fit then ran seconds past it (-2.6 s for ±1 s in
+// the eye-in-hand case here) and was served. An offset outside the range the user allows is
+// refused.
+TEST(StreamCalibration, AnOffsetOutsideTheSearchRangeIsNeverServed) {
+  int refused_outside = 0;
+  for (const Configuration configuration : {Configuration::kEyeInHand, Configuration::kEyeToHand}) {
+    SCOPED_TRACE(testing::ConfigurationLabel(configuration));
+    Rng rng(1);
+    SimulatedStream sim = SimulateStream(Scenario(configuration, 0.0, 200, 20, 30), rng);
+    std::vector<Pose> poses;
+    for (const TimedPose& sample : sim.camera) poses.push_back(sample.pose);
+    for (std::size_t k = 0; k < poses.size(); ++k) sim.camera[k].pose = poses[poses.size() - 1 - k];
+    const StreamOptions stream;  // ±1 s
+    const Result<StreamCalibration> result =
+        CalibrateStream(sim.robot, sim.camera, stream, OptionsFor(configuration));
+    if (result.ok()) {
+      EXPECT_LE(std::abs(result->time_offset.seconds), stream.max_offset_s);
+      continue;
+    }
+    EXPECT_NE(result.error().code, ErrorCode::kNumerical) << result.error().ToString();
+    if (result.error().message.find("outside the search range") != std::string::npos) {
+      EXPECT_EQ(result.error().code, ErrorCode::kDegenerate);
+      EXPECT_NE(result.error().message.find("max_offset_s"), std::string::npos);
+      ++refused_outside;
+    }
+  }
+  EXPECT_GT(refused_outside, 0) << "no case reached the fine fit's range check";
+}
+
 TEST(StreamCalibration, TooFewSamplesNameTheStream) {
   Rng rng(13);
   const SimulatedStream sim =
