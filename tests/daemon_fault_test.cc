@@ -106,14 +106,14 @@ void RunWriter(const Daemon& daemon, const std::string& session_id, const Simula
   }
 }
 
-// Polls until no session of `ids` is `solving`, each unsolved one with pairs has its reason
-// stored, and each solved one's calibration used all its included pairs (the background solver
-// caught up after the restart). Returns the session docs.
+// Polls until no session of `ids` is `solving` (a `failed` one fails the test at once), each
+// unsolved one with pairs has its reason stored, and each solved one's calibration used all its
+// included pairs (the background solver caught up after the restart). Returns the session docs.
 std::vector<json> WaitUntilSettled(const Daemon& daemon, const std::vector<std::string>& ids,
                                    std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::vector<json> docs;
-  std::string why;
+  std::string why, failed;
   do {
     docs.clear();
     why.clear();
@@ -126,9 +126,12 @@ std::vector<json> WaitUntilSettled(const Daemon& daemon, const std::vector<std::
       const int stored = session.doc.value("pose_count", 0);
       const std::string reason = session.doc.value("state_reason", "");
       const std::string readiness = session.doc["readiness"].value("reason", "");
-      if (state == "solving" || state == "ready") {
+      if (state == "failed") {
+        failed += id + "'s solve failed: " + reason + "; ";
+      } else if (state == "solving" || state == "ready") {
         why = id + " is " + state;
-      } else if (state != "solved" && stored > 0 && reason != readiness) {
+      } else if ((state == "collecting" || state == "degenerate") && stored > 0 &&
+                 reason != readiness) {
         // Not evaluated since its last pairs (a kill before the background worker came to it):
         // the restart's catch-up will store the reason, which would change the session later.
         why = id + " is " + state + " with the reason \"" + reason + "\", not yet \"" + readiness +
@@ -144,6 +147,10 @@ std::vector<json> WaitUntilSettled(const Daemon& daemon, const std::vector<std::
                 std::to_string(included) + " stored";
         }
       }
+    }
+    if (!failed.empty()) {  // a solve that failed on these pairs does not succeed by waiting
+      ADD_FAILURE() << failed;
+      return docs;
     }
     if (why.empty()) return docs;
     std::this_thread::sleep_for(20ms);
