@@ -118,7 +118,10 @@ bool PolishVertex(const Eigen::MatrixXd& M, const Eigen::VectorXd& c, const ClpS
 
 }  // namespace
 
-Result<ChebyshevFit> SolveChebyshev(const Eigen::MatrixXd& M, const Eigen::VectorXd& c) {
+namespace chebyshev_detail {
+
+Result<ChebyshevFit> SolveChebyshevBy(LpStrategy strategy, const Eigen::MatrixXd& M,
+                                      const Eigen::VectorXd& c) {
   const int rows = static_cast<int>(M.rows());
   const int unknowns = static_cast<int>(M.cols());
   const int columns = unknowns + 1;  // y, then τ
@@ -143,16 +146,21 @@ Result<ChebyshevFit> SolveChebyshev(const Eigen::MatrixXd& M, const Eigen::Vecto
 
   std::vector<char> in_working_set(rows, 0);
   std::vector<std::pair<int, double>> lp_rows;  // per LP row: residual row k, sign of τ
-  std::vector<int> all(rows);
-  std::iota(all.begin(), all.end(), 0);
-  std::vector<int> add = Worst(std::move(all), residual, kInitialRows);
+  std::vector<int> add(rows);
+  std::iota(add.begin(), add.end(), 0);
+  if (strategy == LpStrategy::kWorkingSet) add = Worst(std::move(add), residual, kInitialRows);
   const double scale = std::max(1.0, c.cwiseAbs().maxCoeff());
   for (;;) {
     for (int k : add) in_working_set[k] = 1;
     AddResidualRows(M, c, add, model, lp_rows);
     // 2. The slack basis (and every later optimal basis with new slacks basic) is dual feasible:
-    //    τ at its bound with cost 1, y free with cost 0. Dual simplex.
-    model.dual();
+    //    τ at its bound with cost 1, y free with cost 0. Dual simplex. The whole LP: Clp's own
+    //    driver (presolve, then the algorithm it chooses).
+    if (strategy == LpStrategy::kWorkingSet) {
+      model.dual();
+    } else {
+      model.initialSolve();
+    }
     if (!model.isProvenOptimal()) {
       return Error::Numerical("L∞ linear program not solved to optimality (Clp status " +
                               std::to_string(model.status()) + ")");
@@ -184,6 +192,21 @@ Result<ChebyshevFit> SolveChebyshev(const Eigen::MatrixXd& M, const Eigen::Vecto
     }
   }
   return fit;
+}
+
+}  // namespace chebyshev_detail
+
+Result<ChebyshevFit> SolveChebyshev(const Eigen::MatrixXd& M, const Eigen::VectorXd& c) {
+  using chebyshev_detail::LpStrategy;
+  Result<ChebyshevFit> fit = chebyshev_detail::SolveChebyshevBy(LpStrategy::kWorkingSet, M, c);
+  if (fit || M.rows() <= kInitialRows) return fit;
+  // Clp's dual simplex once ended a working set's LP as dual infeasible (status 2), on a CI
+  // machine, on 128 stops of 12 poses each posted many times; it did not happen again here. The
+  // LP is bounded (τ >= 0) and feasible, so that is a numerical failure of that path: the whole
+  // LP, in a model of its own, is solved instead.
+  Result<ChebyshevFit> whole = chebyshev_detail::SolveChebyshevBy(LpStrategy::kWhole, M, c);
+  if (whole) return whole;
+  return Error::Numerical(fit.error().message + "; the whole program: " + whole.error().message);
 }
 
 }  // namespace handeye
