@@ -65,7 +65,7 @@ System RepeatedBlockSystem(int copies, int others, std::mt19937& gen) {
     rhs(r) = 5.0 * n01(gen);
   }
   System s = RandomSystem(4 * copies + others, gen);
-  for (int k = 0; k < copies; ++k) {
+  for (Eigen::Index k = 0; k < copies; ++k) {
     s.M.middleRows<4>(4 * k) = block;
     s.c.segment<4>(4 * k) = rhs;
   }
