@@ -200,10 +200,10 @@ Result<ChebyshevFit> SolveChebyshev(const Eigen::MatrixXd& M, const Eigen::Vecto
   using chebyshev_detail::LpStrategy;
   Result<ChebyshevFit> fit = chebyshev_detail::SolveChebyshevBy(LpStrategy::kWorkingSet, M, c);
   if (fit || M.rows() <= kInitialRows) return fit;
-  // Clp's dual simplex once ended a working set's LP as dual infeasible (status 2), on a CI
-  // machine, on 128 stops of 12 poses each posted many times; it did not happen again here. The
-  // LP is bounded (τ >= 0) and feasible, so that is a numerical failure of that path: the whole
-  // LP, in a model of its own, is solved instead.
+  // Clp's dual simplex once ended a working set's LP as dual infeasible (status 2), in a test
+  // run, on 128 stops of 12 poses each posted many times; it could not be made to happen again.
+  // The LP is bounded (τ >= 0) and feasible, so that is a numerical failure of that path: the
+  // whole LP, in a model of its own, is solved instead.
   Result<ChebyshevFit> whole = chebyshev_detail::SolveChebyshevBy(LpStrategy::kWhole, M, c);
   if (whole) return whole;
   return Error::Numerical(fit.error().message + "; the whole program: " + whole.error().message);
