@@ -60,27 +60,44 @@ Fixture& TheFixture() {
   return *fixture;
 }
 
-std::string Exchange(int port, const std::string& request) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+// A connected socket to the daemon. libFuzzer's -timeout alarm (SIGALRM, every few seconds) can
+// interrupt connect(), as it once did in CI: the attempt is then made again on a new socket.
+int Connect(int port) {
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_port = htons(static_cast<std::uint16_t>(port));
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (fd < 0 || connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-    std::fprintf(stderr, "router_fuzzer: cannot connect to the daemon: %s\n", std::strerror(errno));
+  for (;;) {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    if (fd >= 0 && connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0) {
+      return fd;
+    }
+    const int error = errno;
+    if (fd >= 0) close(fd);
+    if (fd >= 0 && error == EINTR) continue;
+    std::fprintf(stderr, "router_fuzzer: cannot connect to the daemon: %s\n", std::strerror(error));
     std::abort();
   }
+}
+
+std::string Exchange(int port, const std::string& request) {
+  const int fd = Connect(port);
   std::size_t sent = 0;
   while (sent < request.size()) {
     const ssize_t n = send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     sent += static_cast<std::size_t>(n);
   }
   shutdown(fd, SHUT_WR);
   std::string response;
   char buffer[4096];
-  for (ssize_t n; (n = recv(fd, buffer, sizeof buffer, 0)) > 0;)
+  for (;;) {
+    const ssize_t n = recv(fd, buffer, sizeof buffer, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
     response.append(buffer, static_cast<std::size_t>(n));
+  }
   close(fd);
   return response;
 }
