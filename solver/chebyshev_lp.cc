@@ -199,7 +199,7 @@ Result<ChebyshevFit> SolveChebyshevBy(LpStrategy strategy, const Eigen::MatrixXd
 Result<ChebyshevFit> SolveChebyshev(const Eigen::MatrixXd& M, const Eigen::VectorXd& c) {
   using chebyshev_detail::LpStrategy;
   Result<ChebyshevFit> fit = chebyshev_detail::SolveChebyshevBy(LpStrategy::kWorkingSet, M, c);
-  if (fit || M.rows() <= kInitialRows) return fit;
+  if (fit) return fit;
   // Clp's dual simplex once ended a working set's LP as dual infeasible (status 2), in a test
   // run, on 128 stops of 12 poses each posted many times; it could not be made to happen again.
   // The LP is bounded (τ >= 0) and feasible, so that is a numerical failure of that path: the
