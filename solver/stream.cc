@@ -284,10 +284,8 @@ Result<StreamCalibration> CalibrateStream(std::span<const TimedPose> robot,
   const std::vector<std::size_t> consistent =
       ConsistentSamples(trajectory, camera_sorted, trusted.camera, options.configuration, *fit);
   if (consistent.size() < static_cast<std::size_t>(kMinUsableSamples)) {
-    return Error::Degenerate("only " + std::to_string(consistent.size()) + " of the " +
-                             std::to_string(trusted.counts.trusted) +
-                             " trustworthy camera samples agree with the joint fit of X, Y and "
-                             "the clock offset (at least 3 are needed)");
+    return TooFewAgreeingSamples(consistent.size(),
+                                 static_cast<std::size_t>(trusted.counts.trusted));
   }
   const std::vector<std::size_t> selected =
       SelectDiverseSamples(camera_sorted.poses, consistent, stream.max_samples);

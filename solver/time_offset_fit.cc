@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "solver/refine_problem.h"
@@ -233,12 +234,7 @@ Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const
         (e.head<3>() * w.rotation).squaredNorm() + (e.tail<3>() * w.translation).squaredNorm();
     if (chi2 <= kOffsetOutlierChi2) kept.push_back(k);
   }
-  if (kept.size() < 3) {
-    return Error::Degenerate("only " + std::to_string(kept.size()) + " of " +
-                             std::to_string(use.size()) +
-                             " camera samples agree with the joint fit of X, Y and the clock "
-                             "offset (at least 3 are needed)");
-  }
+  if (kept.size() < 3) return TooFewAgreeingSamples(kept.size(), use.size());
 
   // Least squares on the kept samples, reweighted once by their own scatter.
   TimeOffsetFit fit;
@@ -276,6 +272,13 @@ Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const
   fit.samples = static_cast<int>(kept.size());
   fit.outliers = static_cast<int>(use.size() - kept.size());
   return fit;
+}
+
+Error TooFewAgreeingSamples(std::size_t agreeing, std::size_t trustworthy) {
+  return Error::Degenerate("only " + std::to_string(agreeing) + " of the " +
+                           std::to_string(trustworthy) +
+                           " trustworthy camera samples agree with the joint fit of X, Y and the "
+                           "clock offset (at least 3 are needed)");
 }
 
 std::vector<double> SampleChi2(const PoseTrajectory& robot, std::span<const double> camera_t_s,

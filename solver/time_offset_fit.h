@@ -46,6 +46,10 @@ Result<TimeOffsetFit> FitTimeOffset(const PoseTrajectory& robot, std::span<const
                                     double offset0_s, const NoiseModel& prior,
                                     bool estimate_offset = true);
 
+// Fewer than 3 of the trustworthy camera samples agree with the joint fit (the fit's own screen
+// and the stream's after it): the data cannot fix X, Y and δ.
+Error TooFewAgreeingSamples(std::size_t agreeing, std::size_t trustworthy);
+
 // Each camera sample's whitened squared residual at the fit's X, Y and δ, whitened by the fit's
 // scatter (≈ χ² with 6 degrees of freedom for a sample consistent with the others).
 std::vector<double> SampleChi2(const PoseTrajectory& robot, std::span<const double> camera_t_s,

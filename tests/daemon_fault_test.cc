@@ -121,9 +121,8 @@ std::vector<json> WaitUntilSettled(const Daemon& daemon, const std::vector<std::
       const HttpReply session = daemon.Get(Path(id));
       docs.push_back(session.doc);
       const std::string state = session.doc.value("state", "");
-      const int included =
-          session.doc.value("pose_count", 0) - session.doc.value("excluded_count", 0);
       const int stored = session.doc.value("pose_count", 0);
+      const int included = stored - session.doc.value("excluded_count", 0);
       const std::string reason = session.doc.value("state_reason", "");
       const std::string readiness = session.doc["readiness"].value("reason", "");
       if (state == "failed") {
