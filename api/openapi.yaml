@@ -1899,7 +1899,10 @@ components:
           minimum: 0.001
           maximum: 10
           default: 1
-          description: The offset search range, ± seconds.
+          description: >-
+            The offset search range, ± seconds. A fitted offset outside it is never served: the
+            solve is refused as degenerate (409 not-ready), the streams agreeing on no offset
+            within it.
         max_robot_gap_s:
           type: number
           minimum: 0.0001
